@@ -1,0 +1,24 @@
+"""The interfaces every component implements, one Protocol per module."""
+
+from garmentfw.core.folder import Folder
+from garmentfw.core.keypoints import KeypointDetector
+from garmentfw.core.policy import Policy, seeded_rng
+from garmentfw.core.primitive import Primitive
+from garmentfw.core.reward import Metric, Reward
+from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.core.sink import EpisodeSink
+from garmentfw.core.task import TaskSampler
+
+__all__ = [
+    "EpisodeSink",
+    "Folder",
+    "FrameCallback",
+    "KeypointDetector",
+    "Metric",
+    "Policy",
+    "Primitive",
+    "Reward",
+    "Simulator",
+    "TaskSampler",
+    "seeded_rng",
+]

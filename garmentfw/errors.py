@@ -1,0 +1,42 @@
+"""Project exceptions: each message says what was wrong and what to do.
+
+The CLI prints them in one line and exits non-zero.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ConfigError",
+    "GarmentfwError",
+    "PluginConflictError",
+    "RecordingError",
+    "SimulationError",
+    "UnknownComponentError",
+]
+
+
+class GarmentfwError(Exception):
+    """Base of every error a user can cause."""
+
+
+class UnknownComponentError(GarmentfwError, KeyError):
+    """A component name that no installed plugin registers."""
+
+    def __str__(self) -> str:  # KeyError quotes its message otherwise
+        return str(self.args[0]) if self.args else ""
+
+
+class PluginConflictError(GarmentfwError):
+    """Two distributions register the same component name."""
+
+
+class ConfigError(GarmentfwError):
+    """A recipe, override or config field that does not compose."""
+
+
+class SimulationError(GarmentfwError):
+    """The simulation diverged (NaN, explosion) or was given an invalid asset."""
+
+
+class RecordingError(GarmentfwError):
+    """A recording that cannot be written or read (corrupt, truncated, not MCAP)."""

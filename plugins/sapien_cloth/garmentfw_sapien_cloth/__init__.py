@@ -1,0 +1,1 @@
+"""garmentfw plugin: the SAPIEN cloth simulator (dual UR5, XPBD cloth, primitives)."""

@@ -1,0 +1,1 @@
+"""The cloth solver (XPBD on the CPU with compiled kernels)."""
