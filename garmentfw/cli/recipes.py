@@ -1,0 +1,43 @@
+"""``garmentfw recipes``: the whole recipes and the options of every config group."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from garmentfw.config.recipes import list_recipes, recipes_dir
+from garmentfw.config.store import SELECTABLE
+from garmentfw import registry
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``recipes`` subcommand."""
+    parser = subparsers.add_parser(
+        "recipes", help="list recipes and config groups",
+        description="List the whole recipes (garmentfw run --recipe NAME) and, for each config "
+        "group, the options selectable with GROUP=NAME (YAML files and registered components).",
+    )
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.set_defaults(func=_run)
+
+
+def groups() -> dict[str, list[str]]:
+    """Group -> option names (YAML in recipes/ plus every registered component)."""
+    root = recipes_dir()
+    found: dict[str, set[str]] = {}
+    for folder in sorted(p for p in root.iterdir() if p.is_dir()):
+        found.setdefault(folder.name, set()).update(p.stem for p in folder.glob("*.yaml"))
+    for kind in SELECTABLE:
+        found.setdefault(kind.group, set()).update(registry.components(kind))
+    return {group: sorted(names) for group, names in sorted(found.items())}
+
+
+def _run(args: argparse.Namespace) -> int:
+    table = {"recipes": list_recipes(), "groups": groups()}
+    if args.json:
+        print(json.dumps(table, indent=2))
+        return 0
+    print("recipes (garmentfw run --recipe NAME): " + ", ".join(table["recipes"]))
+    for group, names in table["groups"].items():
+        print(f"  {group:12s} {', '.join(names) or '(none)'}")
+    return 0

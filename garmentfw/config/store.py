@@ -1,0 +1,75 @@
+"""Feeds Hydra's ConfigStore from the registry: every component is selectable by name.
+
+A component ``name`` of kind ``kind`` becomes the option ``<kind.group>/<name>``, a structured
+node with a ``name`` field plus every field of its config dataclass, so ``policy=<name>`` selects
+it and ``policy.<field>=value`` is validated against its dataclass.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import typing
+from typing import Any
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import DictConfig, OmegaConf
+
+from garmentfw import registry
+from garmentfw.config.schema import RunConfig
+from garmentfw.errors import ConfigError
+from garmentfw.registry import ComponentKind, Registered
+
+__all__ = ["SCHEMA_NAME", "component_config", "node_class", "register_configs"]
+
+SCHEMA_NAME = "garmentfw_run_schema"
+SELECTABLE = tuple(k for k in ComponentKind if k is not ComponentKind.BENCHMARK)
+
+
+@functools.cache
+def node_class(entry: Registered) -> type:
+    """A dataclass with ``name`` plus the fields of the component's config dataclass."""
+    fields: list[tuple[str, Any, Any]] = [("name", str, dataclasses.field(default=entry.name))]
+    config = entry.factory.config
+    if config is not None:
+        hints = typing.get_type_hints(config)
+        for f in dataclasses.fields(config):
+            if f.name == "name":
+                raise ConfigError(f"config of {entry.kind.singular} '{entry.name}' may not have a field 'name'")
+            if f.default_factory is not dataclasses.MISSING:
+                spec = dataclasses.field(default_factory=f.default_factory)
+            else:
+                spec = dataclasses.field(default=f.default)
+            fields.append((f.name, hints[f.name], spec))
+    title = "".join(part.title() for part in f"{entry.kind.group}_{entry.name}".split("_"))
+    return dataclasses.make_dataclass(f"{title}Node", fields)
+
+
+def register_configs(store: ConfigStore | None = None) -> None:
+    """Store the run schema and one node per registered component."""
+    store = store or ConfigStore.instance()
+    store.store(name=SCHEMA_NAME, node=RunConfig)
+    for kind in SELECTABLE:
+        for name, entry in registry.components(kind).items():
+            store.store(group=kind.group, name=name, node=node_class(entry))
+
+
+def component_config(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> tuple[Registered, Any]:
+    """The registered component a config node names, and its config dataclass instance."""
+    data = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else dict(node)
+    if not isinstance(data, dict) or "name" not in data:
+        raise ConfigError(f"the {kind.group} config must name a component ({kind.group}=<name>)")
+    entry = registry.get(kind, str(data.pop("name")))
+    config_class = entry.factory.config
+    if config_class is None:
+        if data:
+            raise ConfigError(f"{kind.singular} '{entry.name}' takes no fields, got: {', '.join(data)}")
+        return entry, None
+    merged = OmegaConf.merge(OmegaConf.structured(config_class), data)
+    return entry, OmegaConf.to_object(merged)
+
+
+def build(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> Any:
+    """Build the component a config node names."""
+    entry, config = component_config(kind, node)
+    return entry.factory.build(config)

@@ -1,0 +1,40 @@
+"""What a run records about the software that produced it."""
+
+from __future__ import annotations
+
+import functools
+import importlib.metadata
+import subprocess
+from pathlib import Path
+
+__all__ = ["git_revision", "versions"]
+
+
+@functools.cache
+def versions() -> dict[str, str]:
+    """Distribution -> version for the core, every loaded plugin and the key libraries."""
+    from garmentfw.hooks.manager import plugin_manager
+
+    found = {"garmentfw": importlib.metadata.version("garmentfw")}
+    for _, dist in plugin_manager().list_plugin_distinfo():
+        found[dist.metadata["name"]] = dist.version
+    for name in ("numpy", "hydra-core", "mcap", "sapien", "torch", "lerobot", "numba"):
+        try:
+            found[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            continue
+    return dict(sorted(found.items()))
+
+
+@functools.cache
+def git_revision() -> str:
+    """The source checkout's commit (with ``-dirty`` when it has changes), or ``""``."""
+    root = Path(__file__).resolve().parents[2]
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
+                              text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return ""
+    return f"{head}-dirty" if dirty else head

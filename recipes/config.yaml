@@ -1,0 +1,28 @@
+# The default recipe: unfold crumpled garments and record every episode.
+# Swap any component with a one-word override, e.g. `garmentfw run policy=scripted`.
+defaults:
+  - garmentfw_run_schema
+  - sim: fake
+  - task: fake
+  - policy: random
+  - reward: none
+  - recorder: none
+  - primitive@primitives.fling: fling
+  - primitive@primitives.pick_place: pick_place
+  - _self_
+
+seed: 0
+episodes: 2
+max_steps: 4
+dense: false
+snapshots: true
+metrics: []
+
+hydra:
+  run:
+    dir: runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: runs/multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
+    subdir: ${hydra.job.num}_seed${seed}
+  job:
+    chdir: false

@@ -1,0 +1,2 @@
+# Record nothing (metrics.json and snapshots are still written).
+name: none

@@ -1,0 +1,2 @@
+# No reward: episodes are measured by their metrics only.
+name: none
