@@ -111,7 +111,8 @@ def _as_factory(value: Any) -> ComponentFactory:
         return value
     if isinstance(value, str) or callable(value):
         config = getattr(value, "config_class", None)
-        return ComponentFactory(target=value, config=config if dataclasses.is_dataclass(config) else None)
+        is_class = isinstance(config, type) and dataclasses.is_dataclass(config)
+        return ComponentFactory(target=value, config=config if is_class else None)
     raise TypeError(f"a factory must be a ComponentFactory, a callable or 'module:attr', got {value!r}")
 
 

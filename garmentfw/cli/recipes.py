@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 
+from garmentfw import registry
 from garmentfw.config.recipes import list_recipes, recipes_dir
 from garmentfw.config.store import SELECTABLE
-from garmentfw import registry
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -33,11 +33,11 @@ def groups() -> dict[str, list[str]]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    table = {"recipes": list_recipes(), "groups": groups()}
+    recipes, options = list_recipes(), groups()
     if args.json:
-        print(json.dumps(table, indent=2))
+        print(json.dumps({"recipes": recipes, "groups": options}, indent=2))
         return 0
-    print("recipes (garmentfw run --recipe NAME): " + ", ".join(table["recipes"]))
-    for group, names in table["groups"].items():
+    print("recipes (garmentfw run --recipe NAME): " + ", ".join(recipes))
+    for group, names in options.items():
         print(f"  {group:12s} {', '.join(names) or '(none)'}")
     return 0

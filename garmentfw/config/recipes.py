@@ -11,11 +11,11 @@ import re
 from collections.abc import Sequence
 from pathlib import Path
 
+import yaml
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
-import yaml
 from omegaconf import DictConfig, OmegaConf
 
 from garmentfw.config.store import register_configs
@@ -121,7 +121,7 @@ def _bad_override(recipe: str, overrides: list[str], error: ConfigCompositionExc
         node = OmegaConf.select(base, parent) if base is not None and parent else None
         if isinstance(node, DictConfig):
             name = node.get("name", parent)
-            fields = ", ".join(k for k in node if k != "name") or "none"
+            fields = ", ".join(str(k) for k in node if k != "name") or "none"
             return ConfigError(f"'{field}' is not a field of {parent} '{name}'; its fields: {fields}")
         return ConfigError(f"'{key}' is not a key of recipe '{recipe}'; check the spelling")
     cause = str(error.__cause__ or error).strip().splitlines()

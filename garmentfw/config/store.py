@@ -56,8 +56,9 @@ def register_configs(store: ConfigStore | None = None) -> None:
 
 def component_config(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> tuple[Registered, Any]:
     """The registered component a config node names, and its config dataclass instance."""
-    data = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else dict(node)
-    if not isinstance(data, dict) or "name" not in data:
+    raw = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
+    data = {str(k): v for k, v in dict(raw).items()} if isinstance(raw, dict) else {}
+    if "name" not in data:
         raise ConfigError(f"the {kind.group} config must name a component ({kind.group}=<name>)")
     entry = registry.get(kind, str(data.pop("name")))
     config_class = entry.factory.config

@@ -33,8 +33,10 @@ def garmentfw_register_simulators() -> Factories:
 
 @hookspec
 def garmentfw_register_primitives() -> Factories:
-    """Primitives (:class:`garmentfw.core.Primitive`), selected with
-    ``primitive@primitives.<kind>=<name>``."""
+    """Primitives (:class:`garmentfw.core.Primitive`).
+
+    Selected with ``primitive@primitives.<kind>=<name>``.
+    """
 
 
 @hookspec
@@ -79,8 +81,11 @@ def garmentfw_register_task_samplers() -> Factories:
 
 @hookspec
 def garmentfw_register_benchmarks() -> Factories:
-    """Benchmarks run by ``garmentfw bench <name>``: the target is called with the remaining
-    command-line arguments (``list[str]``) and returns an exit code."""
+    """Benchmarks run by ``garmentfw bench <name>``.
+
+    The target is called with the remaining command-line arguments (``list[str]``) and returns
+    an exit code.
+    """
 
 
 @hookspec

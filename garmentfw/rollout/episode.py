@@ -62,6 +62,7 @@ def run_episode(
         episode_dir: Folder the sink writes into (default: the working directory).
         max_steps: Number of decisions.
         dense: Send the frames sampled during each primitive to the sink.
+
     """
     started = time.perf_counter()
     observation = sim.reset(meta.task)

@@ -47,10 +47,10 @@ def _primitives(nodes: Mapping[str, Any]) -> dict[PrimitiveKind, Primitive]:
 def run_recipe(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
     """Run every episode of a composed recipe into ``run_dir``; returns the metrics summary."""
     run_dir.mkdir(parents=True, exist_ok=True)
-    resolved = OmegaConf.to_container(cfg, resolve=True)
-    assert isinstance(resolved, dict)
+    resolved = {str(k): v for k, v in dict(OmegaConf.to_container(cfg, resolve=True)).items()}  # type: ignore[arg-type]
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    provenance = {"seed": int(cfg.seed), "versions": versions(), "git_revision": git_revision()}
+    library_versions, revision = versions(), git_revision()
+    provenance = {"seed": int(cfg.seed), "versions": library_versions, "git_revision": revision}
     (run_dir / "run.json").write_text(json.dumps(provenance, indent=2))
 
     sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, cfg.task)
@@ -69,8 +69,7 @@ def run_recipe(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             meta = EpisodeMeta(
                 episode_id=f"episode_{index:04d}", task=task,
                 seed=int(seeded_rng(int(cfg.seed), index, 1).integers(2**31)),
-                config=resolved, versions=provenance["versions"],
-                git_revision=provenance["git_revision"],
+                config=resolved, versions=library_versions, git_revision=revision,
             )
             results.append(run_episode(
                 sim=sim, policy=policy, primitives=primitives, meta=meta, metrics=metrics,
@@ -90,7 +89,7 @@ def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
     Final-step values are the result; ``best_of_episode`` (the best state reached within an
     episode, as Cloth Funnels reports) is a separate, labelled column.
     """
-    episodes = []
+    episodes: list[dict[str, Any]] = []
     for r in results:
         final = dict(r.step_metrics[-1]) if r.step_metrics else dict(r.initial_metrics)
         best = {k: max([r.initial_metrics.get(k, -np.inf)] + [m[k] for m in r.step_metrics])

@@ -6,10 +6,13 @@ and raises :class:`ConformanceError` listing every check that failed.
 
 from __future__ import annotations
 
+import functools
+import itertools
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+
 import numpy as np
 
 from garmentfw.core import EpisodeSink, Policy, Primitive, Simulator
@@ -115,6 +118,7 @@ def check_simulator(make_sim: Callable[[], Simulator], task: TaskSpec) -> None:
     Args:
         make_sim: Creates a fresh simulator (called twice).
         task: A task to reset to.
+
     """
     checks = _Checks(f"simulator from {getattr(make_sim, '__name__', make_sim)!r}")
     sim = make_sim()
@@ -163,7 +167,7 @@ def check_primitive(primitive: Primitive, make_sim: Callable[[], Simulator], tas
         checks.run("observation", lambda: check_observation(result.observation))
         checks.run("frames", lambda: _expect(len(frames) > 0, "no frames reported through on_frame"))
         checks.run("time_monotonic", lambda: _expect(
-            all(a.sim_time_s <= b.sim_time_s for a, b in zip(frames, frames[1:], strict=False)),
+            all(a.sim_time_s <= b.sim_time_s for a, b in itertools.pairwise(frames)),
             "frame times go backwards"))
     finally:
         sim.close()
@@ -189,7 +193,7 @@ def check_policy(make_policy: Callable[[], Policy], observation: Observation, *,
     twin.reset(seed=seed)
     actions = [policy.act(observation) for _ in range(3)]
     for i, action in enumerate(actions):
-        checks.run(f"action_{i}", lambda a=action: _check_action(a, observation))
+        checks.run(f"action_{i}", functools.partial(_check_action, action, observation))
 
     def determinism() -> None:
         for a in actions:
@@ -216,6 +220,9 @@ def check_sink(make_sink: Callable[[], EpisodeSink], meta: EpisodeMeta, steps: S
         written = sink.close()
         if written is not None:
             path = Path(written)
-            checks.run("file_written", lambda: _expect(path.is_file() and path.stat().st_size > 0,
-                                                       f"{path} missing or empty"))
+
+            def file_written() -> None:
+                _expect(path.is_file() and path.stat().st_size > 0, f"{path} missing or empty")
+
+            checks.run("file_written", file_written)
     checks.done()

@@ -2,6 +2,7 @@
 
 import json
 import textwrap
+
 import pytest
 
 from garmentfw import registry
@@ -11,7 +12,6 @@ from garmentfw.config.recipes import compose_recipe
 from garmentfw.errors import ConfigError
 from garmentfw.hooks import manager
 from garmentfw.registry import ComponentKind
-
 
 RECIPE = textwrap.dedent("""
     defaults:
@@ -80,6 +80,11 @@ PLUGIN = textwrap.dedent("""
     @hookimpl
     def garmentfw_register_policies():
         return {"test_policy": ComponentFactory(target=make)}
+
+    @hookimpl
+    def garmentfw_recipe_search_paths():
+        import os
+        return ["file://" + os.environ["GFW_EXTRA_CONF"]]
 """)
 
 
@@ -97,6 +102,10 @@ def recipes(tmp_path, monkeypatch):
     monkeypatch.setenv("PYTHONPATH", str(tmp_path))  # joblib workers find the plugin too
     monkeypatch.setenv("GARMENTFW_RECIPES", str(folder))
     monkeypatch.setenv("GFW_OUT", str(tmp_path / "out"))
+    extra = tmp_path / "extra_conf" / "policy"
+    extra.mkdir(parents=True)
+    (extra / "tuned.yaml").write_text("name: test_policy\n")
+    monkeypatch.setenv("GFW_EXTRA_CONF", str(extra.parent))
     manager.reset()
     return tmp_path
 
@@ -132,6 +141,11 @@ def test_broken_recipe_file_gives_one_line(recipes):
     with pytest.raises(ConfigError, match="recipe 'broken' is not valid YAML") as caught:
         compose_recipe("broken", [])
     assert "\n" not in str(caught.value)
+
+
+def test_plugin_yaml_groups_join_the_search_path(recipes):
+    cfg = compose_recipe("config", ["policy=tuned"])
+    assert cfg.policy.name == "test_policy"
 
 
 def test_unknown_policy_lists_known_ones(recipes):

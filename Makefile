@@ -1,0 +1,35 @@
+# garmentfw: `make demo` and `make test` set everything up on a fresh machine, then run.
+# Setup (.ci/setup) installs missing system packages, creates .venv from Python 3.12 and installs
+# the core and every plugin editable; it reinstalls only when a pyproject changed.
+
+VENV ?= .venv
+BIN := $(VENV)/bin
+PYTEST_ARGS ?=
+
+.PHONY: setup demo test lint bench clean help
+
+help:
+	@echo "make demo   - set up if needed, then run the default recipe end to end"
+	@echo "make test   - set up if needed, then run the whole test suite"
+	@echo "make lint   - ruff and mypy on garmentfw/"
+	@echo "make bench  - every registered benchmark"
+
+setup:
+	@VENV=$(VENV) .ci/setup
+
+demo: setup
+	$(BIN)/garmentfw run
+
+test: setup
+	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
+
+lint: setup
+	$(BIN)/ruff check garmentfw plugins tests
+	$(BIN)/mypy garmentfw
+
+bench: setup
+	@for name in $$($(BIN)/garmentfw bench --list | awk '{print $$1}'); do \
+		echo "== $$name"; $(BIN)/garmentfw bench $$name || exit 1; done
+
+clean:
+	rm -rf runs multirun outputs .pytest_cache .mypy_cache .ruff_cache
