@@ -1,5 +1,6 @@
 """The installed `garmentfw` command, run as a user runs it."""
 
+import importlib
 import json
 import os
 import subprocess
@@ -92,6 +93,11 @@ def example_plugin():
     """Install the example third-party package into the venv (its entry point is all it has)."""
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation",
                     "-e", str(EXAMPLE)], check=True, capture_output=True, timeout=300)
+    # This process already read site-packages: make the new entry point's module importable here
+    # too, so in-process plugin loading in later tests sees a complete installation.
+    if str(EXAMPLE) not in sys.path:
+        sys.path.append(str(EXAMPLE))
+    importlib.invalidate_caches()
     return "stretch_corner"
 
 
