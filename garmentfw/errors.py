@@ -9,6 +9,7 @@ __all__ = [
     "ConfigError",
     "GarmentfwError",
     "PluginConflictError",
+    "PluginLoadError",
     "RecordingError",
     "SimulationError",
     "UnknownComponentError",
@@ -28,6 +29,10 @@ class UnknownComponentError(GarmentfwError, KeyError):
 
 class PluginConflictError(GarmentfwError):
     """Two distributions register the same component name."""
+
+
+class PluginLoadError(GarmentfwError):
+    """An installed plugin whose entry point cannot be imported."""
 
 
 class ConfigError(GarmentfwError):

@@ -14,6 +14,7 @@ from typing import Any
 
 import pluggy
 
+from garmentfw.errors import PluginLoadError
 from garmentfw.hooks import hookspecs
 
 DISABLE_AUTOLOAD = "GARMENTFW_DISABLE_PLUGIN_AUTOLOAD"
@@ -31,6 +32,27 @@ def builtin_modules() -> list[str]:
     return sorted(f"{builtin.__name__}.{m.name}" for m in pkgutil.iter_modules(builtin.__path__))
 
 
+_DISTRIBUTIONS: dict[int, tuple[str, str]] = {}
+
+
+def _load_entry_points(manager: pluggy.PluginManager) -> None:
+    """Register every ``garmentfw`` entry point; a broken one fails naming its distribution."""
+    for dist in importlib.metadata.distributions():
+        for entry in dist.entry_points:
+            if entry.group != hookspecs.PROJECT or manager.has_plugin(entry.name):
+                continue
+            name = dist.metadata["name"]
+            try:
+                plugin = entry.load()
+            except Exception as error:
+                raise PluginLoadError(
+                    f"plugin '{entry.name}' of '{name}' failed to import ({type(error).__name__}:"
+                    f" {error}); reinstall or uninstall it, or set {DISABLE_AUTOLOAD}=1"
+                ) from error
+            manager.register(plugin, name=entry.name)
+            _DISTRIBUTIONS[id(plugin)] = (name, dist.version)
+
+
 @functools.cache
 def plugin_manager() -> pluggy.PluginManager:
     """The process-wide plugin manager, loaded on first use."""
@@ -39,18 +61,14 @@ def plugin_manager() -> pluggy.PluginManager:
     for name in builtin_modules():
         manager.register(importlib.import_module(name), name=name)
     if not autoload_disabled():
-        manager.load_setuptools_entrypoints(hookspecs.PROJECT)
+        _load_entry_points(manager)
     manager.check_pending()
     return manager
 
 
 def distribution_of(plugin: Any) -> tuple[str, str]:
-    """(distribution name, version) of a registered plugin object."""
-    manager = plugin_manager()
-    for loaded, dist in manager.list_plugin_distinfo():
-        if loaded is plugin:
-            return dist.metadata["name"], dist.version
-    return "garmentfw", importlib.metadata.version("garmentfw")
+    """(distribution name, version) of a registered plugin object (the core's by default)."""
+    return _DISTRIBUTIONS.get(id(plugin), ("garmentfw", importlib.metadata.version("garmentfw")))
 
 
 def reset() -> None:

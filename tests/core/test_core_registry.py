@@ -6,7 +6,7 @@ import textwrap
 import pytest
 
 from garmentfw import registry
-from garmentfw.errors import PluginConflictError, UnknownComponentError
+from garmentfw.errors import PluginConflictError, PluginLoadError, UnknownComponentError
 from garmentfw.hooks import manager
 from garmentfw.registry import ComponentKind
 
@@ -60,6 +60,17 @@ def test_unknown_name_lists_known(site):
         registry.get(ComponentKind.POLICY, "nope")
     message = str(caught.value)
     assert "unknown policy 'nope'" in message and "acme" in message and "\n" not in message
+
+
+def test_broken_plugin_fails_in_one_line_naming_it(site):
+    _distribution(site, "broken-lab", "gfw_test_broken", "broken")
+    (site / "gfw_test_broken.py").write_text("import no_such_module_anywhere\n")
+    manager.reset()
+    with pytest.raises(PluginLoadError) as caught:
+        registry.components(ComponentKind.POLICY)
+    message = str(caught.value)
+    assert "'broken-lab'" in message and "no_such_module_anywhere" in message
+    assert manager.DISABLE_AUTOLOAD in message and "\n" not in message
 
 
 def test_kill_switch_keeps_builtins_only(site, monkeypatch):
