@@ -1,2 +1,0 @@
-# Record nothing (metrics.json and snapshots are still written).
-name: none
