@@ -1,0 +1,178 @@
+"""Particle metrics: grid coverage, mean particle distance, deformable distance.
+
+FlingBot's camera-independent coverage, the mean particle distance of APS-Net's folding success
+and Cloth Funnels' deformable distance. All positions are (N, 3) world points in metres, with
+particle ``i`` the same material point in the current and the target state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "DeformableDistance",
+    "deformable_distance",
+    "particle_coverage",
+    "particle_distance",
+    "particle_grid_area_m2",
+    "rigid_align_2d",
+]
+
+
+def particle_grid_area_m2(
+    positions: np.ndarray, *, particle_radius_m: float = 0.01, grid_size: int = 100
+) -> float:
+    """Area covered by the particles seen from above, on a grid over their bounding box (m^2).
+
+    As FlingBot (after SoftGym) computes it, independent of any camera: the horizontal bounding
+    box is split into ``grid_size`` x ``grid_size`` cells and every particle marks the cells its
+    ``particle_radius_m`` square overlaps (bounds rounded to the nearest cell edge). Unlike
+    FlingBot the box is padded by the radius, so a lone particle covers its square and a flat
+    grid of spacing ``2 r`` covers exactly its extent. The grid follows the box, so a rotated
+    state is measured on different cells (a few percent of difference).
+    """
+    xy = np.asarray(positions, dtype=np.float64)[:, :2]
+    if len(xy) == 0:
+        return 0.0
+    low, high = xy.min(0) - particle_radius_m, xy.max(0) + particle_radius_m
+    span = np.maximum((high - low) / grid_size, 1e-12)  # cell size along x and y
+    offset = xy - low
+    start = np.clip(np.round((offset - particle_radius_m) / span).astype(int), 0, grid_size)
+    stop = np.clip(np.round((offset + particle_radius_m) / span).astype(int), 0, grid_size)
+    grid = np.zeros((grid_size, grid_size), bool)
+    width = int((stop - start).max(initial=0))
+    for dx in range(width):
+        for dy in range(width):
+            ix, iy = start[:, 0] + dx, start[:, 1] + dy
+            use = (ix < stop[:, 0]) & (iy < stop[:, 1])
+            grid[ix[use], iy[use]] = True
+    return float(grid.sum() * span[0] * span[1])
+
+
+def particle_coverage(
+    positions: np.ndarray,
+    target_positions: np.ndarray,
+    *,
+    particle_radius_m: float = 0.01,
+    grid_size: int = 100,
+) -> float:
+    """Camera-independent coverage: grid area of the particles / grid area of the flat target.
+
+    Both areas come from :func:`particle_grid_area_m2`, so the flat target scores exactly 1.
+    """
+    flat = particle_grid_area_m2(
+        target_positions, particle_radius_m=particle_radius_m, grid_size=grid_size
+    )
+    if flat <= 0:
+        raise ValueError("the target particles cover no area")
+    current = particle_grid_area_m2(
+        positions, particle_radius_m=particle_radius_m, grid_size=grid_size
+    )
+    return current / flat
+
+
+def _check_pair(positions: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    a, b = np.asarray(positions, np.float64), np.asarray(target, np.float64)
+    if a.shape != b.shape or a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"particle arrays must both be (N, 3), got {a.shape} and {b.shape}")
+    return a, b
+
+
+def particle_distance(positions: np.ndarray, target_positions: np.ndarray) -> float:
+    """Mean Euclidean distance of each particle to its target position, metres.
+
+    APS-Net's folding success is a mean distance below 0.03 m.
+    """
+    a, b = _check_pair(positions, target_positions)
+    return float(np.linalg.norm(a - b, axis=1).mean())
+
+
+def rigid_align_2d(
+    source_xy: np.ndarray, target_xy: np.ndarray, *, weights: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Least-squares rotation ``R`` (2x2, det +1) and translation ``t`` with ``R s + t ~ t_i``.
+
+    Kabsch on (N, 2) point pairs; ``weights`` (N,) selects or weighs pairs.
+    """
+    w = np.ones(len(source_xy)) if weights is None else np.asarray(weights, np.float64)
+    if w.sum() <= 0:
+        w = np.ones(len(source_xy))
+    w = w / w.sum()
+    mu_s, mu_t = w @ source_xy, w @ target_xy
+    h = ((source_xy - mu_s) * w[:, None]).T @ (target_xy - mu_t)
+    u, _, vt = np.linalg.svd(h)
+    d = np.sign(np.linalg.det(vt.T @ u.T)) or 1.0
+    rotation = vt.T @ np.diag([1.0, d]) @ u.T
+    return rotation, mu_t - rotation @ mu_s
+
+
+@dataclass(frozen=True)
+class DeformableDistance:
+    """Cloth Funnels' factorised distance to a goal, both parts divided by ``sqrt(area)``."""
+
+    deformable: float
+    """Mean residual after rigidly aligning the current state to the goal (dimensionless)."""
+    rigid: float
+    """Mean displacement of the goal under the rigid transform that aligns it to the current
+    state (dimensionless)."""
+    flipped: bool
+    """True when the x-mirrored goal (the garment turned over) was closer."""
+
+
+def _trimmed_align(
+    src: np.ndarray, dst: np.ndarray, threshold: float, iterations: int
+) -> np.ndarray:
+    rotation, shift = rigid_align_2d(src, dst)
+    aligned = src @ rotation.T + shift
+    for _ in range(iterations):  # refit on the pairs that already agree (robust to sleeves)
+        inliers = np.linalg.norm(aligned - dst, axis=1) < threshold
+        rotation, shift = rigid_align_2d(src, dst, weights=inliers.astype(np.float64))
+        aligned = src @ rotation.T + shift
+    return aligned
+
+
+def deformable_distance(
+    positions: np.ndarray,
+    goal_positions: np.ndarray,
+    flat_area_m2: float,
+    *,
+    inlier_fraction: float = 0.3,
+    iterations: int = 5,
+) -> DeformableDistance:
+    """Cloth Funnels' deformable distance of a state to a goal.
+
+    Heights are dropped (both states projected on the table). For the goal and for the goal
+    mirrored in x about its centroid, the current particles are rigidly aligned (2-D Kabsch,
+    refit ``iterations`` times on pairs closer than ``inlier_fraction * sqrt(area)``) and the
+    mean residual is the deformable part; the rigid part is how far the goal moves when aligned
+    to the current state. The goal with the smaller deformable part is kept; both parts are
+    divided by ``sqrt(flat_area_m2)``, making them scale invariant.
+
+    Args:
+        positions: (N, 3) current particle positions, metres.
+        goal_positions: (N, 3) goal particle positions, metres.
+        flat_area_m2: The garment's flat area, square metres.
+        inlier_fraction: Inlier threshold as a fraction of ``sqrt(flat_area_m2)``.
+        iterations: Trimmed refits of the alignment.
+
+    """
+    a, b = _check_pair(positions, goal_positions)
+    if flat_area_m2 <= 0:
+        raise ValueError(f"flat_area_m2 must be positive, got {flat_area_m2}")
+    scale = float(np.sqrt(flat_area_m2))
+    threshold = inlier_fraction * scale
+    current = a[:, :2]
+    goal = b[:, :2]
+    mirrored = goal.copy()
+    mirrored[:, 0] = 2.0 * goal[:, 0].mean() - goal[:, 0]
+    results = []
+    for flipped, target in ((False, goal), (True, mirrored)):
+        aligned = _trimmed_align(current, target, threshold, iterations)
+        deform = float(np.linalg.norm(aligned - target, axis=1).mean())
+        moved = _trimmed_align(target, current, threshold, iterations)
+        rigid = float(np.linalg.norm(moved - target, axis=1).mean())
+        results.append((deform, rigid, flipped))
+    deform, rigid, flipped = min(results, key=lambda r: r[0])
+    return DeformableDistance(deformable=deform / scale, rigid=rigid / scale, flipped=flipped)

@@ -1,0 +1,85 @@
+"""``random``: a uniformly random valid action of the spatial action maps (a baseline)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from garmentfw.core.policy import seeded_rng
+from garmentfw.policies.config import RandomPolicyConfig
+from garmentfw.spatial.actions import decode_action, pixels_to_world
+from garmentfw.spatial.masks import ActionMasks, action_masks
+from garmentfw.spatial.select import NoValidActionError, arms_for
+from garmentfw.spatial.transforms import transform_set
+from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
+
+__all__ = ["RandomPolicy"]
+
+
+class RandomPolicy:
+    """Uniformly random valid actions of the spatial action maps.
+
+    Chooses fling with probability ``fling_probability`` (else pick-and-place), then a
+    transform and pixel uniformly among that primitive's valid actions (``M_t``). Falls back to
+    the other primitive when the chosen one has no valid action; raises
+    :class:`garmentfw.spatial.NoValidActionError` when neither has one.
+    """
+
+    def __init__(self, config: RandomPolicyConfig | None = None) -> None:
+        self.config = config or RandomPolicyConfig()
+        if not 0.0 <= self.config.fling_probability <= 1.0:
+            from garmentfw.errors import ConfigError
+
+            raise ConfigError(
+                f"fling_probability must lie in [0, 1], got {self.config.fling_probability}"
+            )
+        self.transforms = transform_set(self.config.transforms)
+        self._rng = seeded_rng(0)
+        self._cache: tuple[Observation, ActionMasks] | None = None
+
+    def reset(self, *, seed: int) -> None:
+        """Start an episode: the action stream derives from ``seed``."""
+        self._rng = seeded_rng(seed)
+
+    def masks(self, observation: Observation) -> ActionMasks:
+        """Spatial action masks of ``observation`` (the last one is cached)."""
+        if self._cache is not None and self._cache[0] is observation:
+            return self._cache[1]
+        masks = action_masks(
+            self.transforms,
+            observation.mask,
+            observation.camera,
+            reach_m=self.config.reach_m,
+            fling_assignments=self.config.fling_assignments,
+        )
+        self._cache = (observation, masks)
+        return masks
+
+    def act(self, observation: Observation) -> PrimitiveAction:
+        """Sample a valid action uniformly."""
+        masks = self.masks(observation)
+        wants_fling = self._rng.random() < self.config.fling_probability
+        order = [PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE]
+        if not wants_fling:
+            order.reverse()
+        for kind in order:
+            valid = np.flatnonzero(masks.for_kind(kind))
+            if valid.size:
+                break
+        else:
+            raise NoValidActionError(
+                "no valid fling or pick-and-place: the garment mask is empty or out of reach"
+            )
+        flat = int(valid[self._rng.integers(valid.size)])
+        k, row, col = (int(i) for i in np.unravel_index(flat, masks.fling.shape))
+        pick_px = self.transforms.to_original(k, np.array([row, col], dtype=np.float64))
+        pick_world = pixels_to_world(observation.camera, pick_px[None])[0]
+        return decode_action(
+            self.transforms,
+            observation,
+            kind,
+            k,
+            row,
+            col,
+            arms=arms_for(kind, masks, k, row, col, pick_world),
+            info={"policy": "random", "wanted_fling": bool(wants_fling)},
+        )

@@ -1,0 +1,63 @@
+"""Reward terms of one state: ``R_C``, ``R_I`` and the normalised ``R_K``.
+
+- ``r_c = C / C_max``: mask coverage (:func:`garmentfw.metrics.coverage`), dimensionless.
+- ``r_i``: IoU with the canonical target mask, in [0, 1].
+- ``r_k = -mean_i ||p_i - p_i*|| / L``: the paper's ``R_K = -sum_i ||p_i - p_i*||`` divided by
+  the number of keypoints (so 4- and 6-keypoint garments compare) and by a garment length ``L``
+  (``sqrt(flat area)`` by default, so the term is dimensionless and size independent), clipped
+  to [-1, 0]. A flat canonical garment scores 0; a keypoint off by one garment length scores -1,
+  so the three terms live on the same unit range and their weights mean what they say.
+- ``r_k_raw = -sum_i ||p_i - p_i*||``: the paper's term, metres, logged for reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+from garmentfw.metrics.image import coverage, iou
+from garmentfw.metrics.keypoints import keypoint_distance, keypoint_distance_sum
+from garmentfw.metrics.observation import require_state, require_target
+from garmentfw.types import Observation
+
+__all__ = ["cik_terms", "keypoint_term"]
+
+
+def keypoint_term(
+    observation: Observation, *, length_m: float = 0.0, clip: bool = True
+) -> tuple[float, float]:
+    """Return ``(r_k, r_k_raw)`` of an observation (see the module docstring)."""
+    target, state = require_target(observation), require_state(observation)
+    length = length_m if length_m > 0 else math.sqrt(target.flat_area_m2)
+    r_k = 0.0 - keypoint_distance(state.keypoints, target.keypoints_world) / length
+    if clip:
+        r_k = max(r_k, -1.0)
+    return r_k, -keypoint_distance_sum(state.keypoints, target.keypoints_world)
+
+
+def cik_terms(
+    observation: Observation,
+    *,
+    alpha: float,
+    beta: float,
+    keypoint_length_m: float = 0.0,
+    clip_keypoint_term: bool = True,
+) -> dict[str, float]:
+    """``r_c``, ``r_i``, ``r_k``, ``r_k_raw`` and ``r_cik`` of one state.
+
+    The keypoint term is skipped (reported as 0) when its weight ``1 - alpha - beta`` is 0, so
+    coverage/IoU-only ablations run without privileged keypoints.
+    """
+    target = require_target(observation)
+    terms = {
+        "r_c": coverage(observation.mask, observation.camera, target.flat_area_m2),
+        "r_i": iou(observation.mask, target.mask),
+        "r_k": 0.0,
+        "r_k_raw": 0.0,
+    }
+    gamma = 1.0 - alpha - beta
+    if gamma != 0.0:
+        terms["r_k"], terms["r_k_raw"] = keypoint_term(
+            observation, length_m=keypoint_length_m, clip=clip_keypoint_term
+        )
+    terms["r_cik"] = alpha * terms["r_c"] + beta * terms["r_i"] + gamma * terms["r_k"]
+    return terms
