@@ -5,8 +5,8 @@ defaults:
   - sim: fake
   - task: fake
   - policy: random
-  - reward: none
-  - recorder: none
+  - reward: cik
+  - recorder: mcap
   - primitive@primitives.fling: fling
   - primitive@primitives.pick_place: pick_place
   - _self_
@@ -16,7 +16,7 @@ episodes: 2
 max_steps: 4
 dense: false
 snapshots: true
-metrics: []
+metrics: [unfold]
 
 hydra:
   run:
