@@ -161,6 +161,9 @@ class Observation:
     """Simulated time of the observation, seconds since reset."""
     target: GarmentTarget | None = None
     """The garment's goal state as this camera sees it (set by simulators; None if unknown)."""
+    reach_maps: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """Arm name -> (H, W) bool map of the pixels whose table point that arm can reach (empty
+    when the simulator does not know; spatial action masks then use a reach radius)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -49,6 +49,7 @@ class RandomPolicy:
             observation.mask,
             observation.camera,
             reach_m=self.config.reach_m,
+            reach_maps=observation.reach_maps or None,
             fling_assignments=self.config.fling_assignments,
         )
         self._cache = (observation, masks)
