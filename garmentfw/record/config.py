@@ -1,0 +1,42 @@
+"""Config dataclasses of the recorders (imports nothing heavy: the registry loads it at start-up)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["LeRobotSinkConfig", "McapSinkConfig"]
+
+
+@dataclass
+class McapSinkConfig:
+    """Settings of the MCAP episode recorder (one ``<episode_id>.mcap`` per episode)."""
+
+    compression: str = "zstd"
+    """Chunk compression: ``zstd``, ``lz4`` or ``none``."""
+    chunk_size_bytes: int = 262_144
+    """A chunk is closed when it grows past this many bytes, and always at the end of a step."""
+    dense_rate_hz: float = 30.0
+    """Most dense frames kept per second of simulated time, hertz (0 keeps every frame)."""
+    particles: bool = True
+    """Record the cloth particles (``/cloth/particles``) of observations and dense frames."""
+    fsync: bool = False
+    """Also fsync the file after every step (survives power loss, not only a killed process)."""
+
+
+@dataclass
+class LeRobotSinkConfig:
+    """Settings of the recorder that writes a LeRobot v3 dataset during the run."""
+
+    repo_id: str = "garmentfw/episodes"
+    """Dataset repository id (``user/name``)."""
+    root: str = ""
+    """Dataset folder; empty means ``<run_dir>/lerobot/<repo_id>`` (beside ``episodes/``)."""
+    fps: int = 1
+    """Frames per second written into the dataset (one frame per primitive by default), hertz."""
+    use_videos: bool = False
+    """Store the top camera as AV1 video instead of PNG images."""
+    dense: bool = False
+    """One frame per dense sample (with an image) instead of one per primitive."""
+    success_coverage: float = 0.9
+    """Coverage (fraction of the flat area) at or above which ``next.success`` is true, when the
+    step's metrics have no ``success`` entry."""

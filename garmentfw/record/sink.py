@@ -1,0 +1,285 @@
+"""The MCAP episode recorder: one Foxglove-ready ``<episode_id>.mcap`` file per episode.
+
+Crash safety: every step ends its chunk and flushes the file, so a killed process loses at most the
+chunk that was open (the step in progress). ``garmentfw inspect --recover`` rewrites the rest into
+a valid file. ``log_time`` is the simulated time in integer nanoseconds, never decreasing.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+from mcap.writer import CompressionType, Writer
+from mcap_protobuf.schema import build_file_descriptor_set
+
+import garmentfw
+from garmentfw.camera import world_to_pixel
+from garmentfw.errors import RecordingError
+from garmentfw.keys import (
+    METADATA_CONFIG,
+    METADATA_EPISODE,
+    METADATA_VERSIONS,
+    RECORDING_PROFILE,
+    SCHEMA,
+    TOPIC,
+)
+from garmentfw.record import messages as msg
+from garmentfw.record.config import McapSinkConfig
+from garmentfw.types import EpisodeMeta, Frame, Observation, PrimitiveAction, StepRecord, TaskSpec
+
+__all__ = ["McapSink", "episode_filename", "task_to_json"]
+
+# topic -> schema name; protobuf schemas carry their FileDescriptorSet, JSON ones a JSON schema
+_CHANNELS = {
+    TOPIC.SAMPLE: SCHEMA.SAMPLE,
+    TOPIC.RGB: SCHEMA.RAW_IMAGE,
+    TOPIC.DEPTH: SCHEMA.RAW_IMAGE,
+    TOPIC.MASK: SCHEMA.RAW_IMAGE,
+    TOPIC.CALIBRATION: SCHEMA.CAMERA_CALIBRATION,
+    TOPIC.PARTICLES: SCHEMA.POINT_CLOUD,
+    TOPIC.TF: SCHEMA.FRAME_TRANSFORMS,
+    TOPIC.JOINT_STATES: SCHEMA.JOINT_STATES,
+    TOPIC.KEYPOINTS: SCHEMA.IMAGE_ANNOTATIONS,
+    TOPIC.KEYPOINTS_3D: SCHEMA.SCENE_UPDATE,
+    TOPIC.ACTION: SCHEMA.ACTION,
+    TOPIC.VALUE_MAP: SCHEMA.RAW_IMAGE,
+    TOPIC.METRICS: SCHEMA.METRICS,
+}
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4,
+                "none": CompressionType.NONE}
+
+
+def episode_filename(episode_id: str) -> str:
+    """File name of an episode: its id with anything but ``[A-Za-z0-9._-]`` replaced by ``_``."""
+    return re.sub(r"[^A-Za-z0-9._-]", "_", episode_id) + ".mcap"
+
+
+def task_to_json(task: TaskSpec) -> str:
+    """JSON of a task without its cached particle positions."""
+    fields = {f.name: getattr(task, f.name) for f in dataclasses.fields(task)
+              if f.name != "initial_positions"}
+    fields["garment"] = dataclasses.asdict(task.garment)
+    fields["garment"]["category"] = str(task.garment.category)
+    return msg.dumps(fields).decode()
+
+
+class McapSink:
+    """Implements :class:`garmentfw.core.EpisodeSink` with one MCAP file per episode."""
+
+    def __init__(self, config: McapSinkConfig | None = None) -> None:
+        self.config = config or McapSinkConfig()
+        if self.config.compression not in _COMPRESSION:
+            known = ", ".join(_COMPRESSION)
+            raise RecordingError(f"unknown MCAP compression {self.config.compression!r}; use {known}")
+        self._writer: Writer | None = None
+        self._stream: IO[bytes] | None = None
+        self._path: Path | None = None
+        self._channels: dict[str, int] = {}
+        self._frames: list[Frame] = []
+        self._last_after: Observation | None = None
+        self._last_sample = -1
+        self._samples = 0
+        self._time_ns = 0
+
+    # ---- EpisodeSink -------------------------------------------------------------------
+
+    def open(self, meta: EpisodeMeta, directory: Path) -> None:
+        """Create ``directory/<episode_id>.mcap`` and write the episode's metadata records."""
+        if self._writer is not None:
+            self.close()
+        directory = Path(directory)
+        directory.mkdir(parents=True, exist_ok=True)
+        self._path = directory / episode_filename(meta.episode_id)
+        try:
+            self._stream = open(self._path, "wb")  # noqa: SIM115 - closed in close()
+        except OSError as error:
+            raise RecordingError(f"cannot create {self._path}: {error.strerror}") from error
+        writer = Writer(self._stream, chunk_size=self.config.chunk_size_bytes,
+                        compression=_COMPRESSION[self.config.compression])
+        writer.start(profile=RECORDING_PROFILE, library=f"garmentfw {garmentfw.__version__}")
+        schema_ids: dict[str, int] = {}
+        for topic, schema in _CHANNELS.items():
+            if schema not in schema_ids:
+                schema_ids[schema] = _register_schema(writer, schema)
+            encoding = "protobuf" if schema in msg.PROTOBUF_CLASSES else "json"
+            self._channels[topic] = writer.register_channel(topic, encoding, schema_ids[schema])
+        writer.add_metadata(METADATA_EPISODE, {
+            "episode_id": meta.episode_id,
+            "seed": str(meta.seed),
+            "task_id": meta.task.task_id,
+            "garment": str(meta.task.garment.category),
+            "shape_id": meta.task.garment.shape_id,
+            "task": task_to_json(meta.task),
+            "git_revision": meta.git_revision,
+        })
+        writer.add_metadata(METADATA_CONFIG, {"json": msg.dumps(dict(meta.config)).decode()})
+        writer.add_metadata(METADATA_VERSIONS, {str(k): str(v) for k, v in meta.versions.items()})
+        self._writer = writer
+        self._frames, self._last_after, self._samples, self._time_ns = [], None, 0, 0
+        self._stream.flush()
+
+    def frame(self, frame: Frame) -> None:
+        """Keep a dense frame until its step arrives (at most ``dense_rate_hz`` per sim second)."""
+        rate = self.config.dense_rate_hz
+        if self._frames and rate > 0 and frame.sim_time_s - self._frames[-1].sim_time_s < 1.0 / rate:
+            return
+        self._frames.append(frame)
+
+    def write(self, step: StepRecord) -> None:
+        """Write the step's observations, action, frames and metrics; then end the chunk."""
+        if self._writer is None:
+            raise RecordingError("McapSink.write() before open(); open an episode first")
+        if step.before is not self._last_after:
+            before = self._observation(step.before, step.index)
+        else:
+            before = self._last_sample
+        self._action(step.action, step.index, before, step.before.sim_time_s)
+        frames = self._frames or list(_decimate(step.frames, self.config.dense_rate_hz))
+        frame_ids = [self._frame(f, step.index) for f in frames]
+        after = self._observation(step.after, step.index)
+        self._json(TOPIC.METRICS, step.index, step.after.sim_time_s, {
+            "episode_id": step.episode_id, "step": step.index, "before": before, "after": after,
+            "frames": frame_ids, "metrics": dict(step.metrics),
+            "reward_terms": dict(step.reward_terms), "reward": step.reward, "done": step.done,
+            "wall_time_s": step.wall_time_s,
+        })
+        self._frames = []
+        self._last_after = step.after
+        self._writer.flush()  # ends the chunk and flushes the stream: the step is durable
+        if self.config.fsync and self._stream is not None:
+            os.fsync(self._stream.fileno())
+
+    def close(self) -> Path | None:
+        """Write the summary and indexes; returns the file (None if no episode was open)."""
+        if self._writer is None:
+            return None
+        try:
+            self._writer.finish()
+        finally:
+            if self._stream is not None:
+                self._stream.close()
+            self._writer, self._stream = None, None
+        return self._path
+
+    # ---- messages ----------------------------------------------------------------------
+
+    def _log_time(self, sim_time_s: float) -> int:
+        self._time_ns = max(self._time_ns, round(sim_time_s * 1e9))
+        return self._time_ns
+
+    def _add(self, topic: str, sequence: int, time_ns: int, data: bytes) -> None:
+        assert self._writer is not None
+        self._writer.add_message(self._channels[topic], log_time=time_ns, data=data,
+                                 publish_time=time_ns, sequence=sequence)
+
+    def _json(self, topic: str, sequence: int, sim_time_s: float, value: Any) -> None:
+        self._add(topic, sequence, self._log_time(sim_time_s), msg.dumps(value))
+
+    def _observation(self, obs: Observation, step: int) -> int:
+        sample = self._next_sample()
+        t = self._log_time(obs.sim_time_s)
+        keypoints = dict(obs.state.keypoints) if obs.state is not None else {}
+        camera = obs.camera
+        self._json(TOPIC.SAMPLE, sample, obs.sim_time_s, {
+            "sample": sample, "kind": "observation", "step": step, "sim_time_s": obs.sim_time_s,
+            "joint_positions": _arrays(obs.joint_positions), "keypoints": _arrays(keypoints),
+            "has_state": obs.state is not None,
+            "camera": {"width": camera.width, "height": camera.height,
+                       "intrinsics": camera.intrinsics, "world_from_camera": camera.world_from_camera},
+        })
+        frame_id = msg.camera_frame_id()
+        self._add(TOPIC.RGB, sample, t, msg.encode_image(obs.rgb, t, frame_id=frame_id))
+        self._add(TOPIC.DEPTH, sample, t,
+                  msg.encode_image(np.asarray(obs.depth, np.float32), t, frame_id=frame_id))
+        mask = np.where(np.asarray(obs.mask, bool), np.uint8(255), np.uint8(0))
+        self._add(TOPIC.MASK, sample, t, msg.encode_image(mask, t, frame_id=frame_id))
+        self._add(TOPIC.CALIBRATION, sample, t, msg.encode_calibration(camera, t, frame_id=frame_id))
+        self._add(TOPIC.TF, sample, t, msg.encode_transforms(t, camera=camera, grippers={}))
+        if obs.joint_positions:
+            self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(obs.joint_positions, t))
+        if obs.state is not None:
+            if self.config.particles:
+                self._add(TOPIC.PARTICLES, sample, t, msg.encode_points(
+                    obs.state.particle_positions, t, velocities=obs.state.particle_velocities))
+            if keypoints:
+                names = list(keypoints)
+                pixels = world_to_pixel(camera, np.stack([keypoints[n] for n in names]))
+                self._add(TOPIC.KEYPOINTS, sample, t,
+                          msg.encode_keypoints_2d(dict(zip(names, pixels, strict=True)), t))
+                self._add(TOPIC.KEYPOINTS_3D, sample, t, msg.encode_keypoints_3d(keypoints, t))
+        return sample
+
+    def _frame(self, frame: Frame, step: int) -> int:
+        sample = self._next_sample()
+        t = self._log_time(frame.sim_time_s)
+        self._json(TOPIC.SAMPLE, sample, frame.sim_time_s, {
+            "sample": sample, "kind": "frame", "step": step, "sim_time_s": frame.sim_time_s,
+            "joint_positions": _arrays(frame.joint_positions),
+            "gripper_positions": _arrays(frame.gripper_positions),
+            "has_rgb": frame.rgb is not None,
+        })
+        if self.config.particles:
+            self._add(TOPIC.PARTICLES, sample, t, msg.encode_points(frame.particle_positions, t))
+        self._add(TOPIC.TF, sample, t,
+                  msg.encode_transforms(t, camera=None, grippers=frame.gripper_positions,
+                                           static=False))
+        if frame.joint_positions:
+            self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(frame.joint_positions, t))
+        if frame.rgb is not None:
+            self._add(TOPIC.RGB, sample, t,
+                      msg.encode_image(frame.rgb, t, frame_id=msg.camera_frame_id()))
+        return sample
+
+    def _action(self, action: PrimitiveAction, step: int, before: int, sim_time_s: float) -> None:
+        self._json(TOPIC.ACTION, step, sim_time_s, {
+            "step": step, "before": before, "primitive": str(action.kind),
+            "picks_world": action.picks_world, "places_world": action.places_world,
+            "picks_pixel": action.picks_pixel, "places_pixel": action.places_pixel,
+            "arms": list(action.arms), "rotation_rad": action.rotation_rad, "scale": action.scale,
+            "transform_index": action.transform_index, "value": action.value,
+            "has_value_map": action.value_map is not None, "info": _plain_info(action.info),
+        })
+        if action.value_map is not None:
+            t = self._log_time(sim_time_s)
+            self._add(TOPIC.VALUE_MAP, step, t, msg.encode_image(
+                np.asarray(action.value_map, np.float32), t, frame_id=msg.camera_frame_id()))
+
+    def _next_sample(self) -> int:
+        self._last_sample = self._samples
+        self._samples += 1
+        return self._last_sample
+
+
+def _register_schema(writer: Writer, name: str) -> int:
+    cls = msg.PROTOBUF_CLASSES.get(name)
+    if cls is not None:
+        data = build_file_descriptor_set(cls).SerializeToString()
+        return writer.register_schema(name=name, encoding="protobuf", data=data)
+    return writer.register_schema(name=name, encoding="jsonschema", data=msg.json_schema(name))
+
+
+def _arrays(values: Mapping[str, Any]) -> dict[str, list[float]]:
+    return {str(k): np.asarray(v, np.float64).ravel().tolist() for k, v in values.items()}
+
+
+def _plain_info(info: Mapping[str, Any]) -> Any:
+    try:
+        return json.loads(msg.dumps(dict(info)))
+    except (TypeError, ValueError):
+        return {k: repr(v) for k, v in info.items()}
+
+
+def _decimate(frames: tuple[Frame, ...], rate_hz: float) -> list[Frame]:
+    kept: list[Frame] = []
+    for frame in frames:
+        if kept and rate_hz > 0 and frame.sim_time_s - kept[-1].sim_time_s < 1.0 / rate_hz:
+            continue
+        kept.append(frame)
+    return kept

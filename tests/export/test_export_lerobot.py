@@ -1,0 +1,184 @@
+"""MCAP -> LeRobot v3: loads offline, values equal the MCAP's, atomic on failure, the recorder."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from garmentfw.cli.main import main
+from garmentfw.errors import RecordingError
+from garmentfw.export.frames import action_vector, layout_of
+from garmentfw.export.lerobot import DatasetBuilder, export_lerobot
+from garmentfw.export.sink import LeRobotSink
+from garmentfw.keys import (
+    ACTION,
+    ACTION_NAMES,
+    NEXT_DONE,
+    NEXT_REWARD,
+    NEXT_SUCCESS,
+    OBS_DEPTH,
+    OBS_IMAGE_TOP,
+    OBS_STATE,
+)
+from garmentfw.record.config import LeRobotSinkConfig
+from garmentfw.record.demo import demo_episode
+from garmentfw.record.reader import read_episode
+from garmentfw.record.sink import McapSink
+from garmentfw.types import PrimitiveAction, PrimitiveKind
+
+REPO = "garmentfw/test_demo"
+
+
+@pytest.fixture(autouse=True)
+def _offline(monkeypatch):
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
+
+
+def _record(episode, directory):
+    sink = McapSink()
+    sink.open(episode.meta, directory)
+    for step in episode.steps:
+        sink.write(step)
+    return sink.close()
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    run = tmp_path_factory.mktemp("run")
+    for k in range(2):
+        _record(demo_episode(steps=3 + k, seed=k, dense=False, episode_id=f"ep-{k}"),
+                run / "episodes")
+    return run
+
+
+def _load(root):
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    return LeRobotDataset(REPO, root=root, video_backend="pyav")
+
+
+def _image(item):
+    return (item[OBS_IMAGE_TOP].permute(1, 2, 0).numpy() * 255).round().astype(np.int16)
+
+
+def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, capsys):
+    assert main(["export", "lerobot", str(run_dir), str(tmp_path), "--repo-id", REPO]) == 0
+    assert "wrote 2 episodes, 7 frames" in capsys.readouterr().out
+    root = tmp_path / REPO
+    info = json.loads((root / "meta" / "info.json").read_text())
+    assert (info["codebase_version"], info["fps"], info["total_episodes"],
+            info["total_frames"]) == ("v3.0", 1, 2, 7)
+    assert info["features"][ACTION]["names"] == ACTION_NAMES
+    assert [p.name for p in tmp_path.glob(".*")] == []  # no partial folder left
+    dataset = _load(root)
+    assert len(dataset) == 7
+    index = 0
+    for path in sorted((run_dir / "episodes").glob("*.mcap")):
+        episode = read_episode(path)
+        for step in episode.steps:
+            item = dataset[index]
+            assert int(item["episode_index"]) == int(path.stem[-1])
+            assert item["task"] == "unfold the towel"
+            assert np.array_equal(_image(item), step.before.rgb)
+            assert np.array_equal(item[OBS_DEPTH].numpy()[..., 0], step.before.depth)
+            assert np.array_equal(item[OBS_STATE].numpy(), np.zeros(12, np.float32))
+            assert np.array_equal(item[ACTION].numpy(), action_vector(step.action))
+            assert float(item[NEXT_REWARD]) == np.float32(step.reward)
+            assert bool(item[NEXT_DONE]) == step.done
+            assert bool(item[NEXT_SUCCESS]) == (step.metrics["coverage"] >= 0.9)
+            index += 1
+    assert index == 7
+
+
+def test_action_vector_layout():
+    action = PrimitiveAction(
+        kind=PrimitiveKind.PICK_PLACE, picks_world=np.array([[0.1, -0.2, 0.0]]),
+        places_world=np.array([[0.3, 0.4, 0.05]]), picks_pixel=np.array([[10.0, 20.0]]),
+        arms=("right",), rotation_rad=0.5, scale=1.5)
+    v = dict(zip(ACTION_NAMES, action_vector(action).tolist(), strict=True))
+    assert len(ACTION_NAMES) == 26
+    assert (v["primitive"], v["num_grasps"], v["arm_0"], v["arm_1"]) == (1, 1, 1, -1)
+    assert np.allclose([v["pick_0.x_m"], v["pick_0.y_m"], v["place_0.z_m"]], [0.1, -0.2, 0.05])
+    assert (v["pick_0.row_px"], v["pick_0.col_px"], v["place_0.row_px"]) == (10, 20, -1)
+    assert (v["pick_1.x_m"], v["pick_1.row_px"]) == (0, -1)
+    assert v["rotation_rad"] == 0.5 and v["scale"] == 1.5
+    fling = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=np.zeros((2, 3)))
+    f = dict(zip(ACTION_NAMES, action_vector(fling).tolist(), strict=True))
+    assert (f["primitive"], f["num_grasps"], f["arm_0"], f["scale"]) == (0, 2, -1, 1)
+    with pytest.raises(RecordingError, match="3 grasps"):
+        action_vector(PrimitiveAction(kind=PrimitiveKind.FOLD_STEP, picks_world=np.zeros((3, 3))))
+
+
+def test_failed_export_leaves_nothing(run_dir, tmp_path, capsys):
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    good = sorted((run_dir / "episodes").glob("*.mcap"))
+    data = good[1].read_bytes()
+    (bad / "zz-truncated.mcap").write_bytes(data[: len(data) // 2])
+    out = tmp_path / "out"
+    argv = ["export", "lerobot", str(good[0]), str(bad / "zz-truncated.mcap"), str(out),
+            "--repo-id", REPO]
+    assert main(argv) == 2
+    assert "truncated" in capsys.readouterr().err
+    assert not out.exists()  # neither the dataset, its partial sibling, nor their folders
+    assert main(["export", "lerobot", str(good[0]), str(out), "--repo-id", "../x"]) == 2
+    assert main(["export", "lerobot", str(tmp_path / "nothing"), str(out), "--repo-id", REPO]) == 2
+    (out / REPO).mkdir(parents=True)
+    with pytest.raises(RecordingError, match="already exists"):
+        export_lerobot(good[0], out, REPO)
+
+
+def test_dense_frames_and_videos(tmp_path):
+    episode = demo_episode(steps=2, seed=1)
+    rng = np.random.default_rng(0)
+    steps = tuple(dataclasses.replace(s, frames=tuple(
+        dataclasses.replace(f, rgb=rng.integers(0, 255, (128, 128, 3), dtype=np.uint8))
+        for f in s.frames[:3])) for s in episode.steps)
+    builder = DatasetBuilder(tmp_path / REPO, REPO, fps=10, use_videos=True, dense=True)
+    assert builder.add_episode(episode.meta, steps) == 2 * (1 + 3)
+    builder.finish()
+    info = json.loads((tmp_path / REPO / "meta" / "info.json").read_text())
+    assert info["features"][OBS_IMAGE_TOP]["dtype"] == "video"
+    assert info["features"][OBS_IMAGE_TOP]["info"]["video.codec"] == "av1"
+    dataset = _load(tmp_path / REPO)
+    assert len(dataset) == 8
+    rewards = [float(dataset[i][NEXT_REWARD]) for i in range(8)]
+    assert rewards[:3] == [0.0, 0.0, 0.0]
+    assert rewards[3] == pytest.approx(steps[0].reward)
+    assert [bool(dataset[i][NEXT_DONE]) for i in range(8)] == [False] * 7 + [True]
+    decision = _image(dataset[4])
+    assert np.abs(decision - steps[1].before.rgb).mean() < 6.0  # AV1 is lossy
+
+
+def test_lerobot_recorder_writes_the_dataset_during_the_run(tmp_path):
+    sink = LeRobotSink(LeRobotSinkConfig(repo_id=REPO, root=str(tmp_path / "ds")))
+    for k in range(2):
+        episode = demo_episode(steps=2, seed=k, dense=False, episode_id=f"ep-{k}")
+        sink.open(episode.meta, tmp_path / "episodes")
+        for step in episode.steps:
+            sink.write(step)
+        assert sink.close() == tmp_path / "ds"
+    assert not (tmp_path / "ds").exists()  # appears only when the run finishes
+    assert sink.finish() == tmp_path / "ds"
+    assert sink.finish() is None
+    default = LeRobotSink(LeRobotSinkConfig(repo_id=REPO))
+    default.open(episode.meta, tmp_path / "run" / "episodes")
+    default.write(episode.steps[0])
+    default.close()
+    assert default.finish() == tmp_path / "run" / "lerobot" / REPO
+    dataset = _load(tmp_path / "ds")
+    assert (len(dataset), dataset.meta.total_episodes) == (4, 2)
+    assert np.array_equal(dataset[3][ACTION].numpy(), action_vector(episode.steps[1].action))
+
+
+def test_layout_of_a_robot_without_joint_angles():
+    observation = demo_episode(steps=1, dense=False).steps[0].before
+    layout = layout_of(dataclasses.replace(observation, joint_positions={}))
+    assert layout.features()[OBS_STATE]["shape"] == (1,)
+    full = layout_of(observation)
+    assert full.features()[OBS_STATE]["names"][:2] == ["left.joint_0.rad", "left.joint_1.rad"]
+    with pytest.raises(RecordingError, match="has 3 joints"):
+        full.state({"left": np.zeros(3), "right": np.zeros(6)})

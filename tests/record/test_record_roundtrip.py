@@ -1,0 +1,182 @@
+"""MCAP recorder: exact round trip, Foxglove schema names, monotonic log_time, chunk per step."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap.records import Chunk
+from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap_protobuf.decoder import DecoderFactory
+
+from garmentfw import registry
+from garmentfw.keys import SCHEMA, TOPIC
+from garmentfw.record.compare import step_differences
+from garmentfw.record.config import McapSinkConfig
+from garmentfw.record.demo import demo_episode
+from garmentfw.record.reader import iter_episodes, read_episode, scan
+from garmentfw.record.sink import McapSink
+from garmentfw.registry import ComponentKind
+from garmentfw.testing import check_sink
+
+
+@pytest.fixture(scope="module")
+def episode():
+    return demo_episode(steps=4, seed=3)
+
+
+def record(episode, directory, config=None, *, via_frame=True):
+    sink = McapSink(config)
+    sink.open(episode.meta, directory)
+    for step in episode.steps:
+        for frame in step.frames if via_frame else ():
+            sink.frame(frame)
+        sink.write(step)
+    return sink.close()
+
+
+def test_round_trip_equals_what_was_recorded(episode, tmp_path):
+    path = record(episode, tmp_path)
+    assert path == tmp_path / "demo-0000.mcap"
+    loaded = read_episode(path)
+    assert loaded.complete
+    assert loaded.meta == episode.meta
+    assert len(loaded.steps) == 4
+    assert sum(len(s.frames) for s in loaded.steps) == sum(len(s.frames) for s in episode.steps) > 20
+    for original, back in zip(episode.steps, loaded.steps, strict=True):
+        assert step_differences(original, back) == []
+    # the comparison can fail: a changed pixel and a changed metric are both caught
+    rgb = episode.steps[1].before.rgb.copy()
+    rgb[5, 5, 0] ^= 1
+    changed = dataclasses.replace(loaded.steps[1], before=dataclasses.replace(
+        loaded.steps[1].before, rgb=rgb), metrics={"coverage": 0.0, "iou": 0.0})
+    assert step_differences(episode.steps[1], changed) == ["step.metrics", "before.rgb"]
+
+
+def test_frames_from_the_step_when_sink_frame_was_not_called(episode, tmp_path):
+    path = record(episode, tmp_path, via_frame=False)
+    loaded = read_episode(path)
+    assert [len(s.frames) for s in loaded.steps] == [len(s.frames) for s in episode.steps]
+    without = read_episode(path, frames=False)
+    assert all(s.frames == () for s in without.steps)
+    assert step_differences(dataclasses.replace(episode.steps[2], frames=()),
+                            without.steps[2]) == []
+
+
+def test_dense_rate_limits_frames_per_simulated_second(episode, tmp_path):
+    loaded = read_episode(record(episode, tmp_path, McapSinkConfig(dense_rate_hz=4.0)))
+    for original, back in zip(episode.steps, loaded.steps, strict=True):
+        times = np.array([f.sim_time_s for f in back.frames])
+        assert np.all(np.diff(times) >= 0.25 - 1e-9)
+        assert 0 < len(back.frames) < len(original.frames)
+
+
+def test_schema_names_are_foxglove_and_decode_from_the_embedded_schemas(episode, tmp_path):
+    path = record(episode, tmp_path)
+    found = scan(path)
+    schema_of = {c.topic: found.schemas[c.schema_id] for c in found.channels.values()}
+    expected = {
+        TOPIC.RGB: "foxglove.RawImage", TOPIC.DEPTH: "foxglove.RawImage",
+        TOPIC.MASK: "foxglove.RawImage", TOPIC.VALUE_MAP: "foxglove.RawImage",
+        TOPIC.CALIBRATION: "foxglove.CameraCalibration", TOPIC.PARTICLES: "foxglove.PointCloud",
+        TOPIC.TF: "foxglove.FrameTransforms", TOPIC.JOINT_STATES: "foxglove.JointStates",
+        TOPIC.KEYPOINTS: "foxglove.ImageAnnotations", TOPIC.KEYPOINTS_3D: "foxglove.SceneUpdate",
+    }
+    for topic, name in expected.items():
+        assert schema_of[topic].name == name
+        assert schema_of[topic].encoding == "protobuf"
+    for topic in (TOPIC.ACTION, TOPIC.METRICS, TOPIC.SAMPLE):
+        assert schema_of[topic].encoding == "jsonschema"
+        assert json.loads(schema_of[topic].data)["type"] == "object"
+    # a generic decoder that knows nothing of garmentfw rebuilds the messages from the file alone
+    with path.open("rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        assert summary is not None
+        counts = {summary.channels[c].topic: n
+                  for c, n in summary.statistics.channel_message_counts.items()}
+        decoded = {}
+        for _, channel, _, message in reader.iter_decoded_messages(
+                topics=[TOPIC.DEPTH, TOPIC.CALIBRATION, TOPIC.JOINT_STATES]):
+            decoded.setdefault(channel.topic, message)
+    depth = decoded[TOPIC.DEPTH]
+    assert (depth.encoding, depth.width, depth.height, depth.step) == ("32FC1", 128, 128, 512)
+    first = episode.steps[0].before
+    assert np.array_equal(np.frombuffer(depth.data, np.float32).reshape(128, 128), first.depth)
+    assert np.allclose(np.array(decoded[TOPIC.CALIBRATION].K).reshape(3, 3),
+                       first.camera.intrinsics)
+    assert [j.name for j in decoded[TOPIC.JOINT_STATES].joints][:2] == ["left_joint_0",
+                                                                       "left_joint_1"]
+    assert counts[TOPIC.METRICS] == counts[TOPIC.ACTION] == 4
+    assert counts[TOPIC.DEPTH] == 5  # the reset observation and one after each step
+    assert counts[TOPIC.VALUE_MAP] == 2  # the demo's flings carry value maps
+
+
+def test_log_time_is_sim_time_in_ns_and_never_decreases(episode, tmp_path):
+    steps = list(episode.steps)
+    # a simulator whose clock jumps back must still give a non-decreasing log_time
+    steps[2] = dataclasses.replace(steps[2], frames=(dataclasses.replace(
+        steps[2].frames[0], sim_time_s=0.0), *steps[2].frames[1:]))
+    path = record(dataclasses.replace(episode, steps=tuple(steps)), tmp_path, via_frame=False)
+    found = scan(path)
+    times = np.array([m.log_time for m in found.messages])
+    assert np.all(np.diff(times) >= 0)
+    metrics = [m for m in found.messages if found.topic(m) == TOPIC.METRICS]
+    assert [m.log_time for m in metrics] == [round(s.after.sim_time_s * 1e9) for s in steps]
+    assert times[-1] == round(steps[-1].after.sim_time_s * 1e9) > 1_000_000_000
+
+
+def test_every_step_ends_a_chunk(episode, tmp_path):
+    path = record(episode, tmp_path, McapSinkConfig(chunk_size_bytes=1 << 30))
+    last_topics = []
+    channels = {}
+    with path.open("rb") as stream:
+        for record_ in StreamReader(stream, emit_chunks=True).records:
+            if isinstance(record_, Chunk):
+                inner = breakup_chunk(record_)
+                channels.update({c.id: c.topic for c in inner if hasattr(c, "topic")})
+                messages = [r for r in inner if hasattr(r, "log_time") and hasattr(r, "data")]
+                last_topics.append(channels[messages[-1].channel_id])
+    assert last_topics == [TOPIC.METRICS] * 4
+
+
+def test_metadata_records(episode, tmp_path):
+    found = scan(record(episode, tmp_path))
+    info = found.metadata_named("garmentfw.episode")
+    assert (info["episode_id"], info["seed"], info["task_id"], info["garment"]) == (
+        "demo-0000", "3", episode.meta.task.task_id, "towel")
+    assert info["git_revision"] == "0" * 40
+    assert json.loads(found.metadata_named("garmentfw.config")["json"]) == episode.meta.config
+    assert dict(found.metadata_named("garmentfw.versions")) == {"garmentfw": "0.1.0"}
+    assert found.header is not None and found.header.profile == "garmentfw"
+
+
+def test_iter_episodes_of_a_run_directory(tmp_path):
+    for k in (1, 0):
+        ep = demo_episode(steps=2, seed=k, dense=False, episode_id=f"ep-{k}")
+        record(ep, tmp_path / "run" / "episodes")
+    (tmp_path / "run" / "config.yaml").write_text("sim: fake\n")
+    episodes = list(iter_episodes(tmp_path / "run"))
+    assert [e.meta.episode_id for e in episodes] == ["ep-0", "ep-1"]
+    assert [len(e.steps) for e in episodes] == [2, 2]
+    assert all(s.frames == () for e in episodes for s in e.steps)
+
+
+def test_conformance_and_registration(episode):
+    check_sink(McapSink, episode.meta, episode.steps, frames=episode.steps[0].frames)
+    sinks = registry.components(ComponentKind.SINK)
+    assert {"mcap", "lerobot", "none"} <= set(sinks)
+    assert isinstance(registry.build(ComponentKind.SINK, "mcap"), McapSink)
+    assert registry.build(ComponentKind.SINK, "none").close() is None
+    assert "record" in registry.components(ComponentKind.BENCHMARK)
+
+
+def test_schema_constants_match_the_protobuf_classes():
+    from garmentfw.record.messages import PROTOBUF_CLASSES
+
+    for name, cls in PROTOBUF_CLASSES.items():
+        assert cls.DESCRIPTOR.full_name == name
+    assert SCHEMA.RAW_IMAGE == "foxglove.RawImage"

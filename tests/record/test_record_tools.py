@@ -1,0 +1,48 @@
+"""The frame strip drawn from an MCAP file, and the record benchmark's report."""
+
+from __future__ import annotations
+
+import json
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+from garmentfw.cli.main import main
+from garmentfw.errors import RecordingError
+from garmentfw.record.demo import demo_episode
+from garmentfw.record.sink import McapSink
+from garmentfw.record.strip import render_strip
+
+
+def test_strip_is_drawn_from_the_file(tmp_path, capsys):
+    episode = demo_episode(steps=3, seed=2)
+    sink = McapSink()
+    sink.open(episode.meta, tmp_path)
+    for step in episode.steps:
+        sink.write(step)
+    path = sink.close()
+    assert main(["inspect", str(path), "--strip", str(tmp_path / "strip.png")]) == 0
+    assert "wrote" in capsys.readouterr().out
+    image = matplotlib.image.imread(tmp_path / "strip.png")
+    assert image.shape[1] > image.shape[0] > 400  # 4 columns, 3 rows
+    cloth = np.all(np.abs(image[..., :3] - np.array([200, 60, 50]) / 255) < 0.02, axis=-1)
+    assert cloth.sum() > 500  # the recorded garment pixels are in it
+
+    empty = tmp_path / "empty"
+    sink = McapSink()
+    sink.open(episode.meta, empty)
+    with pytest.raises(RecordingError, match="no complete step"):
+        render_strip(sink.close(), tmp_path / "none.png")
+
+
+def test_bench_record_reports_both_ratios(capsys, monkeypatch):
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
+    argv = ["bench", "record", "--json", "--episodes", "1", "--steps", "2", "--repeats", "1"]
+    assert main(argv) == 0
+    report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert report["frames"] == 2 and report["sim"] == "fake"
+    assert report["record_s"] > 0 and report["episode_s"] > report["record_s"]
+    assert report["record_overhead"] == pytest.approx(report["record_s"] / report["episode_s"])
+    assert report["export_vs_lerobot"] == pytest.approx(report["export_s"] / report["lerobot_s"])
+    assert report["goals"] == {"record_overhead": 0.05, "export_vs_lerobot": 1.2}
