@@ -78,6 +78,9 @@ def run_recipe(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
             ))
     finally:
         sim.close()
+        finish = getattr(recorder, "finish", None)  # run-level sinks (a dataset) close here
+        if callable(finish):
+            finish()
     summary = summarize(results)
     (run_dir / "metrics.json").write_text(json.dumps(summary, indent=2))
     return summary
