@@ -123,6 +123,8 @@ class PrivilegedState:
     """Keypoint name -> (3,) world position, metres (mean of the keypoint's particle group)."""
     particle_velocities: np.ndarray | None = None
     """(N, 3) float32 velocities, metres per second, when the simulator provides them."""
+    triangles: np.ndarray | None = None
+    """(M, 3) int32 particle indices of the cloth's triangles (fixed during an episode)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,6 +159,8 @@ class Observation:
     """Privileged simulator state; None on a real robot."""
     joint_positions: Mapping[str, np.ndarray] = field(default_factory=dict)
     """Arm name -> joint angles in radians (UR5: 6 values)."""
+    link_poses: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """Robot link frame name (e.g. ``left/wrist_3_link``) -> 4x4 world pose, metres."""
     sim_time_s: float = 0.0
     """Simulated time of the observation, seconds since reset."""
     target: GarmentTarget | None = None
@@ -225,6 +229,8 @@ class Frame:
     """Arm name -> (3,) gripper (picker) position, metres."""
     joint_positions: Mapping[str, np.ndarray] = field(default_factory=dict)
     """Arm name -> joint angles, radians."""
+    link_poses: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """Robot link frame name -> 4x4 world pose, metres."""
     rgb: np.ndarray | None = None
     """Optional (H, W, 3) uint8 image rendered at this instant."""
 

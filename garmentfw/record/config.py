@@ -19,6 +19,11 @@ class McapSinkConfig:
     """Most dense frames kept per second of simulated time, hertz (0 keeps every frame)."""
     particles: bool = True
     """Record the cloth particles (``/cloth/particles``) of observations and dense frames."""
+    mesh: bool = True
+    """Record the cloth as a triangle mesh (``/cloth/mesh``) at every observation, when the
+    simulator's state carries its triangles."""
+    mesh_frames: bool = False
+    """Also record the mesh at every dense frame (larger files, smooth mesh playback)."""
     fsync: bool = False
     """Also fsync the file after every step (survives power loss, not only a killed process)."""
 

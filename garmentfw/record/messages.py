@@ -179,11 +179,30 @@ def decode_points(data: bytes) -> tuple[np.ndarray, np.ndarray | None]:
     return points, velocities
 
 
+def encode_mesh(positions: np.ndarray, triangles: np.ndarray, time_ns: int) -> bytes:
+    """SceneUpdate bytes: the cloth as one triangle-list entity (id ``cloth``), world frame."""
+    message = SceneUpdate()
+    entity = message.entities.add()
+    entity.timestamp.CopyFrom(_stamp(time_ns))
+    entity.frame_id, entity.id = WORLD_FRAME, "cloth"
+    primitive = entity.triangles.add()
+    primitive.pose.orientation.w = 1.0
+    primitive.color.r, primitive.color.g, primitive.color.b, primitive.color.a = 0.85, 0.3, 0.25, 1.0
+    corners = np.asarray(positions, np.float64)[np.asarray(triangles, np.int64).reshape(-1)]
+    for x, y, z in corners.tolist():
+        point = primitive.points.add()
+        point.x, point.y, point.z = x, y, z
+    return message.SerializeToString()
+
+
 def encode_transforms(
     time_ns: int, *, camera: CameraModel | None, grippers: Mapping[str, np.ndarray],
-    static: bool = True,
+    static: bool = True, links: Mapping[str, np.ndarray] | None = None,
 ) -> bytes:
-    """FrameTransforms bytes: world -> pickers, and with ``static`` table, arm bases, camera."""
+    """FrameTransforms bytes: world -> pickers and robot links (4x4 world poses).
+
+    With ``static`` also the table, the arm bases and the camera.
+    """
     message = FrameTransforms()
 
     def add(child: str, translation: Any, rotation: np.ndarray | None = None) -> None:
@@ -206,6 +225,9 @@ def encode_transforms(
         add(camera_frame_id(), pose[:3, 3], pose[:3, :3])
     for arm, position in sorted(grippers.items()):
         add(f"{arm}_picker", np.asarray(position, np.float64).ravel()[:3])
+    for name, pose in sorted((links or {}).items()):
+        matrix = np.asarray(pose, np.float64)
+        add(name, matrix[:3, 3], matrix[:3, :3])
     return message.SerializeToString()
 
 

@@ -45,6 +45,7 @@ _CHANNELS = {
     TOPIC.CALIBRATION: SCHEMA.CAMERA_CALIBRATION,
     TOPIC.PARTICLES: SCHEMA.POINT_CLOUD,
     TOPIC.TF: SCHEMA.FRAME_TRANSFORMS,
+    TOPIC.MESH: SCHEMA.SCENE_UPDATE,
     TOPIC.JOINT_STATES: SCHEMA.JOINT_STATES,
     TOPIC.KEYPOINTS: SCHEMA.IMAGE_ANNOTATIONS,
     TOPIC.KEYPOINTS_3D: SCHEMA.SCENE_UPDATE,
@@ -87,6 +88,7 @@ class McapSink:
         self._last_sample = -1
         self._samples = 0
         self._time_ns = 0
+        self._triangles: np.ndarray | None = None
 
     # ---- EpisodeSink -------------------------------------------------------------------
 
@@ -96,6 +98,7 @@ class McapSink:
             self.close()
         directory = Path(directory)
         directory.mkdir(parents=True, exist_ok=True)
+        self._triangles = None
         self._path = directory / episode_filename(meta.episode_id)
         try:
             self._stream = open(self._path, "wb")  # noqa: SIM115 - closed in close()
@@ -201,13 +204,19 @@ class McapSink:
         mask = np.where(np.asarray(obs.mask, bool), np.uint8(255), np.uint8(0))
         self._add(TOPIC.MASK, sample, t, msg.encode_image(mask, t, frame_id=frame_id))
         self._add(TOPIC.CALIBRATION, sample, t, msg.encode_calibration(camera, t, frame_id=frame_id))
-        self._add(TOPIC.TF, sample, t, msg.encode_transforms(t, camera=camera, grippers={}))
+        self._add(TOPIC.TF, sample, t, msg.encode_transforms(t, camera=camera, grippers={},
+                                                                 links=obs.link_poses))
         if obs.joint_positions:
             self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(obs.joint_positions, t))
         if obs.state is not None:
             if self.config.particles:
                 self._add(TOPIC.PARTICLES, sample, t, msg.encode_points(
                     obs.state.particle_positions, t, velocities=obs.state.particle_velocities))
+            if obs.state.triangles is not None:
+                self._triangles = obs.state.triangles
+                if self.config.mesh:
+                    self._add(TOPIC.MESH, sample, t,
+                              msg.encode_mesh(obs.state.particle_positions, self._triangles, t))
             if keypoints:
                 names = list(keypoints)
                 pixels = world_to_pixel(camera, np.stack([keypoints[n] for n in names]))
@@ -227,9 +236,12 @@ class McapSink:
         })
         if self.config.particles:
             self._add(TOPIC.PARTICLES, sample, t, msg.encode_points(frame.particle_positions, t))
+        if self.config.mesh and self.config.mesh_frames and self._triangles is not None:
+            self._add(TOPIC.MESH, sample, t,
+                      msg.encode_mesh(frame.particle_positions, self._triangles, t))
         self._add(TOPIC.TF, sample, t,
                   msg.encode_transforms(t, camera=None, grippers=frame.gripper_positions,
-                                           static=False))
+                                           static=False, links=frame.link_poses))
         if frame.joint_positions:
             self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(frame.joint_positions, t))
         if frame.rgb is not None:

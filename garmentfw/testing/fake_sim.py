@@ -133,7 +133,8 @@ class FakeSimulator:
         """Particle positions and keypoints."""
         positions = self._positions.copy()
         keypoints = {k: positions[g].mean(0) for k, g in self.keypoint_groups.items()}
-        return PrivilegedState(particle_positions=positions, keypoints=keypoints)
+        return PrivilegedState(particle_positions=positions, keypoints=keypoints,
+                               triangles=self.triangles)
 
     def grasp(self, points_world: Mapping[str, np.ndarray]) -> Mapping[str, int]:
         """Attach the particles within the grasp radius of each point."""
