@@ -3,3 +3,28 @@
 from __future__ import annotations
 
 from garmentfw.hooks import hookimpl
+from garmentfw.registry import ComponentFactory
+from garmentfw_sapien_cloth.config import SapienClothConfig
+
+
+@hookimpl
+def garmentfw_register_simulators() -> dict[str, ComponentFactory]:
+    """The SAPIEN dual-UR5 cloth simulator."""
+    return {
+        "sapien_cloth": ComponentFactory(
+            target="garmentfw_sapien_cloth.simulator:SapienClothSimulator",
+            config=SapienClothConfig,
+            summary="SAPIEN 3 dual-UR5 table, XPBD cloth, RGB-D top-down camera",
+        )
+    }
+
+
+@hookimpl
+def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
+    """``garmentfw bench sim``."""
+    return {
+        "sim": ComponentFactory(
+            target="garmentfw_sapien_cloth.bench:main",
+            summary="wall seconds of one fling and one pick-and-place, ms per observation",
+        )
+    }

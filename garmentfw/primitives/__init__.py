@@ -1,0 +1,29 @@
+"""The built-in manipulation primitives: fling, pick-and-place and fold steps.
+
+Written against :class:`garmentfw.core.Simulator` only, so they drive any simulator; optional
+capabilities (:class:`ReachabilityAware`, :class:`TautnessSensor`) are used when present.
+Importing this package imports only NumPy.
+"""
+
+from garmentfw.primitives.config import FlingConfig, FoldStepConfig, OnUnreachable, PickPlaceConfig
+from garmentfw.primitives.fling import Fling, fling_waypoints
+from garmentfw.primitives.pick_place import FoldStep, PickPlace
+from garmentfw.primitives.protocols import (
+    ReachabilityAware,
+    TautnessSensor,
+    UnreachableActionError,
+)
+
+__all__ = [
+    "Fling",
+    "FlingConfig",
+    "FoldStep",
+    "FoldStepConfig",
+    "OnUnreachable",
+    "PickPlace",
+    "PickPlaceConfig",
+    "ReachabilityAware",
+    "TautnessSensor",
+    "UnreachableActionError",
+    "fling_waypoints",
+]

@@ -1,0 +1,133 @@
+"""Shared pieces of the primitives: arm assignment, reachability, frames, privileged sag."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.primitives.config import OnUnreachable
+from garmentfw.primitives.protocols import (
+    ReachabilityAware,
+    TautnessSensor,
+    UnreachableActionError,
+)
+from garmentfw.types import Frame, PrimitiveAction, PrimitiveResult
+
+__all__ = [
+    "FrameLog",
+    "assign_arms",
+    "check_reach",
+    "cloth_sag_m",
+    "privileged_sag_m",
+    "unreachable_result",
+]
+
+
+class FrameLog:
+    """Forwards frames to the caller's callback and keeps them when asked to."""
+
+    def __init__(self, on_frame: FrameCallback | None, *, keep: bool) -> None:
+        self._on_frame = on_frame
+        self._keep = keep
+        self.frames: list[Frame] = []
+        self.started = time.perf_counter()
+
+    def __call__(self, frame: Frame) -> None:
+        if self._keep:
+            self.frames.append(frame)
+        if self._on_frame is not None:
+            self._on_frame(frame)
+
+    @property
+    def wall_s(self) -> float:
+        """Wall-clock seconds since the log was made."""
+        return time.perf_counter() - self.started
+
+
+def assign_arms(sim: Simulator, action: PrimitiveAction) -> tuple[str, ...]:
+    """The arm of each grasp: the action's own, else by side of the table (left arm at -x).
+
+    Two grasps: the one with the smaller x goes to the left arm. One grasp: the arm on its side.
+    Arms named ``left`` and ``right`` are used by name; otherwise the first two arms are.
+    """
+    if action.arms:
+        unknown = [a for a in action.arms if a not in sim.arms]
+        if unknown:
+            raise UnreachableActionError(f"unknown arms {unknown}; this simulator has {sim.arms}")
+        return tuple(action.arms)
+    picks = action.picks_world
+    left, right = ("left", "right") if {"left", "right"} <= set(sim.arms) else sim.arms[:2]
+    if len(picks) == 2:
+        return (left, right) if picks[0, 0] <= picks[1, 0] else (right, left)
+    if len(picks) == 1:
+        return (left,) if picks[0, 0] < 0.0 else (right,)
+    raise UnreachableActionError(f"{len(picks)} grasps; this simulator has {len(sim.arms)} arms")
+
+
+def check_reach(sim: Simulator, paths: Mapping[str, np.ndarray], mode: OnUnreachable,
+                what: str) -> bool:
+    """True when every arm can follow its path, or when the simulator cannot tell.
+
+    Raises:
+        UnreachableActionError: In ``error`` mode, naming the arms that cannot.
+
+    """
+    if not isinstance(sim, ReachabilityAware):
+        return True
+    answer = sim.reachable({arm: np.asarray(p, float) for arm, p in paths.items()})
+    failing = sorted(arm for arm, ok in answer.items() if not ok)
+    if not failing:
+        return True
+    if mode == OnUnreachable.ERROR:
+        raise UnreachableActionError(
+            f"{what}: the {' and '.join(failing)} arm(s) cannot follow the path within their "
+            f"joint limits; pick points inside the reachability map or set on_unreachable=flag"
+        )
+    return False
+
+
+def unreachable_result(sim: Simulator, log: FrameLog, why: str) -> PrimitiveResult:
+    """The unchanged observation, flagged unreachable."""
+    return PrimitiveResult(observation=sim.observe(), frames=tuple(log.frames), reachable=False,
+                           info={"unreachable": why, "wall_s": log.wall_s})
+
+
+def privileged_sag_m(positions: np.ndarray, a: np.ndarray, b: np.ndarray, *, bins: int = 8,
+                     band_m: float = 0.08) -> float:
+    """Sag of the cloth's top edge between two grippers, from particle positions (metres).
+
+    The segment between the grippers is cut into ``bins`` pieces (the outer tenth at each end
+    left out); in each, the highest particle within ``band_m`` of the vertical plane through the
+    grippers gives the top edge. The sag is the gripper height minus the lowest of those edge
+    heights; a piece with no particle at all returns inf (the cloth does not span the gap).
+    """
+    pos = np.asarray(positions, dtype=np.float64)
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    axis = b[:2] - a[:2]
+    length = float(np.linalg.norm(axis))
+    if length < 1e-6:
+        return 0.0
+    axis /= length
+    rel = pos[:, :2] - a[:2]
+    t = rel @ axis / length
+    lateral = np.abs(rel @ np.array([-axis[1], axis[0]]))
+    use = (t > 0.1) & (t < 0.9) & (lateral < band_m)
+    if not use.any():
+        return float("inf")
+    which = np.minimum(((t[use] - 0.1) / 0.8 * bins).astype(int), bins - 1)
+    tops = np.full(bins, -np.inf)
+    np.maximum.at(tops, which, pos[use, 2])
+    if not np.isfinite(tops).all():
+        return float("inf")
+    return float(0.5 * (a[2] + b[2]) - tops.min())
+
+
+def cloth_sag_m(sim: Simulator, arms: Sequence[str], grippers: Mapping[str, np.ndarray]) -> float:
+    """The simulator's own sag measurement, or the privileged estimate when it has none."""
+    left, right = arms
+    if isinstance(sim, TautnessSensor):
+        return float(sim.cloth_sag_m((left, right)))
+    return privileged_sag_m(sim.state().particle_positions, grippers[left], grippers[right])

@@ -1,0 +1,105 @@
+"""Config dataclasses of the built-in primitives (SI units; imports nothing heavy).
+
+Defaults follow Cloth Funnels (real-stanford/cloth-funnels) where the APS-Net paper is silent;
+each field says where its default comes from.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+
+__all__ = ["FlingConfig", "FoldStepConfig", "OnUnreachable", "PickPlaceConfig"]
+
+
+class OnUnreachable(enum.StrEnum):
+    """What a primitive does with an action its arms cannot follow."""
+
+    ERROR = "error"
+    """Raise :class:`garmentfw.primitives.UnreachableActionError` before moving."""
+    FLAG = "flag"
+    """Do not move; return the unchanged observation with ``PrimitiveResult.reachable=False``."""
+
+
+@dataclass
+class FlingConfig:
+    """The dual-arm fling (APS-Net Eq. 11): lift, stretch, swing forward and back, lay down.
+
+    The swing runs in the fling frame: centred at ``centre_xy_m``, the grasp line along world x
+    (left arm at -x), forward along +y.
+    """
+
+    lift_height_m: float = 0.7
+    """h_l: picker height of the lift and the swing, metres (Cloth Funnels: 0.7 m)."""
+    centre_xy_m: tuple[float, float] = (0.0, 0.0)
+    """Table point (x, y) the cloth is lifted above and flung over, metres."""
+    max_width_m: float = 0.5
+    """Largest distance between the pickers while stretching, metres (Cloth Funnels: 0.5 m)."""
+    stretch_step_m: float = 0.02
+    """Increase of the picker distance per stretch step, metres (Cloth Funnels: 0.02 m)."""
+    taut_sag_m: float = 0.03
+    """The cloth is taut when its top edge between the pickers sags less than this, metres."""
+    forward_m: float | None = None
+    """f_m: forward swing distance, metres; None: ``amplitude_factor`` x the hanging length."""
+    amplitude_factor: float = 0.5
+    """Swing amplitude as a fraction of the cloth's hanging length (Cloth Funnels: one half)."""
+    backward_m: float | None = None
+    """b_m: backward swing offset from the forward point, metres; None: ``backward_factor`` x
+    f_m."""
+    backward_factor: float = 1.72
+    """b_m / f_m when ``backward_m`` is None: back to 0.9 x 0.8 = 0.72 amplitudes behind the
+    centre, as Cloth Funnels' lowering target."""
+    place_height_m: float = 0.06
+    """h_p: picker height at the end of the lay-down, metres (Cloth Funnels: 0.06 m)."""
+    lift_speed_m_s: float = 0.8
+    """Picker speed while lifting and stretching, metres per second."""
+    swing_speed_m_s: float = 1.4
+    """Picker speed of the forward and backward swing, metres per second."""
+    lay_speed_m_s: float = 0.9
+    """Picker speed while laying the cloth down, metres per second."""
+    settle_time_s: float = 1.5
+    """Longest simulated settling after the release, seconds."""
+    on_unreachable: OnUnreachable = OnUnreachable.FLAG
+    """Reject or flag actions the arms cannot follow (when the simulator can tell)."""
+    record_frames: bool = False
+    """Keep the dense frames in ``PrimitiveResult.frames``."""
+
+
+@dataclass
+class PickPlaceConfig:
+    """Single-arm pick-and-place: pick, lift, move, lower, release."""
+
+    lift_height_m: float = 0.25
+    """Lift above the pick point, metres (Cloth Funnels: 0.25 m)."""
+    place_offset_m: float = 0.05
+    """Picker height above the place point at release, metres (Cloth Funnels: grasp + 0.05 m)."""
+    lift_speed_m_s: float = 1.0
+    """Picker speed while lifting and lowering, metres per second."""
+    move_speed_m_s: float = 1.0
+    """Picker speed of the horizontal move, metres per second."""
+    settle_time_s: float = 1.0
+    """Longest simulated settling after the release, seconds."""
+    on_unreachable: OnUnreachable = OnUnreachable.FLAG
+    """Reject or flag actions the arm cannot follow (when the simulator can tell)."""
+    record_frames: bool = False
+    """Keep the dense frames in ``PrimitiveResult.frames``."""
+
+
+@dataclass
+class FoldStepConfig:
+    """One fold move of a folding heuristic: one or two pickers pick, lift, carry, place together."""
+
+    lift_height_m: float = 0.12
+    """Lift above the pick points, metres (a fold only needs to clear the cloth)."""
+    place_offset_m: float = 0.02
+    """Picker height above the place points at release, metres."""
+    lift_speed_m_s: float = 0.5
+    """Picker speed while lifting and lowering, metres per second."""
+    move_speed_m_s: float = 0.5
+    """Picker speed of the carry, metres per second (slow: the fold must not drag the rest)."""
+    settle_time_s: float = 1.0
+    """Longest simulated settling after the release, seconds."""
+    on_unreachable: OnUnreachable = OnUnreachable.FLAG
+    """Reject or flag actions the arms cannot follow (when the simulator can tell)."""
+    record_frames: bool = False
+    """Keep the dense frames in ``PrimitiveResult.frames``."""

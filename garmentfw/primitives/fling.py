@@ -1,0 +1,114 @@
+"""The dual-arm fling of APS-Net (Eq. 11), written against the Simulator protocol only.
+
+Phases: grasp both points; lift them to ``h_l`` above the fling centre with the grasp line along
+world x; stretch apart in small steps until the cloth is taut (or ``max_width_m``); then Eq. 11 in
+the fling frame, ``(0, 0, h_l) -> (0, f_m, h_l) -> (0, f_m - b_m, h_l) -> (0, f_m, h_p)``;
+release and settle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.primitives._motion import (
+    FrameLog,
+    assign_arms,
+    check_reach,
+    cloth_sag_m,
+    unreachable_result,
+)
+from garmentfw.primitives.config import FlingConfig
+from garmentfw.primitives.protocols import UnreachableActionError
+from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
+
+__all__ = ["Fling", "fling_waypoints"]
+
+
+def fling_waypoints(config: FlingConfig, width_m: float, forward_m: float,
+                    backward_m: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Eq. 11 as (left, right) picker positions, metres, after the lift at ``width_m`` apart."""
+    cx, cy = config.centre_xy_m
+    half = 0.5 * width_m
+    h_l, h_p = config.lift_height_m, config.place_height_m
+    path = [(0.0, h_l), (forward_m, h_l), (forward_m - backward_m, h_l), (forward_m, h_p)]
+    return [(np.array([cx - half, cy + y, z]), np.array([cx + half, cy + y, z])) for y, z in path]
+
+
+class Fling:
+    """Two arms grasp two points and fling the cloth flat.
+
+    Args:
+        config: Heights, widths, speeds and the reachability policy.
+
+    """
+
+    kind = PrimitiveKind.FLING
+
+    def __init__(self, config: FlingConfig | None = None) -> None:
+        self.config = config or FlingConfig()
+
+    def execute(self, sim: Simulator, action: PrimitiveAction, *,
+                on_frame: FrameCallback | None = None) -> PrimitiveResult:
+        """Run the fling to completion (including settling) and observe the result."""
+        c = self.config
+        picks = action.picks_world
+        if len(picks) != 2:
+            raise UnreachableActionError(f"a fling needs 2 grasp points, got {len(picks)}")
+        arms = assign_arms(sim, action)
+        log = FrameLog(on_frame, keep=c.record_frames)
+        # the arm named "left" (else the first) holds the -x end of the grasp line
+        first = arms.index("left") if "left" in arms else 0
+        left, right = arms[first], arms[1 - first]
+        p_left, p_right = picks[first], picks[1 - first]
+        width = min(float(np.linalg.norm(p_right[:2] - p_left[:2])), c.max_width_m)
+        f_guess = c.forward_m if c.forward_m is not None else c.amplitude_factor * c.lift_height_m
+        b_guess = c.backward_m if c.backward_m is not None else c.backward_factor * f_guess
+        worst = fling_waypoints(c, c.max_width_m, f_guess, b_guess)
+        lift = fling_waypoints(c, width, 0.0, 0.0)[0]
+        rise = np.array([0.0, 0.0, 0.1])
+        plan = {left: np.stack([p_left, p_left + rise, lift[0], *(w[0] for w in worst)]),
+                right: np.stack([p_right, p_right + rise, lift[1], *(w[1] for w in worst)])}
+        if not check_reach(sim, plan, c.on_unreachable, "fling"):
+            return unreachable_result(sim, log, "fling path")
+        counts = sim.grasp({left: p_left, right: p_right})
+        sim.move({left: p_left + rise, right: p_right + rise}, speed_m_s=c.lift_speed_m_s,
+                 on_frame=log)
+        sim.move({left: lift[0], right: lift[1]}, speed_m_s=c.lift_speed_m_s, on_frame=log)
+        width, sag = self._stretch(sim, left, right, width, log)
+        hang = float(lift[0][2] - sim.state().particle_positions[:, 2].min())
+        forward = c.forward_m if c.forward_m is not None else c.amplitude_factor * hang
+        backward = c.backward_m if c.backward_m is not None else c.backward_factor * forward
+        swing = fling_waypoints(c, width, forward, backward)
+        reachable = check_reach(sim, {left: np.stack([w[0] for w in swing]),
+                                      right: np.stack([w[1] for w in swing])},
+                                c.on_unreachable, "fling swing")
+        if reachable:
+            speeds = (c.swing_speed_m_s, c.swing_speed_m_s, c.lay_speed_m_s)
+            for (a, b), speed in zip(swing[1:], speeds, strict=True):
+                sim.move({left: a, right: b}, speed_m_s=speed, on_frame=log)
+        else:  # lay the cloth down where it hangs and report the action as unreachable
+            lay = fling_waypoints(c, width, 0.0, 0.0)[-1]
+            sim.move({left: lay[0], right: lay[1]}, speed_m_s=c.lay_speed_m_s, on_frame=log)
+        sim.release((left, right))
+        sim.settle(max_time_s=c.settle_time_s, on_frame=log)
+        info = {"grasped": dict(counts), "width_m": width, "sag_m": sag, "forward_m": forward,
+                "backward_m": backward, "hang_m": hang, "wall_s": log.wall_s}
+        return PrimitiveResult(observation=sim.observe(), frames=tuple(log.frames),
+                               reachable=reachable, info=info)
+
+    def _stretch(self, sim: Simulator, left: str, right: str, width: float,
+                 log: FrameLog) -> tuple[float, float]:
+        """Pull the pickers apart until the cloth is taut; returns (width, last sag), metres."""
+        c = self.config
+        cx, cy = c.centre_xy_m
+        z = c.lift_height_m
+        grippers = {left: np.array([cx - width / 2, cy, z]), right: np.array([cx + width / 2, cy, z])}
+        sag = cloth_sag_m(sim, (left, right), grippers)
+        while sag > c.taut_sag_m and width < c.max_width_m - 1e-9:
+            width = min(width + c.stretch_step_m, c.max_width_m)
+            grippers = {left: np.array([cx - width / 2, cy, z]),
+                        right: np.array([cx + width / 2, cy, z])}
+            sim.move(grippers, speed_m_s=c.lift_speed_m_s, on_frame=log)
+            sag = cloth_sag_m(sim, (left, right), grippers)
+        return width, sag

@@ -1,0 +1,90 @@
+"""Pick-and-place (one arm) and fold steps (one or two arms), against the Simulator protocol.
+
+Each picker: grasp its pick point, lift ``lift_height_m`` straight up, carry at that height to
+above its place point, lower to ``place_offset_m`` above it, release; then settle. With two
+pickers both move together.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.primitives._motion import FrameLog, assign_arms, check_reach, unreachable_result
+from garmentfw.primitives.config import FoldStepConfig, PickPlaceConfig
+from garmentfw.primitives.protocols import UnreachableActionError
+from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
+
+__all__ = ["FoldStep", "PickPlace", "carry"]
+
+
+def carry(sim: Simulator, action: PrimitiveAction, config: PickPlaceConfig | FoldStepConfig,
+          *, max_grasps: int, on_frame: FrameCallback | None) -> PrimitiveResult:
+    """Pick every grasp point, lift, carry, lower and release it at its place point."""
+    if action.places_world is None:
+        raise UnreachableActionError(f"a {action.kind.value} action needs places_world")
+    picks = action.picks_world
+    places = np.asarray(action.places_world, dtype=np.float64)
+    if not 1 <= len(picks) <= max_grasps:
+        raise UnreachableActionError(
+            f"{action.kind.value} takes 1 to {max_grasps} grasps, got {len(picks)}")
+    arms = assign_arms(sim, action)
+    if len(set(arms)) != len(arms):
+        raise UnreachableActionError(f"one arm assigned to two grasps: {arms}")
+    log = FrameLog(on_frame, keep=config.record_frames)
+    lift = np.array([0.0, 0.0, config.lift_height_m])
+    top = max(float(picks[:, 2].max()), float(places[:, 2].max())) + config.lift_height_m
+    waypoints = {}
+    for arm, pick, place in zip(arms, picks, places, strict=True):
+        over_pick = np.array([pick[0], pick[1], max(top, pick[2] + lift[2])])
+        over_place = np.array([place[0], place[1], over_pick[2]])
+        down = place + [0.0, 0.0, config.place_offset_m]
+        waypoints[arm] = np.stack([pick, over_pick, over_place, down])
+    if not check_reach(sim, waypoints, config.on_unreachable, action.kind.value):
+        return unreachable_result(sim, log, f"{action.kind.value} path")
+    counts = sim.grasp({arm: w[0] for arm, w in waypoints.items()})
+    speeds = (config.lift_speed_m_s, config.move_speed_m_s, config.lift_speed_m_s)
+    for leg, speed in zip((1, 2, 3), speeds, strict=True):
+        sim.move({arm: w[leg] for arm, w in waypoints.items()}, speed_m_s=speed, on_frame=log)
+    sim.release(tuple(arms))
+    sim.settle(max_time_s=config.settle_time_s, on_frame=log)
+    return PrimitiveResult(observation=sim.observe(), frames=tuple(log.frames),
+                           info={"grasped": dict(counts), "arms": list(arms), "wall_s": log.wall_s})
+
+
+class PickPlace:
+    """One arm picks a point and places it elsewhere.
+
+    Args:
+        config: Heights, speeds and the reachability policy.
+
+    """
+
+    kind = PrimitiveKind.PICK_PLACE
+
+    def __init__(self, config: PickPlaceConfig | None = None) -> None:
+        self.config = config or PickPlaceConfig()
+
+    def execute(self, sim: Simulator, action: PrimitiveAction, *,
+                on_frame: FrameCallback | None = None) -> PrimitiveResult:
+        """Run the pick-and-place (including settling) and observe the result."""
+        return carry(sim, action, self.config, max_grasps=1, on_frame=on_frame)
+
+
+class FoldStep:
+    """A folding heuristic's move: one or two arms pick and place at the same time.
+
+    Args:
+        config: Heights, speeds and the reachability policy.
+
+    """
+
+    kind = PrimitiveKind.FOLD_STEP
+
+    def __init__(self, config: FoldStepConfig | None = None) -> None:
+        self.config = config or FoldStepConfig()
+
+    def execute(self, sim: Simulator, action: PrimitiveAction, *,
+                on_frame: FrameCallback | None = None) -> PrimitiveResult:
+        """Run the fold move (including settling) and observe the result."""
+        return carry(sim, action, self.config, max_grasps=2, on_frame=on_frame)

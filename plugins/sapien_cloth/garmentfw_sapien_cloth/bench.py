@@ -1,0 +1,105 @@
+"""``garmentfw bench sim [--json]``: wall time of one fling and one pick-and-place, render time.
+
+Runs on the default observation (128x128) with the default long-sleeve training task 0
+(crumpled by the solver). Everything is warmed up first (shader and kernel compilation), then:
+one fling at the garment's two extreme mask points, including settling; one pick-and-place of
+the garment's topmost particle 0.15 m towards the table centre, including settling; and the
+median milliseconds of ``observe()`` (cloth mesh upload + RGB-D + segmentation) over 50 calls.
+Goals (issue 4): fling <= 1.0 s, pick-and-place <= 0.5 s, render <= 10 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+
+import numpy as np
+
+from garmentfw.types import Observation
+
+__all__ = ["extreme_mask_points", "main"]
+
+GOALS = {"fling_s": 1.0, "pick_place_s": 0.5, "render_ms": 10.0}
+
+
+def extreme_mask_points(observation: Observation) -> np.ndarray:
+    """World points (2, 3) of the garment's leftmost and rightmost mask pixels, metres.
+
+    The pixels are back-projected with their depth (:func:`garmentfw.camera.pixel_to_world`),
+    so the points lie on the cloth's top surface: two far-apart grasp points for a fling.
+    """
+    from garmentfw.camera import pixel_to_world
+
+    rows, cols = np.nonzero(observation.mask)
+    i, j = int(np.argmin(cols)), int(np.argmax(cols))
+    pixels = np.array([[rows[i], cols[i]], [rows[j], cols[j]]], dtype=float)
+    depth = observation.depth[rows[[i, j]], cols[[i, j]]]
+    return pixel_to_world(observation.camera, pixels, depth_m=depth)
+
+
+def measure(*, task_index: int = 0, render_calls: int = 50) -> dict[str, float]:
+    """Run the three measurements; returns the JSON fields (and a few extras)."""
+    from garmentfw.primitives import Fling, PickPlace
+    from garmentfw.tasks import make_task
+    from garmentfw.types import PrimitiveAction, PrimitiveKind
+    from garmentfw_sapien_cloth.simulator import SapienClothSimulator
+
+    sim = SapienClothSimulator()
+    try:
+        task = make_task("long_sleeve", "train", task_index)
+        first = sim.reset(task)  # compiles shaders and kernels
+        sim.observe()
+        fling = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_mask_points(first))
+        start = time.perf_counter()
+        result = Fling().execute(sim, fling)
+        fling_s = time.perf_counter() - start
+        fling_sim_s = result.observation.sim_time_s - first.sim_time_s
+        assert result.observation.state is not None  # this simulator always sets it
+        positions = result.observation.state.particle_positions
+        pick = positions[int(np.argmax(positions[:, 2]))].astype(float)
+        towards = -pick[:2] / max(float(np.linalg.norm(pick[:2])), 1e-6)
+        place = np.array([pick[0] + 0.15 * towards[0], pick[1] + 0.15 * towards[1], 0.0])
+        action = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None],
+                                 places_world=place[None])
+        before = sim.observe().sim_time_s
+        start = time.perf_counter()
+        result = PickPlace().execute(sim, action)
+        pick_place_s = time.perf_counter() - start
+        pick_place_sim_s = result.observation.sim_time_s - before
+        times = []
+        for _ in range(render_calls):
+            start = time.perf_counter()
+            sim.observe()
+            times.append(time.perf_counter() - start)
+        return {
+            "fling_s": fling_s,
+            "pick_place_s": pick_place_s,
+            "render_ms": 1000.0 * float(np.median(times)),
+            "fling_sim_s": fling_sim_s,
+            "pick_place_sim_s": pick_place_sim_s,
+            "particles": len(positions),
+        }
+    finally:
+        sim.close()
+
+
+def main(argv: list[str]) -> int:
+    """Entry point of ``garmentfw bench sim``."""
+    parser = argparse.ArgumentParser(prog="garmentfw bench sim", description=__doc__.split("\n")[0])
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--task", type=int, default=0, help="long-sleeve training task index")
+    args = parser.parse_args(argv)
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    result = measure(task_index=args.task)
+    if args.json:
+        print(json.dumps({k: round(v, 4) if isinstance(v, float) else v for k, v in result.items()}))
+        return 0
+    for key, goal in GOALS.items():
+        value = result[key]
+        verdict = "meets" if value <= goal else "misses"
+        print(f"{key:14s} {value:8.3f}   goal <= {goal:g} ({verdict}; {value / goal:.2f}x the goal)")
+    print(f"simulated: fling {result['fling_sim_s']:.2f} s, pick-and-place "
+          f"{result['pick_place_sim_s']:.2f} s; {result['particles']} particles")
+    return 0

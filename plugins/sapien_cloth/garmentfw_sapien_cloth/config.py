@@ -1,0 +1,105 @@
+"""Configuration of the SAPIEN cloth simulator (plain dataclasses; imports nothing heavy)."""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+
+__all__ = ["ArmsConfig", "CameraConfig", "ClothLookConfig", "SapienClothConfig", "UnreachableMode"]
+
+
+class UnreachableMode(enum.StrEnum):
+    """What the simulator does with a gripper path that an arm cannot follow."""
+
+    ERROR = "error"
+    """Raise :class:`garmentfw_sapien_cloth.robot.UnreachableError` before moving."""
+    FLAG = "flag"
+    """Move the picker anyway and report the path as unreachable."""
+
+
+@dataclass
+class CameraConfig:
+    """A top-down pinhole camera above the table."""
+
+    width: int = 128
+    """Image width, pixels."""
+    height: int = 128
+    """Image height, pixels."""
+    height_m: float = 2.0
+    """Height of the optical centre above the table top, metres (Cloth Funnels: 2 m)."""
+    fovy_rad: float = math.radians(39.6)
+    """Vertical field of view, radians (Cloth Funnels: 39.6 deg)."""
+    offset_xy_m: tuple[float, float] = (0.0, 0.0)
+    """Horizontal position of the optical centre, metres."""
+
+
+@dataclass
+class ArmsConfig:
+    """The two UR5 arms facing each other across the table."""
+
+    base_x_m: float = 0.765
+    """Distance of each arm base from the table centre along x, metres (left at -x, right at +x)."""
+    base_z_m: float = 0.0
+    """Height of the arm bases, metres (mounted on the table top)."""
+    tool_length_m: float = 0.16
+    """Distance from the UR5 flange (``tool0``) to the picker tip along the tool axis, metres
+    (about a Robotiq 2F-85 gripper)."""
+    ik_tolerance_m: float = 0.005
+    """Position error below which an IK solution counts as reaching its target, metres."""
+    ik_orientation_tolerance_rad: float = 0.1
+    """Tool-axis error below which the picker counts as pointing down, radians."""
+    path_step_m: float = 0.02
+    """Spacing of the IK samples along a gripper path when checking reachability, metres."""
+    unreachable: UnreachableMode = UnreachableMode.ERROR
+    """Reject (``error``) or move and flag (``flag``) a path an arm cannot follow."""
+
+
+@dataclass
+class ClothLookConfig:
+    """How the cloth is drawn: its colour is drawn uniformly from HSV ranges at every reset."""
+
+    hue: tuple[float, float] = (0.0, 1.0)
+    """Hue range in [0, 1]."""
+    saturation: tuple[float, float] = (0.4, 0.9)
+    """Saturation range in [0, 1]."""
+    value: tuple[float, float] = (0.5, 0.9)
+    """Value (brightness) range in [0, 1]."""
+
+
+@dataclass
+class SapienClothConfig:
+    """The SAPIEN dual-UR5 cloth simulator."""
+
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    """The observation camera."""
+    view_camera: CameraConfig = field(
+        default_factory=lambda: CameraConfig(width=640, height=480, fovy_rad=math.radians(45.0))
+    )
+    """A higher-resolution camera for pictures: its size and field of view (its pose comes from
+    ``view_camera_eye_m`` and ``view_camera_target_m``; ``height_m`` and ``offset_xy_m`` are
+    not used)."""
+    view_camera_eye_m: tuple[float, float, float] = (0.0, -1.9, 1.5)
+    """Position of the picture camera, metres; it looks at ``view_camera_target_m``."""
+    view_camera_target_m: tuple[float, float, float] = (0.0, 0.0, 0.2)
+    """Point the picture camera looks at, metres."""
+    arms: ArmsConfig = field(default_factory=ArmsConfig)
+    """The arms."""
+    cloth_look: ClothLookConfig = field(default_factory=ClothLookConfig)
+    """Cloth colour ranges."""
+    table_width_m: float = 1.53
+    """Table size along x (between the arms), metres (the paper: 1.53 m)."""
+    table_depth_m: float = 1.53
+    """Table size along y, metres."""
+    grasp_radius_m: float = 0.025
+    """Particles within this distance of a grasp point are attached, metres."""
+    frame_interval_s: float = 1.0 / 30.0
+    """Simulated time between dense frames reported while moving, seconds."""
+    settle_speed_m_s: float = 0.05
+    """The cloth is at rest when its fastest particle moves slower than this, metres per second."""
+    max_speed_m_s: float = 3.0
+    """Highest gripper speed accepted by ``move``, metres per second."""
+    crumple: bool = True
+    """Crumple the garment at reset (when the task has no cached initial positions)."""
+    solver_dt_s: float | None = None
+    """Cloth solver substep, seconds; None keeps the solver's default (1/600 s)."""

@@ -1,0 +1,200 @@
+"""The SAPIEN scene: table, two UR5 arms, lights, cameras and the cloth render mesh.
+
+SAPIEN draws; it simulates nothing here. The arms are kinematic (their joint angles are set from
+IK), and the cloth's vertices come from the cloth solver: each observation replaces the cloth's
+render shape with one built from the current particle positions (SAPIEN 3 has no CPU API to
+update a mesh's vertices in place).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import sapien
+
+from garmentfw.types import CameraModel
+from garmentfw_sapien_cloth.render import depth_from_position, sapien_camera_pose, vertex_normals
+from garmentfw_sapien_cloth.robot.kinematics import ur5_package_dir, ur5_urdf_path
+
+__all__ = ["ClothScene", "Picture"]
+
+_TABLE_RGBA = (0.55, 0.52, 0.48, 1.0)
+_TABLE_THICKNESS_M = 0.04
+_FLOOR_Z_M = -0.75
+
+
+@functools.cache
+def _renderer() -> sapien.render.SapienRenderer:
+    """The process's one renderer, kept alive on purpose.
+
+    SAPIEN drops its device (and compiled shaders, ~10 s to rebuild on lavapipe) when the last
+    scene goes; this reference keeps it.
+    """
+    return sapien.render.SapienRenderer()
+
+
+@dataclass(frozen=True, eq=False)
+class Picture:
+    """What a camera took: colour, depth and the cloth's segmentation mask."""
+
+    rgb: np.ndarray
+    """(H, W, 3) uint8 colour."""
+    depth: np.ndarray
+    """(H, W) float32 distance along the optical axis, metres."""
+    cloth_mask: np.ndarray
+    """(H, W) bool: pixels whose nearest surface is the cloth."""
+    arm_mask: np.ndarray
+    """(H, W) bool: pixels whose nearest surface belongs to an arm."""
+
+
+class ClothScene:
+    """Builds and draws the dual-UR5 table scene.
+
+    Args:
+        table_size_m: (x, y) size of the table top, metres; its top is at z = 0.
+        arm_bases: Arm name -> (base position (3,) metres, yaw about z in radians).
+        cameras: Camera name -> camera model (OpenCV frame, see :mod:`garmentfw.camera`).
+
+    """
+
+    def __init__(
+        self,
+        *,
+        table_size_m: tuple[float, float],
+        arm_bases: Mapping[str, tuple[np.ndarray, float]],
+        cameras: Mapping[str, CameraModel],
+    ) -> None:
+        _renderer()
+        self.scene = sapien.Scene()
+        self.scene.set_ambient_light([0.35, 0.35, 0.35])
+        self.scene.add_directional_light([0.3, 0.4, -1.0], [0.9, 0.9, 0.9], shadow=False)
+        self.scene.add_point_light([0.0, 0.0, 2.5], [0.6, 0.6, 0.6])
+        self._add_box("table", (0.0, 0.0, -_TABLE_THICKNESS_M / 2),
+                      (table_size_m[0] / 2, table_size_m[1] / 2, _TABLE_THICKNESS_M / 2), _TABLE_RGBA)
+        self._add_box("floor", (0.0, 0.0, _FLOOR_Z_M - 0.01), (4.0, 4.0, 0.01), (0.3, 0.3, 0.32, 1.0))
+        self.arms: dict[str, sapien.physx.PhysxArticulation] = {}
+        loader = self.scene.create_urdf_loader()
+        loader.fix_root_link = True
+        for name, (position, yaw) in arm_bases.items():
+            arm = loader.load(str(ur5_urdf_path()), package_dir=str(ur5_package_dir()))
+            arm.set_root_pose(sapien.Pose(np.asarray(position, np.float32),
+                                          _quat_z(float(yaw))))
+            arm.set_name(name)
+            self.arms[name] = arm
+        self._arm_ids = np.array(sorted(
+            link.entity.per_scene_id for arm in self.arms.values() for link in arm.links
+        ))
+        self._arm_bodies = [
+            body for arm in self.arms.values() for link in arm.links
+            if (body := link.entity.find_component_by_type(sapien.render.RenderBodyComponent))
+        ]
+        self._arms_shown = True
+        self.cameras = dict(cameras)
+        self._sapien_cameras: dict[str, sapien.render.RenderCameraComponent] = {}
+        for name, model in cameras.items():
+            self._sapien_cameras[name] = self._add_camera(name, model)
+        self._cloth = sapien.Entity()
+        self._cloth.set_name("cloth")
+        self._cloth_body: sapien.render.RenderBodyComponent | None = None
+        self._cloth_material = sapien.render.RenderMaterial(base_color=[0.8, 0.2, 0.2, 1.0],
+                                                            roughness=0.9, specular=0.1)
+        self._triangles: np.ndarray | None = None
+        self.scene.add_entity(self._cloth)
+        self.cloth_id = self._cloth.per_scene_id
+
+    def _add_box(self, name: str, centre: tuple[float, float, float],
+                 half: tuple[float, float, float], rgba: tuple[float, ...]) -> None:
+        builder = self.scene.create_actor_builder()
+        builder.add_box_visual(half_size=half, material=sapien.render.RenderMaterial(
+            base_color=list(rgba), roughness=0.9))
+        actor = builder.build_static(name=name)
+        actor.set_pose(sapien.Pose(centre))
+
+    def _add_camera(self, name: str, model: CameraModel) -> sapien.render.RenderCameraComponent:
+        fy = float(model.intrinsics[1, 1])
+        fovy = 2.0 * float(np.arctan(0.5 * model.height / fy))
+        camera = self.scene.add_camera(name, model.width, model.height, fovy, 0.05, 10.0)
+        camera.set_focal_lengths(float(model.intrinsics[0, 0]), fy)
+        # SAPIEN's principal point counts from the pixel corner; ours from the centre of pixel 0
+        camera.set_principal_point(float(model.intrinsics[0, 2]) + 0.5,
+                                   float(model.intrinsics[1, 2]) + 0.5)
+        pose = sapien_camera_pose(model)
+        camera.entity.set_pose(sapien.Pose(pose))
+        return camera
+
+    def set_cloth_mesh(self, triangles: np.ndarray, rgb: np.ndarray) -> None:
+        """Set the cloth's topology and colour (its vertices come with :meth:`set_cloth_vertices`).
+
+        Triangles are drawn from both sides (each is added twice, once per winding).
+        """
+        t = np.asarray(triangles, dtype=np.uint32)
+        self._triangles = np.concatenate([t, t[:, ::-1]])
+        self._cloth_material = sapien.render.RenderMaterial(
+            base_color=[*map(float, rgb), 1.0], roughness=0.9, specular=0.1)
+        if self._cloth_body is not None:
+            self._cloth.remove_component(self._cloth_body)
+            self._cloth_body = None
+
+    def set_cloth_vertices(self, vertices: np.ndarray) -> None:
+        """Replace the cloth's render shape with one at ``vertices`` (N, 3) metres."""
+        if self._triangles is None:
+            raise RuntimeError("set_cloth_mesh must be called before set_cloth_vertices")
+        v = np.asarray(vertices, dtype=np.float32)
+        half = len(self._triangles) // 2
+        normals = vertex_normals(v, self._triangles[:half])
+        # one copy of the vertices per side, so each side has normals facing its viewer
+        verts = np.concatenate([v, v])
+        norms = np.concatenate([normals, -normals])
+        tris = np.concatenate([self._triangles[:half], self._triangles[half:] + len(v)])
+        shape = sapien.render.RenderShapeTriangleMesh(
+            verts, tris.astype(np.uint32), norms, np.zeros((len(verts), 2), np.float32),
+            self._cloth_material)
+        body = sapien.render.RenderBodyComponent()
+        body.attach(shape)
+        if self._cloth_body is not None:
+            self._cloth.remove_component(self._cloth_body)
+        self._cloth.add_component(body)
+        self._cloth_body = body
+
+    def set_joint_positions(self, joints: Mapping[str, np.ndarray]) -> None:
+        """Set each named arm's six joint angles, radians."""
+        for name, q in joints.items():
+            self.arms[name].set_qpos(np.asarray(q, dtype=np.float32))
+
+    def show_arms(self, shown: bool) -> None:
+        """Draw the arms or leave them out of the next pictures."""
+        if shown == self._arms_shown:
+            return
+        for body in self._arm_bodies:
+            body.visibility = 1.0 if shown else 0.0
+        self._arms_shown = shown
+
+    def take(self, camera: str, *, with_arms: bool = True) -> Picture:
+        """Render the named camera, with or without the arms."""
+        self.show_arms(with_arms)
+        self.scene.update_render()
+        cam = self._sapien_cameras[camera]
+        cam.take_picture()
+        rgba = cam.get_picture("Color")
+        position = cam.get_picture("Position")
+        segmentation = cam.get_picture("Segmentation")
+        rgb = np.clip(rgba[..., :3] * 255.0 + 0.5, 0, 255).astype(np.uint8)
+        actor_id = segmentation[..., 1]
+        return Picture(
+            rgb=rgb,
+            depth=depth_from_position(position),
+            cloth_mask=actor_id == self.cloth_id,
+            arm_mask=np.isin(actor_id, self._arm_ids),
+        )
+
+    def close(self) -> None:
+        """Drop the SAPIEN scene."""
+        self.scene.clear()
+        self._sapien_cameras.clear()
+
+
+def _quat_z(yaw: float) -> np.ndarray:
+    return np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)], dtype=np.float32)

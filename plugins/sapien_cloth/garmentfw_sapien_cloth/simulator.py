@@ -1,0 +1,335 @@
+"""The SAPIEN cloth simulator: the cloth solver, two kinematic UR5 arms and RGB-D rendering.
+
+Implements :class:`garmentfw.core.Simulator`. The cloth solver moves the particles; each arm's
+picker drives the particles it grasped along straight lines, and the arm's joints follow the
+picker by IK along the same path (joint angles are part of every observation and frame). The
+observation camera draws the table and the cloth only: a real rig parks its arms outside the
+view before taking the picture, and here the arms are simply left out of that render (they are
+drawn by the view camera).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from garmentfw.camera import pixel_to_world, top_down_camera
+from garmentfw.core.simulator import FrameCallback
+from garmentfw.errors import GarmentfwError, SimulationError
+from garmentfw.types import (
+    CameraModel,
+    Frame,
+    GarmentTarget,
+    Observation,
+    PrivilegedState,
+    TaskSpec,
+)
+from garmentfw_sapien_cloth.config import CameraConfig, SapienClothConfig, UnreachableMode
+from garmentfw_sapien_cloth.render import sample_cloth_rgb
+from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics, UnreachableError
+
+__all__ = ["SapienClothSimulator", "camera_model", "look_at_camera"]
+
+OBSERVATION = "top"
+VIEW = "view"
+
+
+def camera_model(config: CameraConfig) -> CameraModel:
+    """The observation camera described by ``config`` (a top-down pinhole camera)."""
+    camera = top_down_camera(width=config.width, height=config.height, height_m=config.height_m,
+                             fovy_rad=config.fovy_rad)
+    pose = np.array(camera.world_from_camera)
+    pose[:2, 3] = config.offset_xy_m
+    return dataclasses.replace(camera, world_from_camera=pose)
+
+
+def look_at_camera(config: CameraConfig, eye: tuple[float, float, float],
+                   target: tuple[float, float, float]) -> CameraModel:
+    """A pinhole camera at ``eye`` looking at ``target`` (metres), image rows pointing down."""
+    base = camera_model(config)
+    forward = np.asarray(target, float) - np.asarray(eye, float)
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    down = np.cross(forward, right)
+    pose = np.eye(4)
+    pose[:3, :3] = np.stack([right, down, forward], axis=1)
+    pose[:3, 3] = eye
+    return dataclasses.replace(base, world_from_camera=pose)
+
+
+class SapienClothSimulator:
+    """Dual-UR5 garment simulator on SAPIEN 3 with the plugin's XPBD cloth solver.
+
+    Args:
+        config: Simulator settings (defaults if None).
+
+    """
+
+    arms: tuple[str, ...] = ("left", "right")
+
+    def __init__(self, config: SapienClothConfig | None = None) -> None:
+        from garmentfw_sapien_cloth.scene import ClothScene  # sapien is heavy: import on use
+
+        self.config = config or SapienClothConfig()
+        c = self.config
+        self.camera = camera_model(c.camera)
+        self.view_camera = look_at_camera(c.view_camera, c.view_camera_eye_m,
+                                          c.view_camera_target_m)
+        bases = {"left": (np.array([-c.arms.base_x_m, 0.0, c.arms.base_z_m]), 0.0),
+                 "right": (np.array([c.arms.base_x_m, 0.0, c.arms.base_z_m]), math.pi)}
+        self.kinematics = {
+            name: ArmKinematics(tuple(base), yaw, tool_length_m=c.arms.tool_length_m,
+                                tolerance_m=c.arms.ik_tolerance_m,
+                                axis_tolerance_rad=c.arms.ik_orientation_tolerance_rad)
+            for name, (base, yaw) in bases.items()
+        }
+        self.scene = ClothScene(table_size_m=(c.table_width_m, c.table_depth_m), arm_bases=bases,
+                                cameras={OBSERVATION: self.camera, VIEW: self.view_camera})
+        self._joints = {arm: PARK_Q.copy() for arm in self.arms}
+        self._park_tips = {arm: self.kinematics[arm].tip_pose(PARK_Q)[0] for arm in self.arms}
+        self._grippers = dict(self._park_tips)
+        self._reach: dict[tuple[str, float], tuple[float, float]] = {}
+        self._models: dict[tuple, Any] = {}
+        self._targets: dict[tuple, GarmentTarget] = {}
+        # set by reset(); Any because they are None until then (_require_task guards)
+        self._task: Any = None
+        self._mesh: Any = None
+        self._solver: Any = None
+        self._cloth_state: Any = None
+        self._control: Any = None
+        self._target: GarmentTarget | None = None
+        self.unreachable_paths: list[str] = []
+        """Arms whose last commanded path was unreachable (``flag`` mode), since the last reset."""
+
+    # -- task ----------------------------------------------------------------------------------
+    def reset(self, task: TaskSpec) -> Observation:
+        """Load the task's garment in its crumpled initial state (cached or simulated)."""
+        from garmentfw.garments import build_mesh, target
+        from garmentfw_sapien_cloth.solver import (
+            ClothControl,
+            ClothSolver,
+            SolverConfig,
+            model_from_mesh,
+        )
+
+        mesh = build_mesh(task.garment)
+        g = task.garment
+        shape = (g.category.value, g.shape_id, tuple(sorted(g.params.items())), g.resolution_m)
+        model_key = (shape, float(task.mass_kg), float(task.stiffness))
+        if model_key not in self._models:
+            solver_config = SolverConfig(thickness_m=mesh.layer_gap_m)
+            if self.config.solver_dt_s is not None:
+                solver_config = dataclasses.replace(solver_config, dt_s=self.config.solver_dt_s)
+            self._models[model_key] = model_from_mesh(
+                mesh, mass_kg=task.mass_kg, stiffness=task.stiffness, config=solver_config,
+                label=task.task_id)
+        solver = ClothSolver(dataclasses.replace(self._models[model_key], label=task.task_id))
+        if shape not in self._targets:
+            self._targets[shape] = target(mesh, self.camera)
+        for cache in (self._models, self._targets):  # a few recent garments, oldest out first
+            while len(cache) > 8:
+                cache.pop(next(iter(cache)))
+        if task.initial_positions is not None:
+            positions = np.asarray(task.initial_positions, dtype=np.float64)
+        elif self.config.crumple:
+            from garmentfw_sapien_cloth.solver import crumple_state
+
+            crumpler = ClothSolver(solver.model)  # its own work buffers, the same static model
+            positions = crumple_state(task, solver=crumpler).positions
+        else:
+            positions = mesh.rest_positions
+        self._task, self._mesh, self._solver = task, mesh, solver
+        self._cloth_state = solver.state(positions)
+        self._control = ClothControl()
+        self._target = self._targets[shape]
+        rng = np.random.default_rng(task.seed)
+        look = self.config.cloth_look
+        self.scene.set_cloth_mesh(mesh.triangles,
+                                  sample_cloth_rgb(rng, look.hue, look.saturation, look.value))
+        self._joints = {arm: PARK_Q.copy() for arm in self.arms}
+        self._grippers = dict(self._park_tips)
+        self.unreachable_paths = []
+        return self.observe()
+
+    def _require_task(self) -> None:
+        if self._cloth_state is None:
+            raise GarmentfwError("the simulator has no garment yet; call reset(task) first")
+
+    # -- observation ---------------------------------------------------------------------------
+    def observe(self) -> Observation:
+        """Render the top-down RGB-D observation of the current state."""
+        self._require_task()
+        self.scene.set_cloth_vertices(self._cloth_state.positions)
+        picture = self.scene.take(OBSERVATION, with_arms=False)
+        return Observation(
+            rgb=picture.rgb, depth=picture.depth, mask=picture.cloth_mask, camera=self.camera,
+            state=self.state(), joint_positions=self.joint_positions(),
+            sim_time_s=float(self._cloth_state.time_s), target=self._target,
+        )
+
+    def render_view(self) -> np.ndarray:
+        """(H, W, 3) uint8 picture from the view camera, arms included (for figures)."""
+        self._require_task()
+        self.scene.set_joint_positions(self._joints)
+        self.scene.set_cloth_vertices(self._cloth_state.positions)
+        return self.scene.take(VIEW, with_arms=True).rgb
+
+    def state(self) -> PrivilegedState:
+        """Particle positions and velocities, and keypoint positions (metres, m/s)."""
+        self._require_task()
+        positions = self._cloth_state.positions.astype(np.float32)
+        keypoints = self._mesh.keypoint_positions(self._cloth_state.positions)
+        return PrivilegedState(particle_positions=positions, keypoints=keypoints,
+                               particle_velocities=self._cloth_state.velocities.astype(np.float32))
+
+    def joint_positions(self) -> dict[str, np.ndarray]:
+        """Arm name -> six joint angles, radians."""
+        return {arm: q.copy() for arm, q in self._joints.items()}
+
+    def gripper_positions(self) -> dict[str, np.ndarray]:
+        """Arm name -> picker tip position, metres."""
+        return {arm: p.copy() for arm, p in self._grippers.items()}
+
+    # -- reachability --------------------------------------------------------------------------
+    def reach_interval(self, arm: str, height_m: float = 0.0) -> tuple[float, float]:
+        """(min, max) horizontal distance from ``arm``'s base it reaches at ``height_m``, metres."""
+        key = (arm, round(float(height_m), 3))
+        if key not in self._reach:
+            self._reach[key] = self.kinematics[arm].reach_interval(float(height_m))
+        return self._reach[key]
+
+    def reachability_map(self, arm: str, *, height_m: float = 0.0) -> np.ndarray:
+        """(H, W) bool map of the observation pixels whose table point ``arm`` can reach.
+
+        A pixel is reachable when the picker can be at its table point raised to ``height_m``
+        with the tool pointing down (IK within joint limits).
+        """
+        rows, cols = np.mgrid[0: self.camera.height, 0: self.camera.width]
+        world = pixel_to_world(self.camera, np.stack([rows, cols], -1).astype(float))
+        base = self.kinematics[arm].base.translation
+        distance = np.linalg.norm(world[..., :2] - base[:2], axis=-1)
+        r_min, r_max = self.reach_interval(arm, height_m)
+        return (distance >= r_min) & (distance <= r_max)
+
+    def reachable(self, paths: Mapping[str, np.ndarray]) -> dict[str, bool]:
+        """Whether each arm can follow its polyline path (K, 3) metres within joint limits."""
+        return {arm: bool(self._plan(arm, np.asarray(points, float))[2].all())
+                for arm, points in paths.items()}
+
+    def _plan(self, arm: str, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """IK along a polyline sampled every ``path_step_m``: (samples, joints, ok)."""
+        step = self.config.arms.path_step_m
+        samples = [points[:1]]
+        for a, b in itertools.pairwise(points):
+            count = max(1, math.ceil(float(np.linalg.norm(b - a)) / step))
+            samples.append(a + (b - a) * (np.arange(1, count + 1)[:, None] / count))
+        dense = np.concatenate(samples)
+        q, ok = self.kinematics[arm].solve_path(dense, self._joints[arm])
+        return dense, q, ok
+
+    def _check(self, arm: str, ok: np.ndarray, what: str) -> None:
+        if ok.all():
+            return
+        if self.config.arms.unreachable == UnreachableMode.ERROR:
+            raise UnreachableError(
+                f"the {arm} arm cannot {what} within its joint limits; choose points within "
+                f"reach (see reachability_map) or set arms.unreachable=flag")
+        self.unreachable_paths.append(arm)
+
+    # -- grippers ------------------------------------------------------------------------------
+    def grasp(self, points_world: Mapping[str, np.ndarray]) -> Mapping[str, int]:
+        """Lower each picker at the point's (x, y) onto the cloth and grasp what it touches.
+
+        The picker stops on the highest particle within ``grasp_radius_m`` of the vertical
+        line through the point, and grasps the particles within that radius of its tip.
+        """
+        self._require_task()
+        positions = self._cloth_state.positions
+        counts: dict[str, int] = {}
+        radius = self.config.grasp_radius_m
+        for arm, point in points_world.items():
+            p = np.asarray(point, dtype=np.float64).reshape(3).copy()
+            near = np.linalg.norm(positions[:, :2] - p[:2], axis=1) <= radius
+            if near.any():
+                p[2] = float(positions[near, 2].max())
+            _dense, q, ok = self._plan(arm, p[None])
+            self._check(arm, ok, f"reach the grasp point {np.round(p, 3).tolist()}")
+            self._joints[arm] = q[-1]
+            self._grippers[arm] = p
+            grasp = self._control.attach(arm, self._cloth_state, p, radius)
+            counts[arm] = len(grasp.indices)
+        return counts
+
+    def move(self, targets_world: Mapping[str, np.ndarray], *, speed_m_s: float,
+             on_frame: FrameCallback | None = None) -> None:
+        """Move the named pickers in straight lines to their targets at ``speed_m_s``.
+
+        All named pickers start and arrive together (the slowest sets the duration); their
+        grasped particles follow and the cloth is simulated throughout.
+        """
+        self._require_task()
+        if not 0.0 < speed_m_s <= self.config.max_speed_m_s:
+            raise GarmentfwError(f"speed {speed_m_s} m/s outside (0, {self.config.max_speed_m_s}]"
+                                 " m/s; pick a slower move")
+        starts = {arm: self._grippers[arm].copy() for arm in targets_world}
+        ends = {arm: np.asarray(t, dtype=np.float64).reshape(3) for arm, t in targets_world.items()}
+        plans = {}
+        for arm in targets_world:
+            _dense, q, ok = self._plan(arm, np.stack([starts[arm], ends[arm]]))
+            self._check(arm, ok, f"follow the path {np.round(starts[arm], 3).tolist()} -> "
+                        f"{np.round(ends[arm], 3).tolist()}")
+            plans[arm] = q
+        distance = max(float(np.linalg.norm(ends[a] - starts[a])) for a in targets_world)
+        dt = self._solver.model.config.dt_s
+        steps = max(1, math.ceil(distance / speed_m_s / dt))
+        frame_every = max(1, round(self.config.frame_interval_s / dt))
+        for k in range(1, steps + 1):
+            s = k / steps
+            for arm in targets_world:
+                self._grippers[arm] = starts[arm] + s * (ends[arm] - starts[arm])
+                if arm in self._control.grasps:
+                    self._control.drive(arm, self._grippers[arm])
+            self._solver.step(self._cloth_state, self._cloth_state, self._control)
+            if k % frame_every == 0 or k == steps:
+                for arm, q in plans.items():
+                    self._joints[arm] = q[min(len(q) - 1, round(s * (len(q) - 1)))]
+                if on_frame is not None:
+                    on_frame(self._frame())
+
+    def release(self, arms: tuple[str, ...] | None = None) -> None:
+        """Open the pickers of ``arms`` (all when None)."""
+        self._require_task()
+        for arm in self.arms if arms is None else arms:
+            self._control.release(arm)
+
+    def settle(self, *, max_time_s: float, on_frame: FrameCallback | None = None) -> None:
+        """Simulate until the fastest particle is slower than ``settle_speed_m_s``."""
+        self._require_task()
+        dt = self._solver.model.config.dt_s
+        frame_every = max(1, round(self.config.frame_interval_s / dt))
+        check_every = max(1, round(0.02 / dt))
+        for k in range(1, max(1, round(max_time_s / dt)) + 1):
+            self._solver.step(self._cloth_state, self._cloth_state, self._control)
+            if on_frame is not None and k % frame_every == 0:
+                on_frame(self._frame())
+            if (k % check_every == 0 and k * dt >= 0.05
+                    and self._cloth_state.max_speed() < self.config.settle_speed_m_s):
+                break
+        if not np.isfinite(self._cloth_state.positions).all():
+            raise SimulationError(f"cloth of task {self._task.task_id} has NaN after settling")
+
+    def _frame(self) -> Frame:
+        return Frame(sim_time_s=float(self._cloth_state.time_s),
+                     particle_positions=self._cloth_state.positions.astype(np.float32),
+                     gripper_positions=self.gripper_positions(),
+                     joint_positions=self.joint_positions())
+
+    def close(self) -> None:
+        """Release the renderer."""
+        self.scene.close()

@@ -1,0 +1,138 @@
+"""Scene, rendering, kinematics and reachability of the SAPIEN cloth simulator (real SAPIEN)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from garmentfw_sapien_cloth.config import SapienClothConfig
+from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics
+from garmentfw_sapien_cloth.simulator import VIEW, SapienClothSimulator
+
+from garmentfw.camera import pixel_to_world, world_to_pixel
+from garmentfw.garments import build_mesh, default_spec
+from garmentfw.garments.raster import rasterize_triangles
+from garmentfw.types import TaskSpec
+
+
+@pytest.fixture(scope="module")
+def sim():
+    simulator = SapienClothSimulator(SapienClothConfig(crumple=False))
+    yield simulator
+    simulator.close()
+
+
+def flat_task(category: str = "long_sleeve", *, seed: int = 0, shift=(0.0, 0.0, 0.0)) -> TaskSpec:
+    spec = default_spec(category)
+    rest = build_mesh(spec).rest_positions + np.asarray(shift, np.float32)
+    return TaskSpec(task_id=f"{category}/flat/{seed}", seed=seed, garment=spec,
+                    initial_positions=rest)
+
+
+def projected_mask(observation) -> np.ndarray:
+    mesh = build_mesh(default_spec("long_sleeve"))
+    pixels = world_to_pixel(observation.camera, observation.state.particle_positions)
+    return rasterize_triangles(pixels, mesh.triangles, observation.mask.shape)
+
+
+def test_bare_table_depth_is_camera_height(sim):
+    observation = sim.reset(flat_task(shift=(10.0, 0.0, 0.0)))  # cloth far outside the view
+    assert not observation.mask.any()
+    height = sim.config.camera.height_m
+    np.testing.assert_allclose(observation.depth, height, atol=1e-4)
+
+
+def test_flat_mask_matches_projected_particles_and_target(sim):
+    observation = sim.reset(flat_task())
+    rendered = int(observation.mask.sum())
+    projected = int(projected_mask(observation).sum())
+    assert abs(rendered - projected) <= 0.03 * projected
+    assert abs(rendered - int(observation.target.mask.sum())) <= 0.03 * projected
+    # the cloth lies on the table: its depth is the camera height minus the layer heights
+    cloth_depth = observation.depth[observation.mask]
+    assert cloth_depth.min() > 2.0 - 0.03 and cloth_depth.max() < 2.0
+
+
+def test_crumpled_mask_matches_projected_particles(sim):
+    rng = np.random.default_rng(3)
+    mesh = build_mesh(default_spec("long_sleeve"))
+    folded = mesh.rest_positions.copy()  # a fold: the left half laid over the right, lifted
+    left = folded[:, 0] < 0
+    folded[left, 0] *= -1.0
+    folded[left, 2] += 0.03
+    folded[:, 2] += rng.uniform(0.0, 0.02, len(folded)).astype(np.float32)
+    task = dataclasses.replace(flat_task(), initial_positions=folded)
+    observation = sim.reset(task)
+    rendered = int(observation.mask.sum())
+    projected = int(projected_mask(observation).sum())
+    assert abs(rendered - projected) <= 0.03 * projected
+
+
+def test_same_seed_same_images_other_seed_other_colour(sim):
+    a = sim.reset(flat_task(seed=5))
+    b = sim.reset(flat_task(seed=5))
+    np.testing.assert_array_equal(a.rgb, b.rgb)
+    np.testing.assert_array_equal(a.depth, b.depth)
+    np.testing.assert_array_equal(a.mask, b.mask)
+    c = sim.reset(flat_task(seed=6))
+    colour_a = a.rgb[a.mask].mean(axis=0)
+    colour_c = c.rgb[c.mask].mean(axis=0)
+    assert np.abs(colour_a - colour_c).max() > 5.0
+
+
+def test_observation_fields(sim):
+    observation = sim.reset(flat_task())
+    assert observation.rgb.shape == (128, 128, 3) and observation.depth.dtype == np.float32
+    assert set(observation.joint_positions) == {"left", "right"}
+    assert set(observation.state.keypoints) >= {"left_shoulder", "right_shoulder"}
+    assert observation.target is not None and observation.target.mask.shape == (128, 128)
+
+
+def test_parked_arms_stay_off_the_workspace_and_show_in_the_view(sim):
+    sim.reset(flat_task())
+    sim.scene.set_joint_positions({arm: PARK_Q for arm in sim.arms})
+    top = sim.scene.take("top", with_arms=True)
+    rows, cols = np.nonzero(top.arm_mask)
+    world = pixel_to_world(sim.camera, np.stack([rows, cols], 1).astype(float))
+    assert np.all(np.abs(world[:, 0]) > 0.65)  # only the fixed bases, at the image edges
+    assert not (top.arm_mask & top.cloth_mask).any()
+    assert sim.scene.take(VIEW, with_arms=True).arm_mask.sum() > 1000
+
+
+def test_ik_follows_a_path_within_limits():
+    arm = ArmKinematics((0.765, 0.0, 0.0), np.pi)
+    path = np.linspace([0.3, -0.2, 0.03], [0.2, 0.3, 0.6], 30)
+    q, ok = arm.solve_path(path)
+    assert ok.all()
+    assert np.all(q >= arm.lower - 1e-9) and np.all(q <= arm.upper + 1e-9)
+    tips = np.array([arm.tip_pose(qi)[0] for qi in q])
+    assert np.abs(tips - path).max() < 0.005
+    assert np.abs(np.diff(q, axis=0)).max() < 0.3  # a continuous joint trajectory
+    assert arm.tip_pose(q[0])[1][2] < -0.99  # tool points down at the table
+
+
+def test_reachability_map_matches_ik(sim):
+    height = 0.03
+    right = sim.reachability_map("right", height_m=height)
+    left = sim.reachability_map("left", height_m=height)
+    assert right.shape == (128, 128)
+    assert right[:, 100].all() and not right[:, 0].any()  # near its base, not across the table
+    rows, cols = np.mgrid[0:128, 0:128]
+    table = pixel_to_world(sim.camera, np.stack([rows, cols], -1).astype(float))
+    central = np.linalg.norm(table[..., :2], axis=-1) < 0.4
+    assert (left | right)[central].all()  # together they cover the middle of the table
+    assert (left & right)[central].mean() > 0.3  # where a fling can use both
+    assert np.array_equal(left, right[:, ::-1])  # mirror-symmetric rig
+    rng = np.random.default_rng(0)
+    pixels = rng.integers(0, 128, (25, 2))
+    arm = sim.kinematics["right"]
+    base = arm.base.translation[:2]
+    r_min, r_max = sim.reach_interval("right", height)
+    for row, col in pixels:
+        point = pixel_to_world(sim.camera, np.array([row, col], float))
+        distance = np.linalg.norm(point[:2] - base)
+        if min(abs(distance - r_min), abs(distance - r_max)) < 0.015:
+            continue  # within the sweep's resolution of the boundary
+        point[2] = height
+        assert arm.solve(point, None, iterations=150).ok == right[row, col], (row, col)
