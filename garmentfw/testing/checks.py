@@ -140,7 +140,7 @@ def check_simulator(make_sim: Callable[[], Simulator], task: TaskSpec) -> None:
 def _exercise_grippers(sim: Simulator) -> None:
     positions = sim.state().particle_positions
     arm = sim.arms[0]
-    point = positions[int(np.argmax(positions[:, 0]))]
+    point = positions[int(np.argmin(np.linalg.norm(positions[:, :2], axis=1)))]  # both arms reach the centre
     counts = sim.grasp({arm: point})
     _expect(counts.get(arm, 0) > 0, f"grasping on a particle at {point} attached nothing")
     sim.move({arm: point + np.array([0.0, 0.0, 0.2])}, speed_m_s=0.5)

@@ -95,6 +95,7 @@ class SapienClothSimulator:
         self._park_tips = {arm: self.kinematics[arm].tip_pose(PARK_Q)[0] for arm in self.arms}
         self._grippers = dict(self._park_tips)
         self._reach: dict[tuple[str, float], tuple[float, float]] = {}
+        self._reach_maps: dict[str, np.ndarray] | None = None
         self._models: dict[tuple, Any] = {}
         self._targets: dict[tuple, GarmentTarget] = {}
         # set by reset(); Any because they are None until then (_require_task guards)
@@ -170,8 +171,21 @@ class SapienClothSimulator:
         return Observation(
             rgb=picture.rgb, depth=picture.depth, mask=picture.cloth_mask, camera=self.camera,
             state=self.state(), joint_positions=self.joint_positions(),
-            sim_time_s=float(self._cloth_state.time_s), target=self._target,
+            link_poses=self.link_poses(), sim_time_s=float(self._cloth_state.time_s),
+            target=self._target, reach_maps=self.reach_maps(),
         )
+
+    def reach_maps(self) -> dict[str, np.ndarray]:
+        """Arm name -> reachability map at the grasp height (computed once, then cached)."""
+        if self._reach_maps is None:
+            height = self.config.reach_map_height_m
+            self._reach_maps = {arm: self.reachability_map(arm, height_m=height) for arm in self.arms}
+        return self._reach_maps
+
+    def link_poses(self) -> dict[str, np.ndarray]:
+        """``<arm>/<joint frame>`` -> 4x4 world pose of every arm link frame, metres."""
+        return {f"{arm}/{name}": pose for arm in self.arms
+                for name, pose in self.kinematics[arm].link_poses(self._joints[arm]).items()}
 
     def render_view(self) -> np.ndarray:
         """(H, W, 3) uint8 picture from the view camera, arms included (for figures)."""
@@ -186,7 +200,8 @@ class SapienClothSimulator:
         positions = self._cloth_state.positions.astype(np.float32)
         keypoints = self._mesh.keypoint_positions(self._cloth_state.positions)
         return PrivilegedState(particle_positions=positions, keypoints=keypoints,
-                               particle_velocities=self._cloth_state.velocities.astype(np.float32))
+                               particle_velocities=self._cloth_state.velocities.astype(np.float32),
+                               triangles=self._mesh.triangles)
 
     def joint_positions(self) -> dict[str, np.ndarray]:
         """Arm name -> six joint angles, radians."""
@@ -328,7 +343,7 @@ class SapienClothSimulator:
         return Frame(sim_time_s=float(self._cloth_state.time_s),
                      particle_positions=self._cloth_state.positions.astype(np.float32),
                      gripper_positions=self.gripper_positions(),
-                     joint_positions=self.joint_positions())
+                     joint_positions=self.joint_positions(), link_poses=self.link_poses())
 
     def close(self) -> None:
         """Release the renderer."""

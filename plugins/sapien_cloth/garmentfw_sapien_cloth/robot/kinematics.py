@@ -126,6 +126,14 @@ class ArmKinematics:
         tip, _ = self.tip_pose(q)
         return np.array([self.base.translation, *joints, tip])
 
+    def link_poses(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Joint frame name -> 4x4 world pose (metres) of each of the six joints, then the tool."""
+        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
+        poses = {self.model.names[i]: (self.base * self.data.oMi[i]).homogeneous
+                 for i in range(1, self.model.njoints)}
+        poses["tool0"] = (self.base * self.data.oMf[self.tool_frame]).homogeneous
+        return poses
+
     def solve(self, target_m: np.ndarray, q0: np.ndarray | None = None, *,
               iterations: int = 60, damping: float = 1e-3) -> IKResult:
         """Damped least-squares IK for the tip at ``target_m`` (world, metres).
