@@ -1,0 +1,121 @@
+"""Stored task sets: compact ``.npz`` files with SHA-256 checksums, and their loader.
+
+A task set file holds, per task, the generator inputs (category, split, difficulty, index) and
+the settled initial particle positions quantised to int16 steps of ``QUANTUM_M``. The task specs
+themselves are regenerated from the inputs by :func:`garmentfw.tasks.make_task`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from garmentfw.errors import ConfigError
+from garmentfw.tasks.generate import make_task
+from garmentfw.types import TaskSpec
+
+__all__ = ["CHECKSUMS", "QUANTUM_M", "dataset_dir", "load_task_set", "save_task_set", "sha256"]
+
+QUANTUM_M = 5e-5
+"""Quantisation step of stored positions, metres (int16 covers +-1.6 m)."""
+CHECKSUMS = "checksums.json"
+"""Name of the checksum file beside the task sets."""
+_FORMAT = 1
+
+
+def dataset_dir() -> Path:
+    """The ``datasets/`` folder of the source tree (the shipped test sets)."""
+    return Path(__file__).resolve().parents[2] / "datasets"
+
+
+def sha256(path: Path) -> str:
+    """Hex SHA-256 of a file."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def set_name(category: str, split: str = "test", difficulty: str = "hard") -> str:
+    """File name of a task set."""
+    return f"{category}_{split}_{difficulty}.npz"
+
+
+def save_task_set(path: Path, tasks: Sequence[TaskSpec], positions: Sequence[np.ndarray],
+                  indices: Sequence[int]) -> str:
+    """Write a task set and record its checksum in ``checksums.json`` beside it.
+
+    Args:
+        path: Output ``.npz`` path.
+        tasks: The tasks (all of one category, split and difficulty).
+        positions: (N, 3) settled initial positions per task, metres.
+        indices: Generator index of each task.
+
+    Returns:
+        The file's SHA-256.
+
+    """
+    path = Path(path)
+    first = tasks[0]
+    meta = {"format": _FORMAT, "category": first.garment.category.value,
+            "split": first.garment.split, "difficulty": first.difficulty,
+            "resolution_m": first.garment.resolution_m, "indices": [int(i) for i in indices],
+            "task_ids": [t.task_id for t in tasks], "quantum_m": QUANTUM_M}
+    flat = np.concatenate([np.asarray(p, np.float64) for p in positions])
+    if np.abs(flat).max() >= 32767 * QUANTUM_M:
+        raise ConfigError("positions exceed the +-1.6 m range of the task set format")
+    counts = np.array([len(p) for p in positions], np.int32)
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez_compressed(tmp, meta=np.frombuffer(json.dumps(meta).encode(), np.uint8),
+                        counts=counts, positions=np.round(flat / QUANTUM_M).astype(np.int16))
+    tmp.replace(path)
+    digest = sha256(path)
+    sums_path = path.parent / CHECKSUMS
+    sums = json.loads(sums_path.read_text()) if sums_path.exists() else {}
+    sums[path.name] = digest
+    sums_path.write_text(json.dumps(dict(sorted(sums.items())), indent=1) + "\n")
+    return digest
+
+
+def load_task_set(path: Path, *, verify: bool = True) -> list[TaskSpec]:
+    """Load a stored task set as TaskSpecs with ``initial_positions`` set.
+
+    Raises:
+        ConfigError: Missing file, checksum mismatch (a corrupt or edited file; restore it from
+            version control or regenerate it with ``python -m garmentfw_sapien_cloth.solver.testsets``),
+            or a file whose meshes no longer match the garment templates.
+
+    """
+    path = Path(path)
+    if not path.exists():
+        raise ConfigError(f"task set {path.name} not found in {path.parent.name}/; "
+                          "regenerate it with `python -m garmentfw_sapien_cloth.solver.testsets`")
+    if verify:
+        sums_path = path.parent / CHECKSUMS
+        sums = json.loads(sums_path.read_text()) if sums_path.exists() else {}
+        expected, actual = sums.get(path.name), sha256(path)
+        if expected != actual:
+            raise ConfigError(
+                f"checksum mismatch for task set {path.name}: expected {expected}, got "
+                f"{actual[:16]}...; the file is corrupt or was edited: restore it from version "
+                "control or regenerate it with `python -m garmentfw_sapien_cloth.solver.testsets`")
+    with np.load(path) as data:
+        meta = json.loads(bytes(data["meta"]).decode())
+        counts, quantised = data["counts"], data["positions"]
+    offsets = np.concatenate([[0], np.cumsum(counts)])
+    tasks = []
+    for k, index in enumerate(meta["indices"]):
+        task = make_task(meta["category"], meta["split"], index, difficulty=meta["difficulty"],
+                         resolution_m=meta["resolution_m"])
+        pos = (quantised[offsets[k]: offsets[k + 1]].astype(np.float64)
+               * meta["quantum_m"]).astype(np.float32)
+        from garmentfw.garments import build_mesh
+
+        if build_mesh(task.garment).particle_count != len(pos):
+            raise ConfigError(f"task set {path.name}: task {task.task_id} has {len(pos)} "
+                              "particles but its template builds a different mesh; regenerate "
+                              "the set with `python -m garmentfw_sapien_cloth.solver.testsets`")
+        tasks.append(dataclasses.replace(task, initial_positions=pos))
+    return tasks

@@ -1,0 +1,151 @@
+"""``garmentfw bench cloth [--json] [--fidelity]``: speed and fidelity against Newton (CPU).
+
+Speed: the default long sleeve (about 2,200 particles) dropped tilted from 0.3 m onto the table,
+self-collision on, one core; our XPBD and Newton's XPBD (particle-particle contact on, the same
+contact distance, mesh, timestep and iteration count) run from the same state in the same
+process, alternated. Newton's kernel compile time is excluded (one warm-up substep).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+__all__ = ["main", "speed"]
+
+
+def _drop_start(rest: np.ndarray) -> np.ndarray:
+    """Rest pose tilted by 20 degrees about x and lifted so its lowest point is 0.3 m up."""
+    a = math.radians(20.0)
+    rot = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
+    pos = rest @ rot.T
+    pos[:, 2] += 0.3 - pos[:, 2].min()
+    return pos
+
+
+def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 2,
+          peer: bool = True) -> dict:
+    """Measure substeps per second of our solver and of Newton's XPBD on the same scenario.
+
+    The headline ``substeps_per_s`` times our whole ``substeps``-long drop (1 s simulated: free
+    fall, landing, wrinkling; best of ``rounds``). The ratio compares both solvers on the same
+    first ``peer_substeps`` substeps (the whole drop by default), measured in alternation
+    ``rounds`` times (best of each), so that load from other processes hits both alike.
+    """
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    from garmentfw.garments import build_mesh, default_spec
+    from garmentfw_sapien_cloth.solver import ClothSolver, SolverConfig, model_from_mesh
+
+    mesh = build_mesh(default_spec("long_sleeve"))
+    cfg = SolverConfig(thickness_m=mesh.layer_gap_m)
+    model = model_from_mesh(mesh, mass_kg=0.5, stiffness=0.9, config=cfg)
+    start = _drop_start(mesh.rest_positions.astype(np.float64))
+    warm = ClothSolver(model)
+    state = warm.state(start)
+    warm.step(state, state, None)  # compile / load the cached kernels
+
+    def ours_run(count: int) -> tuple[float, int]:
+        solver = ClothSolver(model)
+        st = solver.state(start)
+        t0 = time.perf_counter()
+        for _ in range(count):
+            solver.step(st, st, None)
+        return time.perf_counter() - t0, solver.candidate_count
+
+    best_full, pairs = min(ours_run(substeps) for _ in range(rounds))
+    ours = substeps / best_full
+    out = {
+        "particles": mesh.particle_count,
+        "triangles": len(mesh.triangles),
+        "constraints": len(model.pairs),
+        "dt_s": cfg.dt_s,
+        "iterations": cfg.iterations,
+        "self_collision": True,
+        "substeps_per_s": ours,
+        "wall_s_per_sim_s": 1.0 / (ours * cfg.dt_s),
+        "candidate_pairs": pairs,
+    }
+    if peer:
+        from garmentfw_sapien_cloth.solver.peer import NewtonCloth
+
+        t0 = time.perf_counter()
+        make = lambda: NewtonCloth(  # noqa: E731
+            mesh.rest_positions.astype(np.float64), mesh.triangles, start, mass_kg=0.5,
+            dt_s=cfg.dt_s, solver="xpbd", iterations=cfg.iterations,
+            radius_m=0.5 * cfg.thickness_m, self_contact=True)
+        make().step()
+        compile_s = time.perf_counter() - t0
+        ours_seg, theirs_seg = [], []
+        for _ in range(rounds):
+            ours_seg.append(ours_run(peer_substeps)[0])
+            sim = make()
+            t0 = time.perf_counter()
+            for _ in range(peer_substeps):
+                sim.step()
+            theirs_seg.append(time.perf_counter() - t0)
+        theirs = peer_substeps / min(theirs_seg)
+        ours_seg_rate = peer_substeps / min(ours_seg)
+        if peer_substeps == substeps:  # the same runs: report the best of all of them
+            out["substeps_per_s"] = max(ours, ours_seg_rate)
+            out["wall_s_per_sim_s"] = 1.0 / (out["substeps_per_s"] * cfg.dt_s)
+        out.update({
+            "peer": "newton 1.8 SolverXPBD (warp CPU, one thread), particle-particle "
+                    "self-contact on (radius = thickness / 2), ground contact",
+            "peer_substeps_per_s": theirs,
+            "peer_setup_and_compile_s": compile_s,
+            "ours_same_segment_substeps_per_s": ours_seg_rate,
+            "ratio": ours_seg_rate / theirs,
+        })
+    return out
+
+
+def main(argv: list[str]) -> int:
+    """Entry point of ``garmentfw bench cloth``."""
+    parser = argparse.ArgumentParser(prog="garmentfw bench cloth", description=__doc__)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--fidelity", action="store_true",
+                        help="run the reference scenarios against Newton's VBD instead")
+    parser.add_argument("--substeps", type=int, default=600, help="our substeps to time")
+    parser.add_argument("--peer-substeps", type=int, default=600, help="peer substeps to time")
+    parser.add_argument("--no-peer", action="store_true", help="skip the Newton peer")
+    args = parser.parse_args(argv)
+    if args.json:  # Warp prints its start-up banner on stdout: keep stdout for the JSON
+        with contextlib.redirect_stdout(sys.stderr):
+            result = _compute(args)
+        print(json.dumps(result, indent=1))
+        return 0
+    _print(_compute(args), fidelity=args.fidelity)
+    return 0
+
+
+def _compute(args: argparse.Namespace) -> dict:
+    if args.fidelity:
+        from garmentfw_sapien_cloth.solver.fidelity import run_all
+
+        return {"scenarios": run_all()}
+    return speed(substeps=args.substeps, peer_substeps=args.peer_substeps, peer=not args.no_peer)
+
+
+def _print(result: dict, *, fidelity: bool) -> None:
+    if fidelity:
+        rows = result["scenarios"]
+        keys = list(rows[0])
+        print(" | ".join(keys))
+        for r in rows:
+            print(" | ".join(f"{r[k]:.3f}" if isinstance(r[k], float) else str(r[k])
+                             for k in keys))
+        return
+    print(f"particles {result['particles']}, dt {result['dt_s']:.5f} s, "
+          f"iterations {result['iterations']}, self-collision on")
+    print(f"ours : {result['substeps_per_s']:10.1f} substeps/s "
+          f"({result['wall_s_per_sim_s']:.3f} wall s per simulated s)")
+    if "ratio" in result:
+        print(f"peer : {result['peer_substeps_per_s']:10.1f} substeps/s ({result['peer']})")
+        print(f"ratio: {result['ratio']:.1f}x (same substeps, alternated)")

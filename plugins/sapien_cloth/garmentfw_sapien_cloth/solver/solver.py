@@ -1,0 +1,146 @@
+"""The XPBD cloth solver: ``solver.step(state_in, state_out, control, dt)``."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from garmentfw.errors import SimulationError
+from garmentfw_sapien_cloth.solver import kernels_cpu as _k
+from garmentfw_sapien_cloth.solver.model import (
+    ClothControl,
+    ClothModel,
+    ClothState,
+    SolverConfig,
+    build_model,
+)
+
+if TYPE_CHECKING:
+    from garmentfw.garments import GarmentMesh
+
+__all__ = ["ClothSolver", "model_from_mesh"]
+
+_NO_GRASP = (np.zeros(0, np.int64), np.zeros((0, 3)))
+
+
+def model_from_mesh(
+    mesh: GarmentMesh,
+    *,
+    mass_kg: float = 0.5,
+    stiffness: float = 0.9,
+    config: SolverConfig | None = None,
+    label: str = "",
+) -> ClothModel:
+    """:func:`build_model` for a :class:`garmentfw.garments.GarmentMesh` (its flat pose is rest)."""
+    cfg = config or SolverConfig(thickness_m=mesh.layer_gap_m)
+    return build_model(mesh.rest_positions, mesh.triangles, mass_kg=mass_kg, stiffness=stiffness,
+                       layer=mesh.layer, config=cfg, label=label or mesh.spec.shape_id)
+
+
+class ClothSolver:
+    """Small-steps XPBD (Macklin et al. 2019) on the CPU with numba kernels.
+
+    Per substep: integrate gravity and damping, hold grasped particles at their picker targets,
+    one Gauss-Seidel sweep over stretch, shear and bending distance constraints, self-collision on
+    a Verlet list of candidate pairs (spatial hash, rebuilt when a particle moved half the margin),
+    then table contact with friction. Velocities come from the position change.
+    """
+
+    def __init__(self, model: ClothModel) -> None:
+        """Prepare work buffers for ``model``."""
+        self.model = model
+        cfg = model.config
+        n = model.particle_count
+        self._x_prev = np.zeros((n, 3))
+        self._w = np.zeros(n)
+        self._lam = np.zeros(len(model.pairs))
+        self._cand = np.zeros((max(64, 8 * n), 2), np.int64)
+        self._cand_state = np.zeros(3, np.int64)  # [built, count, overflowed]
+        self._anchor = np.zeros((n, 3))  # positions when the candidate list was built
+        self._radius = cfg.thickness_m + cfg.collision_margin_m
+        self._decay = math.exp(-cfg.damping_per_s * cfg.dt_s)
+
+    @property
+    def candidate_count(self) -> int:
+        """Current number of self-collision candidate pairs."""
+        return int(self._cand_state[1])
+
+    def state(self, positions: np.ndarray | None = None) -> ClothState:
+        """A state at rest at ``positions`` (N, 3) metres, the rest pose by default."""
+        pos = self.model.rest_positions if positions is None else positions
+        pos = np.array(pos, dtype=np.float64, copy=True)
+        if pos.shape != self.model.rest_positions.shape:
+            raise SimulationError(f"positions {pos.shape} do not match the model "
+                                  f"{self.model.rest_positions.shape}")
+        return ClothState(pos, np.zeros_like(pos))
+
+    def step(self, state_in: ClothState, state_out: ClothState, control: ClothControl | None,
+             dt: float | None = None) -> None:
+        """Advance ``state_in`` by one substep into ``state_out`` (may be the same object).
+
+        Args:
+            state_in: State at time t.
+            state_out: Receives the state at t + dt.
+            control: Active grasps (None: none).
+            dt: Substep length, seconds (``config.dt_s`` if None).
+
+        Raises:
+            SimulationError: NaN or a particle faster than ``config.max_speed_m_s`` (names the
+                model label, i.e. the task, and the step).
+
+        """
+        cfg = self.model.config
+        h = cfg.dt_s if dt is None else float(dt)
+        if state_out is not state_in:
+            np.copyto(state_out.positions, state_in.positions)
+            np.copyto(state_out.velocities, state_in.velocities)
+        x, v = state_out.positions, state_out.velocities
+        if cfg.self_collision:
+            self._refresh_candidates(x)
+        idx, tgt = control.flat() if control is not None else _NO_GRASP
+        vmax = _k.substep(
+            x, v, self._x_prev, self._w, self.model.inv_mass, self.model.pairs,
+            self.model.rest_length, self.model.compliance, self._lam, self._cand,
+            int(self._cand_state[1]) if cfg.self_collision else 0, idx, tgt, h, cfg.gravity_m_s2,
+            self._decay if dt is None else math.exp(-cfg.damping_per_s * h), cfg.iterations, cfg.table_height_m + 0.5 * cfg.thickness_m,
+            cfg.table_friction, cfg.thickness_m, cfg.self_friction,
+        )
+        state_out.time_s = state_in.time_s + h
+        state_out.step_count = state_in.step_count + 1
+        if not vmax <= cfg.max_speed_m_s:
+            raise SimulationError(
+                f"cloth simulation of {self.model.label or 'unnamed cloth'} diverged at step "
+                f"{state_out.step_count} (t={state_out.time_s:.4f} s): max particle speed "
+                f"{vmax:.3g} m/s; lower dt_s, raise compliance or check grasp targets")
+
+    def _refresh_candidates(self, x: np.ndarray) -> None:
+        cfg = self.model.config
+        _k.refresh_candidates(x, self._anchor, self._radius, 0.5 * cfg.collision_margin_m,
+                              self.model.exclusion_ptr, self.model.exclusion_idx, self._cand,
+                              self._cand_state)
+        if self._cand_state[2]:  # the list overflowed: grow it, rebuild on the next step
+            self._cand = np.zeros((2 * len(self._cand), 2), np.int64)
+
+    def simulate(self, state: ClothState, control: ClothControl | None, duration_s: float) -> None:
+        """Advance ``state`` in place by ``duration_s`` seconds of whole substeps."""
+        for _ in range(max(0, round(duration_s / self.model.config.dt_s))):
+            self.step(state, state, control)
+
+    def settle(self, state: ClothState, control: ClothControl | None = None, *,
+               speed_m_s: float = 0.05, max_time_s: float = 3.0, min_time_s: float = 0.05) -> bool:
+        """Simulate until the largest particle speed drops below ``speed_m_s``.
+
+        Returns:
+            True when the cloth came to rest before ``max_time_s`` seconds.
+
+        """
+        dt = self.model.config.dt_s
+        check = max(1, round(0.02 / dt))  # test for rest every 20 ms
+        steps = round(max_time_s / dt)
+        for k in range(1, steps + 1):
+            self.step(state, state, control)
+            if k % check == 0 and k * dt >= min_time_s and state.max_speed() < speed_m_s:
+                return True
+        return False

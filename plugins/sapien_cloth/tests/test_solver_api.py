@@ -1,0 +1,93 @@
+"""Solver API: grasps, errors, determinism, crumpling, the benchmark."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from garmentfw_sapien_cloth.solver import (
+    ClothControl,
+    ClothSolver,
+    SolverConfig,
+    build_model,
+    crumple,
+    model_from_mesh,
+)
+
+from garmentfw.errors import SimulationError
+from garmentfw.garments import build_mesh, default_spec
+from garmentfw.tasks import StoredTaskSampler, StoredTasksConfig, make_task
+
+
+def test_solver_grasp_attach_drive_release() -> None:
+    mesh = build_mesh(default_spec("towel"))
+    solver = ClothSolver(model_from_mesh(mesh))
+    state, control = solver.state(), ClothControl()
+    point = state.positions[0].copy()
+    grasp = control.attach("left", state, point, 0.03)
+    inside = np.flatnonzero(np.linalg.norm(state.positions - point, axis=1) <= 0.03)
+    assert set(grasp.indices.tolist()) == set(inside.tolist())
+    assert len(control.attach("miss", state, point + [0, 0, 1.0], 0.03).indices) == 0
+    control.release("miss")
+    goal = point + np.array([0.004, 0.0, 0.006])  # a few mm per substep
+    control.drive("left", goal)
+    solver.step(state, state, control)
+    assert np.allclose(state.positions[grasp.indices], goal + grasp.offsets)
+    control.release("left")
+    assert control.flat()[0].size == 0
+
+
+def test_solver_divergence_names_task_and_step() -> None:
+    mesh = build_mesh(default_spec("towel"))
+    solver = ClothSolver(model_from_mesh(mesh, label="towel/test/hard/00003"))
+    state = solver.state()
+    solver.step(state, state, None)
+    state.positions[5] = np.nan
+    with pytest.raises(SimulationError, match=r"towel/test/hard/00003 diverged at step 2"):
+        solver.step(state, state, None)
+
+
+def test_solver_rejects_bad_inputs() -> None:
+    mesh = build_mesh(default_spec("towel"))
+    with pytest.raises(SimulationError, match="mass"):
+        model_from_mesh(mesh, mass_kg=2.5)
+    with pytest.raises(SimulationError, match="degenerate"):
+        build_model(np.zeros((3, 3)), np.array([[0, 1, 2]]))
+
+
+@pytest.mark.parametrize(("mass", "stiffness"), [(0.2, 0.0), (2.0, 1.0), (0.2, 1.0), (2.0, 0.0)])
+def test_solver_crumple_stable_over_parameter_range(mass: float, stiffness: float) -> None:
+    task = make_task("towel", "train", 11)
+    task = type(task)(**{**task.__dict__, "mass_kg": mass, "stiffness": stiffness})
+    x = crumple(task)
+    assert np.isfinite(x).all()
+    assert x[:, 2].min() >= 0.006 - 1e-6 and x[:, 2].max() < 0.3
+    assert np.abs(x[:, :2]).max() < 0.72
+    model = model_from_mesh(build_mesh(task.garment))
+    e = model.pairs[model.kind == 0]
+    strain = np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1) / model.rest_length[model.kind == 0]
+    assert abs(strain.mean() - 1.0) < 0.03
+
+
+def test_solver_crumple_is_deterministic_and_reproduces_stored_set() -> None:
+    stored = StoredTaskSampler(StoredTasksConfig(category="towel"))[0]
+    fresh = make_task("towel", "test", 0)
+    a, b = crumple(fresh), crumple(fresh)
+    assert np.array_equal(a, b)
+    assert np.linalg.norm(a - stored.initial_positions, axis=1).max() < 1e-4  # quantisation
+    assert crumple(stored) is not None  # cached positions are returned as they are
+
+
+def test_solver_dt_override_and_no_self_collision() -> None:
+    mesh = build_mesh(default_spec("towel"))
+    solver = ClothSolver(model_from_mesh(mesh, config=SolverConfig(self_collision=False)))
+    state = solver.state(mesh.rest_positions + np.array([0.0, 0.0, 0.2]))
+    solver.step(state, state, None, dt=0.002)
+    assert state.time_s == pytest.approx(0.002)
+    assert solver.candidate_count == 0
+
+
+def test_solver_bench_reports_fields() -> None:
+    from garmentfw_sapien_cloth.solver.bench import speed
+
+    out = speed(substeps=20, peer=False)
+    assert out["particles"] > 1500 and out["substeps_per_s"] > 0

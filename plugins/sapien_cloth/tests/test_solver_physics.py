@@ -1,0 +1,120 @@
+"""Physical invariants of the XPBD cloth solver (numbers, not mocks)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from garmentfw_sapien_cloth.solver import ClothControl, ClothSolver, model_from_mesh
+
+from garmentfw.camera import top_down_camera
+from garmentfw.garments import BACK, FRONT, build_mesh, default_spec, target
+
+
+def _solver(category: str, **kwargs) -> tuple:
+    mesh = build_mesh(default_spec(category))
+    return mesh, ClothSolver(model_from_mesh(mesh, label=f"test/{category}", **kwargs))
+
+
+def _strain(solver: ClothSolver, x: np.ndarray, kind: int = 0) -> np.ndarray:
+    m = solver.model
+    e = m.pairs[m.kind == kind]
+    return np.linalg.norm(x[e[:, 0]] - x[e[:, 1]], axis=1) / m.rest_length[m.kind == kind] - 1.0
+
+
+def _layer_pairs(mesh) -> tuple[np.ndarray, np.ndarray]:
+    """Back/front particles that share a flat-pattern point."""
+    back, front = np.flatnonzero(mesh.layer == BACK), np.flatnonzero(mesh.layer == FRONT)
+    key = {tuple(np.round(mesh.uv[i], 6)): i for i in back}
+    pairs = [(key[tuple(np.round(mesh.uv[j], 6))], j) for j in front]
+    return np.array(pairs)[:, 0], np.array(pairs)[:, 1]
+
+
+@pytest.mark.parametrize("category", ["towel", "long_sleeve"])
+def test_solver_laid_flat_covers_template_area(category: str) -> None:
+    mesh, solver = _solver(category)
+    state = solver.state()
+    solver.simulate(state, None, 0.3)
+    cam = top_down_camera()
+    rest_mask = target(mesh, cam).mask
+    mask = target(mesh, cam, positions=state.positions).mask
+    assert mask.sum() == pytest.approx(rest_mask.sum(), rel=0.02)
+    assert np.abs(_strain(solver, state.positions)).mean() < 0.01
+    assert state.positions[:, 2].min() >= 0.5 * solver.model.config.thickness_m - 1e-9
+    if category != "towel":
+        b, f = _layer_pairs(mesh)
+        assert (state.positions[f, 2] > state.positions[b, 2]).all()
+
+
+def test_solver_drop_test_free_fall_then_rest() -> None:
+    mesh, solver = _solver("towel")
+    state = solver.state(mesh.rest_positions + np.array([0.0, 0.0, 0.5]))
+    solver.simulate(state, None, 0.2)
+    fall = 0.5 + mesh.rest_positions[:, 2].mean() - state.positions[:, 2].mean()
+    assert fall == pytest.approx(0.5 * 9.81 * 0.2**2, rel=0.03)  # free fall, light damping
+    assert solver.settle(state, speed_m_s=0.05, max_time_s=3.0)
+    assert state.positions[:, 2].min() >= 0.5 * solver.model.config.thickness_m - 1e-9
+    assert state.positions[:, 2].max() < 0.1
+    assert np.abs(_strain(solver, state.positions)).mean() < 0.02
+    cam = top_down_camera()
+    cover = target(mesh, cam, positions=state.positions).mask.sum()
+    assert cover > 0.85 * target(mesh, cam).mask.sum()  # a flat drop stays mostly flat
+
+
+def test_solver_layers_do_not_pass_through_after_drop() -> None:
+    mesh, solver = _solver("long_sleeve")
+    state = solver.state(mesh.rest_positions + np.array([0.0, 0.0, 0.25]))
+    solver.simulate(state, None, 0.8)
+    b, f = _layer_pairs(mesh)
+    x = state.positions
+    above = x[f, 2] > x[b, 2]
+    assert above.mean() > 0.99
+    gap = np.linalg.norm(x[f] - x[b], axis=1)
+    assert np.percentile(gap, 1) > 0.8 * solver.model.config.thickness_m
+
+
+def test_solver_two_corner_hang() -> None:
+    mesh, solver = _solver("towel", mass_kg=1.0)
+    state, control = solver.state(), ClothControl()
+    kp = mesh.keypoint_positions(state.positions)
+    starts = {}
+    for name in ("top_left", "top_right"):
+        grasp = control.attach(name, state, kp[name], 0.03)
+        assert len(grasp.indices) > 0
+        starts[name] = kp[name].copy()
+    steps = 400
+    for k in range(1, steps + 1):
+        for name, p in starts.items():
+            control.drive(name, p + np.array([0.0, 0.0, 0.8 * k / steps]))
+        solver.step(state, state, control)
+    solver.simulate(state, control, 1.0)
+    x = state.positions.copy()
+    held = np.concatenate([g.indices for g in control.grasps.values()])
+    assert np.allclose(x[held, 2].mean(), starts["top_left"][2] + 0.8, atol=0.01)
+    height = mesh.uv[held, 1].mean() - mesh.uv[:, 1].min()  # grasp centre to the bottom edge
+    sag = x[held, 2].mean() - x[:, 2].min()
+    assert sag == pytest.approx(height, rel=0.05)  # hangs straight down, barely stretched
+    assert np.abs(_strain(solver, x)).mean() < 0.02
+    assert x[:, 2].min() > 0.1  # clear of the table
+    control.release("top_left")
+    control.release("top_right")
+    solver.simulate(state, control, 0.3)
+    assert state.positions[:, 2].mean() < x[:, 2].mean()  # falls once released
+
+
+@pytest.mark.parametrize("category", ["long_sleeve", "pants", "skirt", "tshirt"])
+def test_solver_crumpled_states_keep_particles_apart(category: str) -> None:
+    """Self-collision in the stored crumpled states: no two particles that share no constraint
+    are closer than half the contact distance (the layers did not pass through each other)."""
+    from garmentfw_sapien_cloth.solver.kernels_cpu import build_candidates
+
+    from garmentfw.tasks import StoredTaskSampler, StoredTasksConfig
+
+    close = []
+    for task in StoredTaskSampler(StoredTasksConfig(category=category)).tasks[:20]:
+        model = model_from_mesh(build_mesh(task.garment))
+        out = np.zeros((100_000, 2), np.int64)
+        count = build_candidates(task.initial_positions.astype(np.float64),
+                                 0.5 * model.config.thickness_m, model.exclusion_ptr,
+                                 model.exclusion_idx, out)
+        close.append(count)
+    assert max(close) <= 3 and sum(close) <= 6

@@ -1,0 +1,105 @@
+"""Task generation, the stored test sets (checksums) and the initial-state cache."""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from garmentfw.core.task import TaskSampler
+from garmentfw.errors import ConfigError
+from garmentfw.garments import build_mesh
+from garmentfw.tasks import (
+    DROP_HEIGHT_M,
+    MASS_KG,
+    STIFFNESS,
+    TRANSLATE_M,
+    GeneratedTaskSampler,
+    GeneratedTasksConfig,
+    InitialStateCache,
+    StoredTaskSampler,
+    StoredTasksConfig,
+    dataset_dir,
+    load_task_set,
+    make_task,
+    set_name,
+)
+
+CATEGORIES = ("long_sleeve", "pants", "skirt", "tshirt", "towel")
+
+
+def test_garments_tasks_deterministic_and_in_range() -> None:
+    tasks = [make_task("long_sleeve", "train", i) for i in range(60)]
+    again = make_task("long_sleeve", "train", 17)
+    assert again.seed == tasks[17].seed and dict(again.crumple) == dict(tasks[17].crumple)
+    assert again.garment.params == tasks[17].garment.params
+    assert len({t.seed for t in tasks}) == 60
+    for t in tasks:
+        assert MASS_KG[0] <= t.mass_kg <= MASS_KG[1]
+        assert STIFFNESS[0] <= t.stiffness <= STIFFNESS[1]
+        c = t.crumple
+        assert DROP_HEIGHT_M[0] <= c["drop_height_m"] <= DROP_HEIGHT_M[1]
+        assert -math.pi <= c["rotation_rad"] <= math.pi
+        assert TRANSLATE_M[0] <= math.hypot(c["translate_x_m"], c["translate_y_m"]) <= TRANSLATE_M[1]
+        assert 0 <= c["lift_particle"] < build_mesh(t.garment).particle_count
+    easy = make_task("towel", "train", 3, difficulty="easy")
+    assert easy.difficulty == "easy" and easy.crumple["drop_height_m"] < 0.2
+    assert "drag_x_m" in easy.crumple
+    # test tasks use the held-out shapes, in order
+    assert make_task("pants", "test", 4).garment.shape_id == "pants/test/00004"
+
+
+def test_garments_tasks_sampler_uses_only_its_rng() -> None:
+    sampler = GeneratedTaskSampler(GeneratedTasksConfig(category="skirt"))
+    assert isinstance(sampler, TaskSampler)
+    a = [sampler.sample(np.random.default_rng(5)).task_id for _ in range(3)]
+    assert len(set(a)) == 1
+    assert len(sampler) == 2000
+    with pytest.raises(ConfigError, match="difficulty"):
+        GeneratedTaskSampler(GeneratedTasksConfig(difficulty="medium"))
+
+
+@pytest.mark.parametrize("category", CATEGORIES)
+def test_garments_stored_test_sets(category: str) -> None:
+    sampler = StoredTaskSampler(StoredTasksConfig(category=category))
+    assert isinstance(sampler, TaskSampler)
+    assert len(sampler) == 50
+    for task in sampler.tasks:
+        pos = task.initial_positions
+        assert pos is not None and pos.shape == (build_mesh(task.garment).particle_count, 3)
+        assert task.garment.split == "test"
+        assert pos[:, 2].min() >= 0.0 and pos[:, 2].max() < 0.5  # settled on the table
+        assert np.abs(pos[:, :2]).max() < 0.72  # inside the camera view
+    assert sampler.sample(np.random.default_rng(0)) in sampler.tasks
+
+
+def test_garments_stored_set_checksum_mismatch(tmp_path: Path) -> None:
+    src = dataset_dir() / set_name("towel")
+    shutil.copy(src, tmp_path / src.name)
+    shutil.copy(dataset_dir() / "checksums.json", tmp_path / "checksums.json")
+    assert len(load_task_set(tmp_path / src.name)) == 50
+    data = bytearray((tmp_path / src.name).read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (tmp_path / src.name).write_bytes(bytes(data))
+    with pytest.raises(ConfigError, match="checksum mismatch"):
+        load_task_set(tmp_path / src.name)
+    with pytest.raises(ConfigError, match="not found"):
+        load_task_set(tmp_path / "nope.npz")
+
+
+def test_garments_initial_state_cache(tmp_path: Path) -> None:
+    cache = InitialStateCache(tmp_path, salt="v1")
+    task = make_task("towel", "train", 1)
+    calls = []
+
+    def compute(t):
+        calls.append(t.task_id)
+        return np.full((3, 3), 0.5)
+
+    first = cache.get_or_compute(task, compute)
+    second = cache.get_or_compute(task, compute)
+    assert calls == [task.task_id] and np.array_equal(first, second)
+    assert InitialStateCache(tmp_path, salt="v2").get(task) is None
