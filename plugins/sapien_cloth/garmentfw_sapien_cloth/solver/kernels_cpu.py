@@ -51,9 +51,6 @@ def substep(
         for c in range(lam.shape[0]):
             lam[c] = 0.0
     for _it in range(iterations):
-        # contacts before and after the sweep: the edges see the contact corrections (less
-        # locked-in stretch in piles) and the substep still ends with the contacts resolved
-        _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu)
         for c in range(pairs.shape[0]):
             i, j = pairs[c, 0], pairs[c, 1]
             wi, wj = w[i], w[j]
