@@ -2,9 +2,9 @@
 # Swap any component with a one-word override, e.g. `garmentfw run policy=scripted`.
 defaults:
   - garmentfw_run_schema
-  - sim: fake
-  - task: fake
-  - policy: random
+  - sim: sapien_cloth
+  - task: crumpled
+  - policy: scripted
   - reward: cik
   - recorder: mcap
   - primitive@primitives.fling: fling
@@ -13,7 +13,7 @@ defaults:
 
 seed: 0
 episodes: 2
-max_steps: 4
+max_steps: 3
 dense: false
 snapshots: true
 metrics: [unfold]

@@ -17,7 +17,7 @@ class RandomPolicyConfig:
     """Transform set preset: ``apsnet``, ``cloth_funnels`` or ``flingbot``."""
     reach_m: float = 0.85
     """Reach radius of each arm on the table plane, metres (UR5: about 0.85 m)."""
-    fling_assignments: str = "both"
+    fling_assignments: str = "ordered"
     """``both`` (the paper's mask: either arm may take either grasp) or ``ordered``."""
 
 
@@ -25,6 +25,9 @@ class RandomPolicyConfig:
 class ScriptedPolicyConfig:
     """Privileged-keypoint expert: fling at the shoulders, then place keypoints on their targets."""
 
+    max_recentres: int = 2
+    """Pick-and-places per episode that drag the garment to the table centre when the
+    observation's reach maps say a fling grasp is out of reach (0 never recentres)."""
     flings: int = 1
     """Flings at the start of an episode before any pick-and-place."""
     refling_below_coverage: float = 0.0

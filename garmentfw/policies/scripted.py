@@ -55,6 +55,36 @@ class ScriptedPolicy:
     def reset(self, *, seed: int) -> None:
         """Start an episode (the policy is deterministic; ``seed`` is unused)."""
         self._flings = 0
+        self._recentres = 0
+
+    def _out_of_reach(self, observation: Observation, picks: np.ndarray,
+                      arms: tuple[str, ...]) -> bool:
+        """True when the observation's reach maps say an arm cannot reach its grasp."""
+        maps = observation.reach_maps
+        if not maps:
+            return False
+        h, w = observation.mask.shape
+        for (row, col), arm in zip(np.round(world_to_pixel(observation.camera, picks)), arms,
+                                   strict=True):
+            inside = 0 <= row < h and 0 <= col < w
+            if arm in maps and (not inside or not maps[arm][int(row), int(col)]):
+                return True
+        return False
+
+    def _recentre(self, observation: Observation, particles: np.ndarray) -> PrimitiveAction:
+        """Drag the garment so its particle centroid moves to the table centre."""
+        centroid = particles[:, :2].mean(axis=0)
+        pick = particles[int(np.argmin(np.linalg.norm(particles[:, :2] - centroid, axis=1)))]
+        place = pick.copy()
+        place[:2] -= centroid
+        place[2] = self.config.lift_place_m
+        pick, place = pick[None].astype(np.float64), place[None].astype(np.float64)
+        camera = observation.camera
+        return PrimitiveAction(
+            kind=PrimitiveKind.PICK_PLACE, picks_world=pick, places_world=place,
+            picks_pixel=world_to_pixel(camera, pick), places_pixel=world_to_pixel(camera, place),
+            arms=(nearest_arm(pick[0]),), info={"policy": "scripted", "recentre": True},
+        )
 
     def _wants_fling(self, observation: Observation) -> bool:
         c = self.config
@@ -78,32 +108,68 @@ class ScriptedPolicy:
                 "(observation.target); use it in simulation only"
             )
         keypoints = {n: np.asarray(p, np.float64) for n, p in state.keypoints.items()}
-        camera = observation.camera
         if self._wants_fling(observation):
-            self._flings += 1
             a, b = fling_pair(keypoints, self.config.fling_keypoints)
             picks = np.stack([keypoints[a], keypoints[b]])
             if picks[0, 0] > picks[1, 0]:  # the left arm (base at -x) takes the smaller x
                 picks, (a, b) = picks[::-1].copy(), (b, a)
-            return PrimitiveAction(
-                kind=PrimitiveKind.FLING,
-                picks_world=picks,
-                picks_pixel=world_to_pixel(camera, picks),
-                arms=("left", "right"),
-                info={"policy": "scripted", "keypoints": [a, b]},
-            )
+            unreachable = self._out_of_reach(observation, picks, ("left", "right"))
+            if unreachable and self._recentres < self.config.max_recentres:
+                self._recentres += 1  # fling once the garment is nearer the centre
+                return self._recentre(observation, state.particle_positions)
+            self._flings += 1  # an unreachable fling is skipped, not issued
+            if not unreachable:
+                return self._fling(observation, picks, (a, b))
+        return self._place_worst(observation, keypoints, state.particle_positions)
+
+    def _fling(self, observation: Observation, picks: np.ndarray, names: tuple[str, str]
+               ) -> PrimitiveAction:
+        return PrimitiveAction(
+            kind=PrimitiveKind.FLING,
+            picks_world=picks,
+            picks_pixel=world_to_pixel(observation.camera, picks),
+            arms=("left", "right"),
+            info={"policy": "scripted", "keypoints": list(names)},
+        )
+
+    def _place_worst(self, observation: Observation, keypoints: Mapping[str, np.ndarray],
+                     particles: np.ndarray) -> PrimitiveAction:
+        target, camera = observation.target, observation.camera
+        assert target is not None
         names = common_keypoints(keypoints, target.keypoints_world)
-        errors = [float(np.linalg.norm(keypoints[n] - target.keypoints_world[n])) for n in names]
-        worst = names[int(np.argmax(errors))]
-        pick = keypoints[worst][None]
-        place = np.asarray(target.keypoints_world[worst], np.float64)[None].copy()
-        place[:, 2] += self.config.lift_place_m
+        errors = {n: float(np.linalg.norm(keypoints[n] - target.keypoints_world[n])) for n in names}
+        candidates = []  # worst keypoint first; each with an arm that reaches pick and place
+        for name in sorted(names, key=lambda n: -errors[n]):
+            pick = keypoints[name][None]
+            place = np.asarray(target.keypoints_world[name], np.float64)[None].copy()
+            place[:, 2] += self.config.lift_place_m
+            arm = self._arm_for(observation, pick, place)
+            if arm is not None:
+                candidates.append((name, pick, place, arm))
+        if not candidates:
+            if self._recentres < self.config.max_recentres:
+                self._recentres += 1
+                return self._recentre(observation, particles)
+            name = max(names, key=lambda n: errors[n])
+            pick = keypoints[name][None]
+            place = np.asarray(target.keypoints_world[name], np.float64)[None].copy()
+            place[:, 2] += self.config.lift_place_m
+            candidates.append((name, pick, place, nearest_arm(pick[0])))
+        name, pick, place, arm = candidates[0]
         return PrimitiveAction(
             kind=PrimitiveKind.PICK_PLACE,
             picks_world=pick,
             places_world=place,
             picks_pixel=world_to_pixel(camera, pick),
             places_pixel=world_to_pixel(camera, place),
-            arms=(nearest_arm(pick[0]),),
-            info={"policy": "scripted", "keypoint": worst, "error_m": max(errors)},
+            arms=(arm,),
+            info={"policy": "scripted", "keypoint": name, "error_m": errors[name]},
         )
+
+    def _arm_for(self, observation: Observation, pick: np.ndarray, place: np.ndarray) -> str | None:
+        """The arm (nearest first) that reaches both points, per the reach maps (if any)."""
+        first = nearest_arm(pick[0])
+        for arm in (first, "right" if first == "left" else "left"):
+            if not self._out_of_reach(observation, np.concatenate([pick, place]), (arm, arm)):
+                return arm
+        return None

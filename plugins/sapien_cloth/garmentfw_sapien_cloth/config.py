@@ -93,8 +93,10 @@ class SapienClothConfig:
     """Table size along y, metres."""
     grasp_radius_m: float = 0.025
     """Particles within this distance of a grasp point are attached, metres."""
-    reach_map_height_m: float = 0.03
-    """Picker height of the per-arm reachability maps sent with every observation, metres."""
+    reach_map_heights_m: tuple[float, ...] = (0.03, 0.13, 0.25)
+    """Picker heights at which the per-arm reachability maps sent with every observation must
+    hold, metres: a pixel is reachable when it is at every height (grasp, rise, pick-and-place
+    lift), so a masked action can follow its whole vertical path."""
     frame_interval_s: float = 1.0 / 30.0
     """Simulated time between dense frames reported while moving, seconds."""
     settle_speed_m_s: float = 0.05

@@ -176,10 +176,13 @@ class SapienClothSimulator:
         )
 
     def reach_maps(self) -> dict[str, np.ndarray]:
-        """Arm name -> reachability map at the grasp height (computed once, then cached)."""
+        """Arm name -> reachability map at every configured height (computed once, then cached)."""
         if self._reach_maps is None:
-            height = self.config.reach_map_height_m
-            self._reach_maps = {arm: self.reachability_map(arm, height_m=height) for arm in self.arms}
+            heights = self.config.reach_map_heights_m
+            self._reach_maps = {
+                arm: np.logical_and.reduce([self.reachability_map(arm, height_m=h) for h in heights])
+                for arm in self.arms
+            }
         return self._reach_maps
 
     def link_poses(self) -> dict[str, np.ndarray]:
