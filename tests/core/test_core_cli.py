@@ -47,7 +47,7 @@ def test_unknown_policy_is_one_line_listing_known(tmp_path):
 
 
 def test_misspelt_field_is_one_line(tmp_path):
-    result = garmentfw("run", "sim.spacing_mm=0.1", cwd=tmp_path)
+    result = garmentfw("run", "sim=fake", "sim.spacing_mm=0.1", cwd=tmp_path)
     assert result.returncode != 0
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "'spacing_mm' is not a field of sim 'fake'" in lines[0], result.stderr
