@@ -28,6 +28,7 @@ def top_down_camera(
         height: Image height, pixels.
         height_m: Camera height above the table top, metres.
         fovy_rad: Vertical field of view, radians.
+
     """
     fy = 0.5 * height / math.tan(0.5 * fovy_rad)
     intrinsics = np.array(
@@ -66,6 +67,7 @@ def pixel_to_world(
         depth_m: Depth along the optical axis for each pixel; when None the ray is intersected
             with the horizontal plane ``z = plane_z_m`` instead.
         plane_z_m: Height of the intersection plane, metres (table top by default).
+
     """
     px = np.asarray(pixels, dtype=np.float64)
     k_inv = np.linalg.inv(camera.intrinsics)

@@ -28,5 +28,6 @@ def seeded_rng(seed: int, *streams: int) -> np.random.Generator:
     Args:
         seed: Episode seed.
         streams: Further integers that separate independent streams (e.g. a step index).
+
     """
     return np.random.default_rng(np.random.SeedSequence([seed, *streams]))

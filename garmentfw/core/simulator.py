@@ -44,6 +44,7 @@ class Simulator(Protocol):
 
         Returns:
             Arm name -> number of cloth particles grasped (0 means a miss).
+
         """
         ...
 

@@ -18,6 +18,7 @@ class TaskSampler(Protocol):
 
         Args:
             rng: Source of randomness; the sampler draws from nothing else.
+
         """
         ...
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from garmentfw.hooks import hookimpl
 from garmentfw.registry import ComponentFactory
-
 from garmentfw_example_policy.config import StretchCornerConfig
 
 

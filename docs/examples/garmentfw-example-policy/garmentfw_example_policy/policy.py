@@ -6,7 +6,6 @@ import numpy as np
 
 from garmentfw.camera import pixel_to_world, world_to_pixel
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
-
 from garmentfw_example_policy.config import StretchCornerConfig
 
 
