@@ -21,6 +21,8 @@ demo: setup
 	$(BIN)/garmentfw run
 
 test: setup
+	$(BIN)/ruff check garmentfw plugins tests hydra_plugins docs/examples
+	$(BIN)/mypy garmentfw
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 lint: setup
