@@ -174,13 +174,17 @@ def color_constraints(pairs, n):  # pragma: no cover - compiled
     return color
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, fastmath=_FAST)
 def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - compiled
     """Particle pairs closer than ``radius`` (m) that share no constraint, via a uniform grid.
 
     Counting sort of the particles into cells of size ``radius`` over their bounding box (a
-    dense grid, coarsened when the box is huge). Writes pairs (i < j) into ``out`` (K, 2) and
-    returns their count, or ``-count`` when ``out`` was too small (grow it and call again).
+    dense grid, coarsened when the box is huge), with a cell-ordered copy of the positions;
+    each cell is tested against itself and the 13 neighbour cells after it (half stencil), so
+    every pair is tested once. Writes pairs (i < j) into ``out`` (K, 2) sorted by (i, j), so
+    that the contact pass visits the pairs in contact in the same order whatever else the list
+    holds (the results do not depend on when the list was rebuilt). Returns their count, or
+    ``-count`` when ``out`` was too small (grow it and call again).
     """
     n = x.shape[0]
     lo = np.empty(3)
@@ -194,96 +198,153 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
             hi[k] = max(hi[k], x[i, k])
     cell = radius
     while True:
-        dims = np.empty(3, dtype=np.int64)
-        for k in range(3):
-            dims[k] = int((hi[k] - lo[k]) / cell) + 1
-        if dims[0] * dims[1] * dims[2] <= 4 * n + 4096:
+        d0 = int((hi[0] - lo[0]) / cell) + 1
+        d1 = int((hi[1] - lo[1]) / cell) + 1
+        d2 = int((hi[2] - lo[2]) / cell) + 1
+        if d0 * d1 * d2 <= 8 * n + 4096:
             break
         cell *= 1.5
     inv = 1.0 / cell
-    cid = np.empty((n, 3), dtype=np.int64)
-    start = np.zeros(dims[0] * dims[1] * dims[2] + 1, dtype=np.int64)
+    ncell = d0 * d1 * d2
+    key = np.empty(n, dtype=np.int64)
+    start = np.zeros(ncell + 1, dtype=np.int64)
     for i in range(n):
-        for k in range(3):
-            cid[i, k] = min(int((x[i, k] - lo[k]) * inv), dims[k] - 1)
-        start[(cid[i, 0] * dims[1] + cid[i, 1]) * dims[2] + cid[i, 2] + 1] += 1
-    for c in range(1, start.shape[0]):
-        start[c] += start[c - 1]
-    fill = start.copy()
+        ca = min(int((x[i, 0] - lo[0]) * inv), d0 - 1)
+        cb = min(int((x[i, 1] - lo[1]) * inv), d1 - 1)
+        cc = min(int((x[i, 2] - lo[2]) * inv), d2 - 1)
+        key[i] = (ca * d1 + cb) * d2 + cc
+        start[key[i] + 1] += 1
+    for c in range(ncell):
+        start[c + 1] += start[c]
+    fill = start[:ncell].copy()
     order = np.empty(n, dtype=np.int64)
+    xs = np.empty((n, 3))  # positions in cell order
     for i in range(n):
-        c = (cid[i, 0] * dims[1] + cid[i, 1]) * dims[2] + cid[i, 2]
-        order[fill[c]] = i
-        fill[c] += 1
-    r2 = radius * radius
-    count = 0
-    cap = out.shape[0]
-    for i in range(n):
-        for ax in range(max(cid[i, 0] - 1, 0), min(cid[i, 0] + 2, dims[0])):
-            for ay in range(max(cid[i, 1] - 1, 0), min(cid[i, 1] + 2, dims[1])):
-                base = (ax * dims[1] + ay) * dims[2]
-                c0 = base + max(cid[i, 2] - 1, 0)
-                c1 = base + min(cid[i, 2] + 2, dims[2])
-                for s in range(start[c0], start[c1]):
-                    j = order[s]
-                    if j <= i:
-                        continue
-                    dx = x[i, 0] - x[j, 0]
-                    dy = x[i, 1] - x[j, 1]
-                    dz = x[i, 2] - x[j, 2]
-                    if dx * dx + dy * dy + dz * dz >= r2:
-                        continue
-                    excluded = False
-                    for e in range(excl_ptr[i], excl_ptr[i + 1]):
-                        if excl_idx[e] == j:
-                            excluded = True
-                            break
-                    if not excluded:
-                        if count < cap:
-                            out[count, 0] = i
-                            out[count, 1] = j
-                        count += 1
-    return count if count <= cap else -count
-
-
-@nb.njit(cache=True)
-def refresh_candidates(x, anchor, radius, half_margin, excl_ptr, excl_idx, out, state):
-    """Rebuild the candidate list when it may have become stale.
-
-    Stale: some particle moved more than ``half_margin`` (m) relative to the common translation
-    since the last build, or it was never built (``state[0] == 0``) or overflowed.
-
-    ``state`` is int64 [built, count, overflow]. Returns True when it rebuilt.
-    """  # pragma: no cover - compiled
-    n = x.shape[0]
-    if state[0] != 0 and state[2] == 0:
-        mean = np.zeros(3)
-        for i in range(n):
-            for k in range(3):
-                mean[k] += x[i, k] - anchor[i, k]
+        s = fill[key[i]]
+        order[s] = i
         for k in range(3):
-            mean[k] /= n
-        limit = half_margin * half_margin
-        moved = False
-        for i in range(n):
-            d2 = 0.0
-            for k in range(3):
-                d = x[i, k] - anchor[i, k] - mean[k]
-                d2 += d * d
-            if d2 >= limit:
-                moved = True
+            xs[s, k] = x[i, k]
+        fill[key[i]] += 1
+    r2 = radius * radius
+    cap = out.shape[0]
+    raw = np.empty((cap, 2), dtype=np.int64)  # pairs in the order found
+    m = 0
+    for ca in range(d0):
+        for cb in range(d1):
+            for cc in range(d2):
+                p0 = start[(ca * d1 + cb) * d2 + cc]
+                p1 = start[(ca * d1 + cb) * d2 + cc + 1]
+                if p0 == p1:
+                    continue
+                for da in range(2):
+                    if ca + da >= d0:
+                        continue
+                    for db in range(-1, 2):
+                        if (da == 0 and db < 0) or not 0 <= cb + db < d1:
+                            continue
+                        own_row = da == 0 and db == 0
+                        base = ((ca + da) * d1 + cb + db) * d2
+                        q0 = start[base + (cc if own_row else max(cc - 1, 0))]
+                        q1 = start[base + min(cc + 2, d2)]
+                        for p in range(p0, p1):
+                            xp, yp, zp = xs[p, 0], xs[p, 1], xs[p, 2]
+                            for q in range(max(q0, p + 1) if own_row else q0, q1):
+                                dx = xp - xs[q, 0]
+                                dy = yp - xs[q, 1]
+                                dz = zp - xs[q, 2]
+                                if dx * dx + dy * dy + dz * dz < r2:
+                                    if m < cap:
+                                        i, j = order[p], order[q]
+                                        raw[m, 0] = min(i, j)
+                                        raw[m, 1] = max(i, j)
+                                    m += 1
+    if m > cap:
+        return -m
+    # drop the excluded pairs, counting sort by i, insertion sort of each i's partners
+    ptr = np.zeros(n + 1, dtype=np.int64)
+    for k in range(m):
+        i, j = raw[k, 0], raw[k, 1]
+        for e in range(excl_ptr[i], excl_ptr[i + 1]):
+            if excl_idx[e] == j:
+                raw[k, 0] = -1
                 break
-        if not moved:
+        if raw[k, 0] >= 0:
+            ptr[i + 1] += 1
+    for i in range(n):
+        ptr[i + 1] += ptr[i]
+    at = ptr[:n].copy()
+    for k in range(m):
+        i = raw[k, 0]
+        if i >= 0:
+            out[at[i], 0] = i
+            out[at[i], 1] = raw[k, 1]
+            at[i] += 1
+    for i in range(n):
+        for s in range(ptr[i] + 1, ptr[i + 1]):
+            j = out[s, 1]
+            t = s
+            while t > ptr[i] and out[t - 1, 1] > j:
+                out[t, 1] = out[t - 1, 1]
+                t -= 1
+            out[t, 1] = j
+    return ptr[n]
+
+
+@nb.njit(cache=True, fastmath=_FAST)
+def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx, out,
+                       state):  # pragma: no cover - compiled
+    """Rebuild the candidate list when it may have become stale (a Verlet list with a skin).
+
+    The list is built at the predicted positions ``pred = x + v dt`` (where the particles will
+    be during the contact pass of this substep) with ``radius`` = contact distance +
+    ``margin`` (m). A pair outside the list closes by at most the sum of the two particles'
+    displacements since the build, relative to the common translation, so the list stays
+    complete while the two largest predicted displacements sum to less than ``margin``;
+    otherwise, or when it was never built (``state[0] == 0``) or overflowed, it is rebuilt.
+
+    ``state`` is int64 [built, count, overflow, builds so far]; ``pred`` (N, 3) is a work
+    buffer. Returns True when it rebuilt.
+    """
+    n = x.shape[0]
+    for i in range(n):
+        for k in range(3):
+            pred[i, k] = x[i, k] + v[i, k] * dt
+    if state[0] != 0 and state[2] == 0:
+        m0 = 0.0
+        m1 = 0.0
+        m2 = 0.0
+        for i in range(n):
+            m0 += pred[i, 0] - anchor[i, 0]
+            m1 += pred[i, 1] - anchor[i, 1]
+            m2 += pred[i, 2] - anchor[i, 2]
+        m0 /= n
+        m1 /= n
+        m2 /= n
+        first = 0.0  # the two largest squared displacements
+        second = 0.0
+        for i in range(n):
+            d0 = pred[i, 0] - anchor[i, 0] - m0
+            d1 = pred[i, 1] - anchor[i, 1] - m1
+            d2 = pred[i, 2] - anchor[i, 2] - m2
+            s2 = d0 * d0 + d1 * d1 + d2 * d2
+            if s2 > second:
+                if s2 > first:
+                    second = first
+                    first = s2
+                else:
+                    second = s2
+        if math.sqrt(first) + math.sqrt(second) < margin:
             return False
     for i in range(n):
         for k in range(3):
-            if not math.isfinite(x[i, k]):
+            if not math.isfinite(pred[i, k]):
                 return False
-    count = build_candidates(x, radius, excl_ptr, excl_idx, out)
+    count = build_candidates(pred, radius, excl_ptr, excl_idx, out)
     state[0] = 1
     state[2] = 1 if count < 0 else 0
+    state[3] += 1
     state[1] = min(abs(count), out.shape[0])
     for i in range(n):
         for k in range(3):
-            anchor[i, k] = x[i, k]
+            anchor[i, k] = pred[i, k]
     return True

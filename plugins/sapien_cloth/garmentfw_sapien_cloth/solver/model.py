@@ -45,8 +45,10 @@ class SolverConfig:
     """Cloth-on-table friction coefficient."""
     table_height_m: float = 0.0
     """Table top height, metres; particles stay ``thickness_m / 2`` above it."""
-    collision_margin_m: float = 0.005
-    """Extra radius of the candidate-pair list, metres; rebuilt after moving half of it."""
+    collision_margin_m: float = 0.0075
+    """Skin of the candidate-pair list, metres: pairs within thickness + margin are listed, and
+    the list is rebuilt once two particles may together have closed by the margin (a speed
+    setting only: the contacts, and so the results, do not depend on it)."""
     max_speed_m_s: float = 60.0
     """A particle faster than this means the simulation exploded (SimulationError)."""
 

@@ -44,7 +44,8 @@ class ClothSolver:
 
     Per substep: integrate gravity and damping, hold grasped particles at their picker targets,
     one Gauss-Seidel sweep over stretch, shear and bending distance constraints, self-collision on
-    a Verlet list of candidate pairs (spatial hash, rebuilt when a particle moved half the margin),
+    a Verlet list of candidate pairs (spatial hash at the predicted positions, rebuilt when two
+    particles together may have closed by the margin),
     then table contact with friction. Velocities come from the position change.
     """
 
@@ -57,8 +58,9 @@ class ClothSolver:
         self._w = np.zeros(n)
         self._lam = np.zeros(len(model.pairs))
         self._cand = np.zeros((max(64, 8 * n), 2), np.int64)
-        self._cand_state = np.zeros(3, np.int64)  # [built, count, overflowed]
-        self._anchor = np.zeros((n, 3))  # positions when the candidate list was built
+        self._cand_state = np.zeros(4, np.int64)  # [built, count, overflowed, builds]
+        self._anchor = np.zeros((n, 3))  # predicted positions the candidate list was built at
+        self._pred = np.zeros((n, 3))  # work buffer: positions predicted for this substep
         self._radius = cfg.thickness_m + cfg.collision_margin_m
         self._decay = math.exp(-cfg.damping_per_s * cfg.dt_s)
 
@@ -66,6 +68,11 @@ class ClothSolver:
     def candidate_count(self) -> int:
         """Current number of self-collision candidate pairs."""
         return int(self._cand_state[1])
+
+    @property
+    def candidate_builds(self) -> int:
+        """How many times the self-collision candidate list was built so far."""
+        return int(self._cand_state[3])
 
     def state(self, positions: np.ndarray | None = None) -> ClothState:
         """A state at rest at ``positions`` (N, 3) metres, the rest pose by default."""
@@ -98,7 +105,7 @@ class ClothSolver:
             np.copyto(state_out.velocities, state_in.velocities)
         x, v = state_out.positions, state_out.velocities
         if cfg.self_collision:
-            self._refresh_candidates(x)
+            self._refresh_candidates(x, v, h)
         idx, tgt = control.flat() if control is not None else _NO_GRASP
         vmax = _k.substep(
             x, v, self._x_prev, self._w, self.model.inv_mass, self.model.pairs,
@@ -115,13 +122,15 @@ class ClothSolver:
                 f"{state_out.step_count} (t={state_out.time_s:.4f} s): max particle speed "
                 f"{vmax:.3g} m/s; lower dt_s, raise compliance or check grasp targets")
 
-    def _refresh_candidates(self, x: np.ndarray) -> None:
-        cfg = self.model.config
-        _k.refresh_candidates(x, self._anchor, self._radius, 0.5 * cfg.collision_margin_m,
-                              self.model.exclusion_ptr, self.model.exclusion_idx, self._cand,
-                              self._cand_state)
-        if self._cand_state[2]:  # the list overflowed: grow it, rebuild on the next step
+    def _refresh_candidates(self, x: np.ndarray, v: np.ndarray, dt: float) -> None:
+        _k.refresh_candidates(x, v, dt, self._anchor, self._pred, self._radius,
+                              self.model.config.collision_margin_m, self.model.exclusion_ptr,
+                              self.model.exclusion_idx, self._cand, self._cand_state)
+        while self._cand_state[2]:  # the list overflowed: grow it and rebuild at once
             self._cand = np.zeros((2 * len(self._cand), 2), np.int64)
+            _k.refresh_candidates(x, v, dt, self._anchor, self._pred, self._radius,
+                                  self.model.config.collision_margin_m, self.model.exclusion_ptr,
+                                  self.model.exclusion_idx, self._cand, self._cand_state)
 
     def simulate(self, state: ClothState, control: ClothControl | None, duration_s: float) -> None:
         """Advance ``state`` in place by ``duration_s`` seconds of whole substeps."""
