@@ -229,35 +229,37 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
     cap = out.shape[0]
     raw = np.empty((cap, 2), dtype=np.int64)  # pairs in the order found
     m = 0
-    for ca in range(d0):
-        for cb in range(d1):
-            for cc in range(d2):
-                p0 = start[(ca * d1 + cb) * d2 + cc]
-                p1 = start[(ca * d1 + cb) * d2 + cc + 1]
-                if p0 == p1:
+    c = 0
+    while c < n:  # the occupied cells, in cell order
+        cell_id = key[order[c]]
+        p0 = c
+        p1 = start[cell_id + 1]
+        c = p1
+        ca = cell_id // (d1 * d2)
+        cb = (cell_id // d2) % d1
+        cc = cell_id % d2
+        for da in range(2):
+            if ca + da >= d0:
+                continue
+            for db in range(-1, 2):
+                if (da == 0 and db < 0) or not 0 <= cb + db < d1:
                     continue
-                for da in range(2):
-                    if ca + da >= d0:
-                        continue
-                    for db in range(-1, 2):
-                        if (da == 0 and db < 0) or not 0 <= cb + db < d1:
-                            continue
-                        own_row = da == 0 and db == 0
-                        base = ((ca + da) * d1 + cb + db) * d2
-                        q0 = start[base + (cc if own_row else max(cc - 1, 0))]
-                        q1 = start[base + min(cc + 2, d2)]
-                        for p in range(p0, p1):
-                            xp, yp, zp = xs[p, 0], xs[p, 1], xs[p, 2]
-                            for q in range(max(q0, p + 1) if own_row else q0, q1):
-                                dx = xp - xs[q, 0]
-                                dy = yp - xs[q, 1]
-                                dz = zp - xs[q, 2]
-                                if dx * dx + dy * dy + dz * dz < r2:
-                                    if m < cap:
-                                        i, j = order[p], order[q]
-                                        raw[m, 0] = min(i, j)
-                                        raw[m, 1] = max(i, j)
-                                    m += 1
+                own_row = da == 0 and db == 0
+                base = ((ca + da) * d1 + cb + db) * d2
+                q0 = start[base + (cc if own_row else max(cc - 1, 0))]
+                q1 = start[base + min(cc + 2, d2)]
+                for p in range(p0, p1):
+                    xp, yp, zp = xs[p, 0], xs[p, 1], xs[p, 2]
+                    for q in range(max(q0, p + 1) if own_row else q0, q1):
+                        dx = xp - xs[q, 0]
+                        dy = yp - xs[q, 1]
+                        dz = zp - xs[q, 2]
+                        if dx * dx + dy * dy + dz * dz < r2:
+                            if m < cap:
+                                i, j = order[p], order[q]
+                                raw[m, 0] = min(i, j)
+                                raw[m, 1] = max(i, j)
+                            m += 1
     if m > cap:
         return -m
     # drop the excluded pairs, counting sort by i, insertion sort of each i's partners
@@ -310,16 +312,21 @@ def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_id
         for k in range(3):
             pred[i, k] = x[i, k] + v[i, k] * dt
     if state[0] != 0 and state[2] == 0:
-        m0 = 0.0
-        m1 = 0.0
-        m2 = 0.0
+        # common translation: the centre of the displacements' bounding box (any common
+        # translation gives a valid bound; this one keeps the largest ones small)
+        lo0 = hi0 = pred[0, 0] - anchor[0, 0]
+        lo1 = hi1 = pred[0, 1] - anchor[0, 1]
+        lo2 = hi2 = pred[0, 2] - anchor[0, 2]
         for i in range(n):
-            m0 += pred[i, 0] - anchor[i, 0]
-            m1 += pred[i, 1] - anchor[i, 1]
-            m2 += pred[i, 2] - anchor[i, 2]
-        m0 /= n
-        m1 /= n
-        m2 /= n
+            u0 = pred[i, 0] - anchor[i, 0]
+            u1 = pred[i, 1] - anchor[i, 1]
+            u2 = pred[i, 2] - anchor[i, 2]
+            lo0, hi0 = min(lo0, u0), max(hi0, u0)
+            lo1, hi1 = min(lo1, u1), max(hi1, u1)
+            lo2, hi2 = min(lo2, u2), max(hi2, u2)
+        m0 = 0.5 * (lo0 + hi0)
+        m1 = 0.5 * (lo1 + hi1)
+        m2 = 0.5 * (lo2 + hi2)
         first = 0.0  # the two largest squared displacements
         second = 0.0
         for i in range(n):
