@@ -228,6 +228,7 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
     r2 = radius * radius
     cap = out.shape[0]
     raw = np.empty((cap, 2), dtype=np.int64)  # pairs in the order found
+    ptr = np.zeros(n + 1, dtype=np.int64)  # then CSR offsets of each i's partners
     m = 0
     c = 0
     while c < n:  # the occupied cells, in cell order
@@ -254,33 +255,33 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
                         dx = xp - xs[q, 0]
                         dy = yp - xs[q, 1]
                         dz = zp - xs[q, 2]
-                        if dx * dx + dy * dy + dz * dz < r2:
-                            if m < cap:
-                                i, j = order[p], order[q]
-                                raw[m, 0] = min(i, j)
-                                raw[m, 1] = max(i, j)
-                            m += 1
+                        if dx * dx + dy * dy + dz * dz >= r2:
+                            continue
+                        i = min(order[p], order[q])
+                        j = max(order[p], order[q])
+                        excluded = False
+                        for e in range(excl_ptr[i], excl_ptr[i + 1]):
+                            if excl_idx[e] == j:
+                                excluded = True
+                                break
+                        if excluded:
+                            continue
+                        if m < cap:
+                            raw[m, 0] = i
+                            raw[m, 1] = j
+                        ptr[i + 1] += 1
+                        m += 1
     if m > cap:
         return -m
-    # drop the excluded pairs, counting sort by i, insertion sort of each i's partners
-    ptr = np.zeros(n + 1, dtype=np.int64)
-    for k in range(m):
-        i, j = raw[k, 0], raw[k, 1]
-        for e in range(excl_ptr[i], excl_ptr[i + 1]):
-            if excl_idx[e] == j:
-                raw[k, 0] = -1
-                break
-        if raw[k, 0] >= 0:
-            ptr[i + 1] += 1
+    # counting sort by i, then an insertion sort of each i's partners
     for i in range(n):
         ptr[i + 1] += ptr[i]
     at = ptr[:n].copy()
     for k in range(m):
         i = raw[k, 0]
-        if i >= 0:
-            out[at[i], 0] = i
-            out[at[i], 1] = raw[k, 1]
-            at[i] += 1
+        out[at[i], 0] = i
+        out[at[i], 1] = raw[k, 1]
+        at[i] += 1
     for i in range(n):
         for s in range(ptr[i] + 1, ptr[i + 1]):
             j = out[s, 1]
@@ -308,22 +309,20 @@ def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_id
     buffer. Returns True when it rebuilt.
     """
     n = x.shape[0]
+    # common translation: the centre of the displacements' bounding box (any common
+    # translation gives a valid bound; this one keeps the largest ones small)
+    lo0 = lo1 = lo2 = math.inf
+    hi0 = hi1 = hi2 = -math.inf
     for i in range(n):
         for k in range(3):
             pred[i, k] = x[i, k] + v[i, k] * dt
+        u0 = pred[i, 0] - anchor[i, 0]
+        u1 = pred[i, 1] - anchor[i, 1]
+        u2 = pred[i, 2] - anchor[i, 2]
+        lo0, hi0 = min(lo0, u0), max(hi0, u0)
+        lo1, hi1 = min(lo1, u1), max(hi1, u1)
+        lo2, hi2 = min(lo2, u2), max(hi2, u2)
     if state[0] != 0 and state[2] == 0:
-        # common translation: the centre of the displacements' bounding box (any common
-        # translation gives a valid bound; this one keeps the largest ones small)
-        lo0 = hi0 = pred[0, 0] - anchor[0, 0]
-        lo1 = hi1 = pred[0, 1] - anchor[0, 1]
-        lo2 = hi2 = pred[0, 2] - anchor[0, 2]
-        for i in range(n):
-            u0 = pred[i, 0] - anchor[i, 0]
-            u1 = pred[i, 1] - anchor[i, 1]
-            u2 = pred[i, 2] - anchor[i, 2]
-            lo0, hi0 = min(lo0, u0), max(hi0, u0)
-            lo1, hi1 = min(lo1, u1), max(hi1, u1)
-            lo2, hi2 = min(lo2, u2), max(hi2, u2)
         m0 = 0.5 * (lo0 + hi0)
         m1 = 0.5 * (lo1 + hi1)
         m2 = 0.5 * (lo2 + hi2)
