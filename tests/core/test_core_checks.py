@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from garmentfw.core import seeded_rng
+from garmentfw.primitives import PickPlace
 from garmentfw.testing import (
     ConformanceError,
     FakeSimulator,
@@ -12,7 +13,6 @@ from garmentfw.testing import (
     check_primitive,
     check_simulator,
 )
-from garmentfw.testing.fake_primitives import FakePrimitive
 from garmentfw.types import PrimitiveAction, PrimitiveKind
 
 
@@ -29,7 +29,7 @@ def test_fake_primitive_conforms(task):
     points = FakeSimulator().reset(task).state.particle_positions
     action = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=points[:1],
                              places_world=points[:1] + [0.1, 0.0, 0.0])
-    check_primitive(FakePrimitive(), FakeSimulator, task, action)
+    check_primitive(PickPlace(), FakeSimulator, task, action)
 
 
 class _NoisySim(FakeSimulator):

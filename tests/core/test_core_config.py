@@ -64,9 +64,9 @@ PLUGIN = textwrap.dedent("""
         label: str = "x"
 
     def make_pull(config):
-        from garmentfw.testing.fake_primitives import FakePrimitive
+        from garmentfw.primitives import PickPlace
 
-        primitive = FakePrimitive()
+        primitive = PickPlace()
         primitive.pull_m = config.pull_m
         return primitive
 

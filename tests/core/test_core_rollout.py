@@ -2,9 +2,9 @@ import numpy as np
 
 from garmentfw.camera import pixel_to_world
 from garmentfw.core import seeded_rng
+from garmentfw.primitives import PickPlace
 from garmentfw.rollout import run_episode
 from garmentfw.testing import FakeSimulator, FakeTaskSampler
-from garmentfw.testing.fake_primitives import FakePrimitive
 from garmentfw.types import EpisodeMeta, PrimitiveAction, PrimitiveKind
 
 
@@ -46,7 +46,7 @@ class _ListSink:
 def _episode(seed, sink=None, dense=False):
     task = FakeTaskSampler().sample(seeded_rng(seed))
     meta = EpisodeMeta(episode_id="e", task=task, seed=seed)
-    primitives = {PrimitiveKind.PICK_PLACE: FakePrimitive()}
+    primitives = {PrimitiveKind.PICK_PLACE: PickPlace()}
     return run_episode(sim=FakeSimulator(), policy=_RandomPick(), primitives=primitives, meta=meta,
                        metrics=[_coverage], sink=sink, max_steps=3, dense=dense)
 
