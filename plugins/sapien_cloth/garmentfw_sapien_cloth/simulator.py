@@ -307,18 +307,22 @@ class SapienClothSimulator:
         dt = self._solver.model.config.dt_s
         steps = max(1, math.ceil(distance / speed_m_s / dt))
         frame_every = max(1, round(self.config.frame_interval_s / dt))
-        for k in range(1, steps + 1):
-            s = k / steps
-            for arm in targets_world:
-                self._grippers[arm] = starts[arm] + s * (ends[arm] - starts[arm])
-                if arm in self._control.grasps:
-                    self._control.drive(arm, self._grippers[arm])
-            self._solver.step(self._cloth_state, self._cloth_state, self._control)
-            if k % frame_every == 0 or k == steps:
-                for arm, q in plans.items():
-                    self._joints[arm] = q[min(len(q) - 1, round(s * (len(q) - 1)))]
-                if on_frame is not None:
-                    on_frame(self._frame())
+        fraction = np.arange(1, steps + 1) / steps
+        paths = {arm: starts[arm] + fraction[:, None] * (ends[arm] - starts[arm])
+                 for arm in targets_world}
+        held = [arm for arm in targets_world if arm in self._control.grasps]
+        for k0 in range(0, steps, frame_every):  # one solver call per frame interval
+            k1 = min(k0 + frame_every, steps)
+            if held:
+                self._solver.follow(self._cloth_state, self._control,
+                                    {arm: paths[arm][k0:k1] for arm in held})
+            else:  # the pickers move empty: the cloth only settles meanwhile
+                self._solver.simulate(self._cloth_state, self._control, (k1 - k0) * dt)
+            for arm, q in plans.items():
+                self._grippers[arm] = paths[arm][k1 - 1].copy()
+                self._joints[arm] = q[min(len(q) - 1, round(fraction[k1 - 1] * (len(q) - 1)))]
+            if on_frame is not None:
+                on_frame(self._frame())
 
     def release(self, arms: tuple[str, ...] | None = None) -> None:
         """Open the pickers of ``arms`` (all when None)."""
@@ -332,8 +336,13 @@ class SapienClothSimulator:
         dt = self._solver.model.config.dt_s
         frame_every = max(1, round(self.config.frame_interval_s / dt))
         check_every = max(1, round(0.02 / dt))
-        for k in range(1, max(1, round(max_time_s / dt)) + 1):
-            self._solver.step(self._cloth_state, self._cloth_state, self._control)
+        steps = max(1, round(max_time_s / dt))
+        k = 0
+        while k < steps:  # one solver call up to the next frame or rest check
+            nxt = min(steps, (k // frame_every + 1) * frame_every,
+                      (k // check_every + 1) * check_every)
+            self._solver.simulate(self._cloth_state, self._control, (nxt - k) * dt)
+            k = nxt
             if on_frame is not None and k % frame_every == 0:
                 on_frame(self._frame())
             if (k % check_every == 0 and k * dt >= 0.05

@@ -33,7 +33,7 @@ def test_solver_grasp_attach_drive_release() -> None:
     solver.step(state, state, control)
     assert np.allclose(state.positions[grasp.indices], goal + grasp.offsets)
     control.release("left")
-    assert control.flat()[0].size == 0
+    assert control.arrays()[2].size == 0
 
 
 def test_solver_divergence_names_task_and_step() -> None:

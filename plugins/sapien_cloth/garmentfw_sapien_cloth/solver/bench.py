@@ -55,8 +55,7 @@ def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 2,
         solver = ClothSolver(model)
         st = solver.state(start)
         t0 = time.perf_counter()
-        for _ in range(count):
-            solver.step(st, st, None)
+        solver.simulate(st, None, count * cfg.dt_s)  # one fused call of ``count`` substeps
         return time.perf_counter() - t0, solver.candidate_count
 
     best_full, pairs = min(ours_run(substeps) for _ in range(rounds))

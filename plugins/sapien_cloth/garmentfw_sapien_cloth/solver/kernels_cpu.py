@@ -14,82 +14,112 @@ import numpy as np
 # fast-math without "nnan"/"ninf": the divergence check must see NaN and inf
 _FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
-__all__ = ["build_candidates", "color_constraints", "refresh_candidates", "substep"]
+__all__ = ["advance", "build_candidates", "color_constraints"]
 
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def substep(
-    x, v, x_prev, w, w_base, pairs, rest, compliance, lam, cand, n_cand,
-    grasp_idx, grasp_target, dt, gravity, decay, iterations,
-    table_z, table_mu, self_d, self_mu,
+def advance(
+    x, v, x_prev, w, w_base, pairs, rest, compliance, lam,
+    cand, raw, work, xs, cand_state, anchor, pred, radius, margin, excl_ptr, excl_idx,
+    grasp_idx, grasp_offset, grasp_picker, picker_path,
+    dt, gravity, decay, iterations, table_z, table_mu, self_d, self_mu, self_collision,
+    max_speed,
 ):  # pragma: no cover - compiled
-    """Advance positions ``x`` and velocities ``v`` by one substep of ``dt`` seconds in place.
+    """Advance positions ``x`` and velocities ``v`` in place by ``len(picker_path)`` substeps.
 
-    ``decay`` is the velocity factor of the substep, ``exp(-damping * dt)``.
+    Per substep ``s``: refresh the self-collision candidates when stale (at the positions
+    predicted for the substep), integrate (``decay`` is the velocity factor
+    ``exp(-damping dt)``), put each grasped particle ``g`` at
+    ``picker_path[s, grasp_picker[g]] + grasp_offset[g]`` (kinematic), one Gauss-Seidel sweep
+    per iteration over the distance constraints (bending, shear, stretch) and the contacts,
+    table contact, velocities from the position change.
 
-    Returns the largest particle speed after the step (m/s), or ``inf`` when a value is NaN.
+    Returns (substeps done, the largest particle speed of the last one in m/s (inf for NaN),
+    the candidate array and its scratch twin, new ones when they grew); fewer substeps than
+    asked means the last one exceeded ``max_speed``.
     """
     n = x.shape[0]
-    for i in range(n):
-        w[i] = w_base[i]
-        for k in range(3):
-            x_prev[i, k] = x[i, k]
-        if w[i] > 0.0:
+    inv_dt2 = 1.0 / (dt * dt)
+    inv_dt = 1.0 / dt
+    vmax = 0.0
+    for s in range(picker_path.shape[0]):
+        n_cand = 0
+        if self_collision:
+            cand, raw = _refresh(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx,
+                                 cand, raw, work, xs, cand_state)
+            n_cand = cand_state[1]
+        for i in range(n):
+            w[i] = w_base[i]
+            x_prev[i, 0] = x[i, 0]
+            x_prev[i, 1] = x[i, 1]
+            x_prev[i, 2] = x[i, 2]
             v[i, 0] *= decay
             v[i, 1] *= decay
             v[i, 2] = v[i, 2] * decay + gravity * dt
+            x[i, 0] += v[i, 0] * dt
+            x[i, 1] += v[i, 1] * dt
+            x[i, 2] += v[i, 2] * dt
+        _hold(x, w, grasp_idx, grasp_offset, grasp_picker, picker_path, s)
+        if iterations > 1:
+            for c in range(lam.shape[0]):
+                lam[c] = 0.0
+        for _it in range(iterations):
+            _distances(x, w, pairs, rest, compliance, lam, inv_dt2, iterations)
+            _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu)
+        _table(x, x_prev, w, table_z, table_mu)
+        vmax2 = 0.0
+        for i in range(n):
+            s2 = 0.0
             for k in range(3):
-                x[i, k] += v[i, k] * dt
-    for g in range(grasp_idx.shape[0]):  # grasped particles follow the picker kinematically
+                vk = (x[i, k] - x_prev[i, k]) * inv_dt
+                v[i, k] = vk
+                s2 += vk * vk
+            if not s2 <= vmax2:  # also catches NaN
+                vmax2 = s2 if s2 == s2 else math.inf
+        vmax = math.sqrt(vmax2)
+        if not vmax <= max_speed:
+            return s + 1, vmax, cand, raw
+    return picker_path.shape[0], vmax, cand, raw
+
+
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
+def _hold(x, w, grasp_idx, grasp_offset, grasp_picker, picker_path, s):  # pragma: no cover
+    """Put the grasped particles on their pickers (substep ``s`` of the path), kinematic."""
+    for g in range(grasp_idx.shape[0]):
         i = grasp_idx[g]
         w[i] = 0.0
         for k in range(3):
-            x[i, k] = grasp_target[g, k]
-    inv_dt2 = 1.0 / (dt * dt)
-    if iterations > 1:
-        for c in range(lam.shape[0]):
-            lam[c] = 0.0
-    for _it in range(iterations):
-        for c in range(pairs.shape[0]):
-            i, j = pairs[c, 0], pairs[c, 1]
-            wi, wj = w[i], w[j]
-            dx = x[i, 0] - x[j, 0]
-            dy = x[i, 1] - x[j, 1]
-            dz = x[i, 2] - x[j, 2]
-            d = math.sqrt(dx * dx + dy * dy + dz * dz)
-            alpha = compliance[c] * inv_dt2
-            den = d * (wi + wj + alpha)
-            if den < 1e-20:
-                continue
-            if iterations == 1:  # lambda starts at 0: the XPBD update needs no history
-                s = (rest[c] - d) / den
-            else:
-                dlam = (rest[c] - d - alpha * lam[c]) * d / den
-                lam[c] += dlam
-                s = dlam / d
-            ci, cj = wi * s, wj * s
-            x[i, 0] += ci * dx
-            x[i, 1] += ci * dy
-            x[i, 2] += ci * dz
-            x[j, 0] -= cj * dx
-            x[j, 1] -= cj * dy
-            x[j, 2] -= cj * dz
-        _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu)
-    _table(x, x_prev, w, table_z, table_mu)
-    vmax2 = 0.0
-    inv_dt = 1.0 / dt
-    for i in range(n):
-        s2 = 0.0
-        for k in range(3):
-            vk = (x[i, k] - x_prev[i, k]) * inv_dt
-            v[i, k] = vk
-            s2 += vk * vk
-        if not s2 <= vmax2:  # also catches NaN
-            vmax2 = s2 if s2 == s2 else math.inf
-            if vmax2 == math.inf:
-                return math.inf
-    return math.sqrt(vmax2)
+            x[i, k] = picker_path[s, grasp_picker[g], k] + grasp_offset[g, k]
+
+
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
+def _distances(x, w, pairs, rest, compliance, lam, inv_dt2, iterations):  # pragma: no cover
+    """One sweep over the distance constraints (bending, shear, stretch, in that order)."""
+    for c in range(pairs.shape[0]):
+        i, j = pairs[c, 0], pairs[c, 1]
+        wi, wj = w[i], w[j]
+        dx = x[i, 0] - x[j, 0]
+        dy = x[i, 1] - x[j, 1]
+        dz = x[i, 2] - x[j, 2]
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        alpha = compliance[c] * inv_dt2
+        den = d * (wi + wj + alpha)
+        if den < 1e-20:
+            continue
+        if iterations == 1:  # lambda starts at 0: the XPBD update needs no history
+            s = (rest[c] - d) / den
+        else:
+            dlam = (rest[c] - d - alpha * lam[c]) * d / den
+            lam[c] += dlam
+            s = dlam / d
+        ci, cj = wi * s, wj * s
+        x[i, 0] += ci * dx
+        x[i, 1] += ci * dy
+        x[i, 2] += ci * dz
+        x[j, 0] -= cj * dx
+        x[j, 1] -= cj * dy
+        x[j, 2] -= cj * dz
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
@@ -152,7 +182,7 @@ def _table(x, x_prev, w, table_z, mu):  # pragma: no cover
 
 @nb.njit(cache=True)
 def color_constraints(pairs, n):  # pragma: no cover - compiled
-    """Greedy colouring: constraints of one colour share no particle.
+    """Greedy colouring: constraints (rows of particle indices) of one colour share no particle.
 
     Colours are the parallel batches of a GPU backend; on the CPU, independent neighbours in
     the sweep let the core overlap them.
@@ -162,20 +192,44 @@ def color_constraints(pairs, n):  # pragma: no cover - compiled
     used = np.zeros(n, dtype=np.uint64)
     color = np.empty(pairs.shape[0], dtype=np.int64)
     for c in range(pairs.shape[0]):
-        i, j = pairs[c, 0], pairs[c, 1]
-        taken = used[i] | used[j]
+        taken = np.uint64(0)
+        for m in range(pairs.shape[1]):
+            taken |= used[pairs[c, m]]
         k = 0
         while k < 63 and (taken >> np.uint64(k)) & np.uint64(1):
             k += 1
         color[c] = k
         bit = np.uint64(1) << np.uint64(k)
-        used[i] |= bit
-        used[j] |= bit
+        for m in range(pairs.shape[1]):
+            used[pairs[c, m]] |= bit
     return color
 
 
-@nb.njit(cache=True, fastmath=_FAST)
+@nb.njit(cache=True)
 def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - compiled
+    """Particle pairs closer than ``radius`` (m) that share no constraint (see :func:`_build`).
+
+    Writes them into ``out`` (K, 2), sorted by (i, j); returns their count, or ``-count`` when
+    ``out`` was too small.
+    """
+    n = x.shape[0]
+    return _build(x, radius, excl_ptr, excl_idx, out, np.empty_like(out),
+                  np.empty(scratch_size(n), dtype=np.int64), np.empty((n, 3)))
+
+
+@nb.njit(cache=True)
+def scratch_size(n):  # pragma: no cover - compiled
+    """Length of the int64 scratch array of :func:`_build` for ``n`` particles."""
+    return 3 * n + 1 + 2 * (_max_cells(n) + 1)
+
+
+@nb.njit(cache=True, inline="always")
+def _max_cells(n):  # pragma: no cover - compiled
+    return 8 * n + 4096
+
+
+@nb.njit(cache=True, fastmath=_FAST)
+def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cover - compiled
     """Particle pairs closer than ``radius`` (m) that share no constraint, via a uniform grid.
 
     Counting sort of the particles into cells of size ``radius`` over their bounding box (a
@@ -185,6 +239,9 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
     that the contact pass visits the pairs in contact in the same order whatever else the list
     holds (the results do not depend on when the list was rebuilt). Returns their count, or
     ``-count`` when ``out`` was too small (grow it and call again).
+
+    ``raw`` (like ``out``), ``work`` (int64, :func:`scratch_size`) and ``xs`` (N, 3) are
+    scratch buffers, kept by the caller so that a rebuild allocates nothing.
     """
     n = x.shape[0]
     lo = np.empty(3)
@@ -201,13 +258,18 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
         d0 = int((hi[0] - lo[0]) / cell) + 1
         d1 = int((hi[1] - lo[1]) / cell) + 1
         d2 = int((hi[2] - lo[2]) / cell) + 1
-        if d0 * d1 * d2 <= 8 * n + 4096:
+        if d0 * d1 * d2 <= _max_cells(n):
             break
         cell *= 1.5
     inv = 1.0 / cell
     ncell = d0 * d1 * d2
-    key = np.empty(n, dtype=np.int64)
-    start = np.zeros(ncell + 1, dtype=np.int64)
+    key = work[:n]
+    order = work[n:2 * n]
+    ptr = work[2 * n:3 * n + 1]  # later: CSR offsets of each i's partners
+    start = work[3 * n + 1:3 * n + 2 + ncell]
+    fill = work[3 * n + 2 + ncell:3 * n + 2 + 2 * ncell]
+    start[:] = 0
+    ptr[:] = 0
     for i in range(n):
         ca = min(int((x[i, 0] - lo[0]) * inv), d0 - 1)
         cb = min(int((x[i, 1] - lo[1]) * inv), d1 - 1)
@@ -216,19 +278,15 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
         start[key[i] + 1] += 1
     for c in range(ncell):
         start[c + 1] += start[c]
-    fill = start[:ncell].copy()
-    order = np.empty(n, dtype=np.int64)
-    xs = np.empty((n, 3))  # positions in cell order
-    for i in range(n):
+    fill[:] = start[:ncell]
+    for i in range(n):  # positions in cell order
         s = fill[key[i]]
         order[s] = i
         for k in range(3):
             xs[s, k] = x[i, k]
         fill[key[i]] += 1
     r2 = radius * radius
-    cap = out.shape[0]
-    raw = np.empty((cap, 2), dtype=np.int64)  # pairs in the order found
-    ptr = np.zeros(n + 1, dtype=np.int64)  # then CSR offsets of each i's partners
+    cap = out.shape[0]  # raw: the pairs in the order found
     m = 0
     c = 0
     while c < n:  # the occupied cells, in cell order
@@ -251,28 +309,35 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
                 q1 = start[base + min(cc + 2, d2)]
                 for p in range(p0, p1):
                     xp, yp, zp = xs[p, 0], xs[p, 1], xs[p, 2]
+                    op = order[p]
                     for q in range(max(q0, p + 1) if own_row else q0, q1):
                         dx = xp - xs[q, 0]
                         dy = yp - xs[q, 1]
                         dz = zp - xs[q, 2]
-                        if dx * dx + dy * dy + dz * dz >= r2:
-                            continue
-                        i = min(order[p], order[q])
-                        j = max(order[p], order[q])
-                        excluded = False
-                        for e in range(excl_ptr[i], excl_ptr[i + 1]):
-                            if excl_idx[e] == j:
-                                excluded = True
-                                break
-                        if excluded:
-                            continue
-                        if m < cap:
-                            raw[m, 0] = i
-                            raw[m, 1] = j
-                        ptr[i + 1] += 1
-                        m += 1
+                        hit = dx * dx + dy * dy + dz * dz < r2
+                        if m < cap:  # write every tested pair, keep it on a hit (no branch)
+                            oq = order[q]
+                            raw[m, 0] = min(op, oq)
+                            raw[m, 1] = max(op, oq)
+                        m += hit
     if m > cap:
         return -m
+    if excl_idx.shape[0] > 0:  # drop the pairs that share a short constraint
+        kept = 0
+        for k in range(m):
+            i, j = raw[k, 0], raw[k, 1]
+            excluded = False
+            for e in range(excl_ptr[i], excl_ptr[i + 1]):
+                if excl_idx[e] == j:
+                    excluded = True
+                    break
+            if not excluded:
+                raw[kept, 0] = i
+                raw[kept, 1] = j
+                kept += 1
+        m = kept
+    for k in range(m):
+        ptr[raw[k, 0] + 1] += 1
     # counting sort by i, then an insertion sort of each i's partners
     for i in range(n):
         ptr[i + 1] += ptr[i]
@@ -294,8 +359,8 @@ def build_candidates(x, radius, excl_ptr, excl_idx, out):  # pragma: no cover - 
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx, out,
-                       state):  # pragma: no cover - compiled
+def _refresh(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx, cand, raw, work, xs,
+             state):  # pragma: no cover - compiled
     """Rebuild the candidate list when it may have become stale (a Verlet list with a skin).
 
     The list is built at the predicted positions ``pred = x + v dt`` (where the particles will
@@ -303,10 +368,11 @@ def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_id
     ``margin`` (m). A pair outside the list closes by at most the sum of the two particles'
     displacements since the build, relative to the common translation, so the list stays
     complete while the two largest predicted displacements sum to less than ``margin``;
-    otherwise, or when it was never built (``state[0] == 0``) or overflowed, it is rebuilt.
+    otherwise, or when it was never built (``state[0] == 0``), it is rebuilt (grown when too
+    small).
 
-    ``state`` is int64 [built, count, overflow, builds so far]; ``pred`` (N, 3) is a work
-    buffer. Returns True when it rebuilt.
+    ``state`` is int64 [built, count, unused, builds so far]; ``pred`` (N, 3) is a work
+    buffer. Returns the candidate array and its scratch twin ``raw`` (new ones when they grew).
     """
     n = x.shape[0]
     # common translation: the centre of the displacements' bounding box (any common
@@ -322,7 +388,7 @@ def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_id
         lo0, hi0 = min(lo0, u0), max(hi0, u0)
         lo1, hi1 = min(lo1, u1), max(hi1, u1)
         lo2, hi2 = min(lo2, u2), max(hi2, u2)
-    if state[0] != 0 and state[2] == 0:
+    if state[0] != 0:
         m0 = 0.5 * (lo0 + hi0)
         m1 = 0.5 * (lo1 + hi1)
         m2 = 0.5 * (lo2 + hi2)
@@ -340,17 +406,20 @@ def refresh_candidates(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_id
                 else:
                     second = s2
         if math.sqrt(first) + math.sqrt(second) < margin:
-            return False
+            return cand, raw
     for i in range(n):
         for k in range(3):
             if not math.isfinite(pred[i, k]):
-                return False
-    count = build_candidates(pred, radius, excl_ptr, excl_idx, out)
+                return cand, raw  # the divergence check of the substep reports it
+    count = _build(pred, radius, excl_ptr, excl_idx, cand, raw, work, xs)
+    if count < 0:  # grow the list (kept from now on: the caller takes the returned arrays)
+        cand = np.zeros((2 * -count, 2), dtype=np.int64)
+        raw = np.empty_like(cand)
+        count = _build(pred, radius, excl_ptr, excl_idx, cand, raw, work, xs)
     state[0] = 1
-    state[2] = 1 if count < 0 else 0
+    state[1] = count
     state[3] += 1
-    state[1] = min(abs(count), out.shape[0])
     for i in range(n):
         for k in range(3):
             anchor[i, k] = pred[i, k]
-    return True
+    return cand, raw

@@ -134,7 +134,8 @@ class ClothControl:
 
     grasps: dict[str, Grasp] = field(default_factory=dict)
     """Active grasps (change them through attach/drive/release)."""
-    _flat: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+    _flat: tuple[list[str], np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = field(
+        default=None, repr=False)
 
     def attach(self, name: str, state: ClothState, point: np.ndarray, radius_m: float) -> Grasp:
         """Grasp the particles within ``radius_m`` of ``point`` (may be empty: a missed grasp).
@@ -167,15 +168,20 @@ class ClothControl:
         self.grasps.pop(name, None)
         self._flat = None
 
-    def flat(self) -> tuple[np.ndarray, np.ndarray]:
-        """All grasped particle indices (K,) int64 and their targets (K, 3) float64."""
+    def arrays(self) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The grasps as kernel arrays: picker names, their targets (P, 3) float64, and per
+        grasped particle its index (K,) int64, offset (K, 3) float64 and picker (K,) int64."""
         if self._flat is None:
-            if not self.grasps:
-                self._flat = (np.zeros(0, np.int64), np.zeros((0, 3)))
+            names = list(self.grasps)
+            grasps = [self.grasps[n] for n in names]
+            targets = np.array([g.target for g in grasps], np.float64).reshape(-1, 3)
+            if grasps:
+                idx = np.concatenate([g.indices for g in grasps]).astype(np.int64)
+                off = np.concatenate([g.offsets for g in grasps]).astype(np.float64)
+                picker = np.repeat(np.arange(len(grasps)), [len(g.indices) for g in grasps])
             else:
-                idx = np.concatenate([g.indices for g in self.grasps.values()]).astype(np.int64)
-                tgt = np.concatenate([g.target + g.offsets for g in self.grasps.values()])
-                self._flat = (idx, tgt)
+                idx, off, picker = np.zeros(0, np.int64), np.zeros((0, 3)), np.zeros(0, np.int64)
+            self._flat = (names, targets, idx, off, picker.astype(np.int64))
         return self._flat
 
 

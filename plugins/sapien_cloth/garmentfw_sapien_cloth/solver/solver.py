@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -22,7 +23,7 @@ if TYPE_CHECKING:
 
 __all__ = ["ClothSolver", "model_from_mesh"]
 
-_NO_GRASP = (np.zeros(0, np.int64), np.zeros((0, 3)))
+_NO_GRASP = ClothControl()
 
 
 def model_from_mesh(
@@ -58,9 +59,12 @@ class ClothSolver:
         self._w = np.zeros(n)
         self._lam = np.zeros(len(model.pairs))
         self._cand = np.zeros((max(64, 8 * n), 2), np.int64)
+        self._raw = np.zeros_like(self._cand)  # scratch twin of the candidate list
         self._cand_state = np.zeros(4, np.int64)  # [built, count, overflowed, builds]
-        self._anchor = np.zeros((n, 3))  # predicted positions the candidate list was built at
-        self._pred = np.zeros((n, 3))  # work buffer: positions predicted for this substep
+        self._anchor = np.zeros((n, 3))  # positions the candidate list was built at
+        self._work = np.zeros(_k.scratch_size(n), np.int64)  # scratch of the list builds
+        self._xs = np.zeros((n, 3))
+        self._pred = np.zeros((n, 3))  # work buffer: positions predicted for a substep
         self._radius = cfg.thickness_m + cfg.collision_margin_m
         self._decay = math.exp(-cfg.damping_per_s * cfg.dt_s)
 
@@ -98,44 +102,70 @@ class ClothSolver:
                 model label, i.e. the task, and the step).
 
         """
-        cfg = self.model.config
-        h = cfg.dt_s if dt is None else float(dt)
         if state_out is not state_in:
             np.copyto(state_out.positions, state_in.positions)
             np.copyto(state_out.velocities, state_in.velocities)
-        x, v = state_out.positions, state_out.velocities
-        if cfg.self_collision:
-            self._refresh_candidates(x, v, h)
-        idx, tgt = control.flat() if control is not None else _NO_GRASP
-        vmax = _k.substep(
-            x, v, self._x_prev, self._w, self.model.inv_mass, self.model.pairs,
-            self.model.rest_length, self.model.compliance, self._lam, self._cand,
-            int(self._cand_state[1]) if cfg.self_collision else 0, idx, tgt, h, cfg.gravity_m_s2,
-            self._decay if dt is None else math.exp(-cfg.damping_per_s * h), cfg.iterations, cfg.table_height_m + 0.5 * cfg.thickness_m,
-            cfg.table_friction, cfg.thickness_m, cfg.self_friction,
-        )
-        state_out.time_s = state_in.time_s + h
-        state_out.step_count = state_in.step_count + 1
-        if not vmax <= cfg.max_speed_m_s:
-            raise SimulationError(
-                f"cloth simulation of {self.model.label or 'unnamed cloth'} diverged at step "
-                f"{state_out.step_count} (t={state_out.time_s:.4f} s): max particle speed "
-                f"{vmax:.3g} m/s; lower dt_s, raise compliance or check grasp targets")
-
-    def _refresh_candidates(self, x: np.ndarray, v: np.ndarray, dt: float) -> None:
-        _k.refresh_candidates(x, v, dt, self._anchor, self._pred, self._radius,
-                              self.model.config.collision_margin_m, self.model.exclusion_ptr,
-                              self.model.exclusion_idx, self._cand, self._cand_state)
-        while self._cand_state[2]:  # the list overflowed: grow it and rebuild at once
-            self._cand = np.zeros((2 * len(self._cand), 2), np.int64)
-            _k.refresh_candidates(x, v, dt, self._anchor, self._pred, self._radius,
-                                  self.model.config.collision_margin_m, self.model.exclusion_ptr,
-                                  self.model.exclusion_idx, self._cand, self._cand_state)
+            state_out.time_s, state_out.step_count = state_in.time_s, state_in.step_count
+        self._run(state_out, control, None, 1, dt)
 
     def simulate(self, state: ClothState, control: ClothControl | None, duration_s: float) -> None:
-        """Advance ``state`` in place by ``duration_s`` seconds of whole substeps."""
-        for _ in range(max(0, round(duration_s / self.model.config.dt_s))):
-            self.step(state, state, control)
+        """Advance ``state`` in place by ``duration_s`` seconds of whole substeps (grasps held)."""
+        self._run(state, control, None, max(0, round(duration_s / self.model.config.dt_s)))
+
+    def follow(self, state: ClothState, control: ClothControl,
+               paths: Mapping[str, np.ndarray]) -> None:
+        """Advance ``state`` in place by one substep per row of the pickers' paths.
+
+        Args:
+            state: Advanced in place.
+            control: Its grasps; picker ``name`` is at ``paths[name][k]`` during substep k and
+                stays at the last row afterwards; pickers without a path stay where they are.
+            paths: Picker name -> (S, 3) positions, metres (all the same length S).
+
+        """
+        names, targets, *_ = control.arrays()
+        lengths = {len(p) for p in paths.values()}
+        if len(lengths) > 1:
+            raise ValueError(f"picker paths of different lengths {sorted(lengths)}")
+        steps = lengths.pop() if lengths else 0
+        if steps == 0:
+            return
+        path = np.repeat(targets[None], steps, axis=0)
+        for name, points in paths.items():
+            if name in names:
+                path[:, names.index(name)] = points
+        self._run(state, control, path, steps)
+        for name, points in paths.items():
+            if name in control.grasps:
+                control.drive(name, points[-1])
+
+    def _run(self, state: ClothState, control: ClothControl | None, path: np.ndarray | None,
+             steps: int, dt: float | None = None) -> None:
+        if steps <= 0:
+            return
+        cfg = self.model.config
+        h = cfg.dt_s if dt is None else float(dt)
+        names, targets, idx, off, picker = (control or _NO_GRASP).arrays()
+        if path is None:
+            path = np.broadcast_to(targets[None], (steps, len(names), 3))
+        done, vmax, self._cand, self._raw = _k.advance(
+            state.positions, state.velocities, self._x_prev, self._w, self.model.inv_mass,
+            self.model.pairs, self.model.rest_length, self.model.compliance, self._lam,
+            self._cand, self._raw, self._work, self._xs, self._cand_state, self._anchor,
+            self._pred, self._radius,
+            cfg.collision_margin_m, self.model.exclusion_ptr, self.model.exclusion_idx,
+            idx, off, picker, np.ascontiguousarray(path, dtype=np.float64), h,
+            cfg.gravity_m_s2, self._decay if dt is None else math.exp(-cfg.damping_per_s * h),
+            cfg.iterations, cfg.table_height_m + 0.5 * cfg.thickness_m, cfg.table_friction,
+            cfg.thickness_m, cfg.self_friction, cfg.self_collision, cfg.max_speed_m_s)
+        for _ in range(done):  # the same sum as stepping one substep at a time
+            state.time_s += h
+        state.step_count += done
+        if done < steps or not vmax <= cfg.max_speed_m_s:
+            raise SimulationError(
+                f"cloth simulation of {self.model.label or 'unnamed cloth'} diverged at step "
+                f"{state.step_count} (t={state.time_s:.4f} s): max particle speed "
+                f"{vmax:.3g} m/s; lower dt_s, raise compliance or check grasp targets")
 
     def settle(self, state: ClothState, control: ClothControl | None = None, *,
                speed_m_s: float = 0.05, max_time_s: float = 3.0, min_time_s: float = 0.05) -> bool:
@@ -148,8 +178,9 @@ class ClothSolver:
         dt = self.model.config.dt_s
         check = max(1, round(0.02 / dt))  # test for rest every 20 ms
         steps = round(max_time_s / dt)
-        for k in range(1, steps + 1):
-            self.step(state, state, control)
-            if k % check == 0 and k * dt >= min_time_s and state.max_speed() < speed_m_s:
+        for k in range(check, steps + 1, check):
+            self._run(state, control, None, check)
+            if k * dt >= min_time_s and state.max_speed() < speed_m_s:
                 return True
+        self._run(state, control, None, steps % check)
         return False
