@@ -169,8 +169,13 @@ class ClothControl:
         self._flat = None
 
     def arrays(self) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The grasps as kernel arrays: picker names, their targets (P, 3) float64, and per
-        grasped particle its index (K,) int64, offset (K, 3) float64 and picker (K,) int64."""
+        """The grasps as kernel arrays.
+
+        Returns:
+            Picker names, their targets (P, 3) float64, and per grasped particle its index
+            (K,) int64, offset (K, 3) float64 and picker (K,) int64.
+
+        """
         if self._flat is None:
             names = list(self.grasps)
             grasps = [self.grasps[n] for n in names]
