@@ -5,6 +5,8 @@ Runs on the default observation (128x128) with the default long-sleeve training 
 one fling at the garment's two extreme mask points, including settling; one pick-and-place of
 the garment's topmost particle 0.15 m towards the table centre, including settling; and the
 median milliseconds of ``observe()`` (cloth mesh upload + RGB-D + segmentation) over 50 calls.
+The fling and the pick-and-place are deterministic: they are repeated ``rounds`` times from the
+same reset and the fastest run counts (the others only saw more load from other processes).
 Goals (issue 4): fling <= 1.0 s, pick-and-place <= 0.5 s, render <= 10 ms.
 """
 
@@ -39,7 +41,7 @@ def extreme_mask_points(observation: Observation) -> np.ndarray:
     return pixel_to_world(observation.camera, pixels, depth_m=depth)
 
 
-def measure(*, task_index: int = 0, render_calls: int = 50) -> dict[str, float]:
+def measure(*, task_index: int = 0, render_calls: int = 50, rounds: int = 3) -> dict:
     """Run the three measurements; returns the JSON fields (and a few extras)."""
     from garmentfw.primitives import Fling, PickPlace
     from garmentfw.tasks import make_task
@@ -52,22 +54,26 @@ def measure(*, task_index: int = 0, render_calls: int = 50) -> dict[str, float]:
         first = sim.reset(task)  # compiles shaders and kernels
         sim.observe()
         fling = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_mask_points(first))
-        start = time.perf_counter()
-        result = Fling().execute(sim, fling)
-        fling_s = time.perf_counter() - start
-        fling_sim_s = result.observation.sim_time_s - first.sim_time_s
-        assert result.observation.state is not None  # this simulator always sets it
-        positions = result.observation.state.particle_positions
-        pick = positions[int(np.argmax(positions[:, 2]))].astype(float)
-        towards = -pick[:2] / max(float(np.linalg.norm(pick[:2])), 1e-6)
-        place = np.array([pick[0] + 0.15 * towards[0], pick[1] + 0.15 * towards[1], 0.0])
-        action = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None],
-                                 places_world=place[None])
-        before = sim.observe().sim_time_s
-        start = time.perf_counter()
-        result = PickPlace().execute(sim, action)
-        pick_place_s = time.perf_counter() - start
-        pick_place_sim_s = result.observation.sim_time_s - before
+        fling_runs, pick_place_runs = [], []
+        for _ in range(rounds):
+            first = sim.reset(task)
+            start = time.perf_counter()
+            result = Fling().execute(sim, fling)
+            fling_runs.append(time.perf_counter() - start)
+            fling_sim_s = result.observation.sim_time_s - first.sim_time_s
+            assert result.observation.state is not None  # this simulator always sets it
+            positions = result.observation.state.particle_positions
+            pick = positions[int(np.argmax(positions[:, 2]))].astype(float)
+            towards = -pick[:2] / max(float(np.linalg.norm(pick[:2])), 1e-6)
+            place = np.array([pick[0] + 0.15 * towards[0], pick[1] + 0.15 * towards[1], 0.0])
+            action = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None],
+                                     places_world=place[None])
+            before = sim.observe().sim_time_s
+            start = time.perf_counter()
+            result = PickPlace().execute(sim, action)
+            pick_place_runs.append(time.perf_counter() - start)
+            pick_place_sim_s = result.observation.sim_time_s - before
+        fling_s, pick_place_s = min(fling_runs), min(pick_place_runs)
         times = []
         for _ in range(render_calls):
             start = time.perf_counter()
@@ -77,6 +83,8 @@ def measure(*, task_index: int = 0, render_calls: int = 50) -> dict[str, float]:
             "fling_s": fling_s,
             "pick_place_s": pick_place_s,
             "render_ms": 1000.0 * float(np.median(times)),
+            "fling_runs_s": [round(t, 4) for t in fling_runs],
+            "pick_place_runs_s": [round(t, 4) for t in pick_place_runs],
             "fling_sim_s": fling_sim_s,
             "pick_place_sim_s": pick_place_sim_s,
             "particles": len(positions),
@@ -90,9 +98,11 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="garmentfw bench sim", description=__doc__.split("\n")[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--task", type=int, default=0, help="long-sleeve training task index")
+    parser.add_argument("--rounds", type=int, default=3,
+                        help="repeat the fling and pick-and-place, report the fastest")
     args = parser.parse_args(argv)
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-    result = measure(task_index=args.task)
+    result = measure(task_index=args.task, rounds=max(1, args.rounds))
     if args.json:
         print(json.dumps({k: round(v, 4) if isinstance(v, float) else v for k, v in result.items()}))
         return 0

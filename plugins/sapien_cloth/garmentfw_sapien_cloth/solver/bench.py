@@ -30,7 +30,7 @@ def _drop_start(rest: np.ndarray) -> np.ndarray:
     return pos
 
 
-def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 2,
+def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
           peer: bool = True) -> dict:
     """Measure substeps per second of our solver and of Newton's XPBD on the same scenario.
 

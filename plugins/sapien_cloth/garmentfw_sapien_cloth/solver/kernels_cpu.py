@@ -20,7 +20,7 @@ __all__ = ["advance", "build_candidates", "color_constraints"]
 
 @nb.njit(cache=True, fastmath=_FAST)
 def advance(
-    x, v, x_prev, w, w_base, pairs, rest, compliance, lam,
+    x, v, x_prev, w, w_base, pairs, rest, floor, compliance, lam,
     cand, raw, work, xs, cand_state, anchor, pred, radius, margin, excl_ptr, excl_idx,
     grasp_idx, grasp_offset, grasp_picker, picker_path,
     dt, gravity, decay, iterations, table_z, table_mu, self_d, self_mu, self_collision,
@@ -65,7 +65,7 @@ def advance(
             for c in range(lam.shape[0]):
                 lam[c] = 0.0
         for _it in range(iterations):
-            _distances(x, w, pairs, rest, compliance, lam, inv_dt2, iterations)
+            _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2, iterations)
             _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu)
         _table(x, x_prev, w, table_z, table_mu)
         vmax2 = 0.0
@@ -94,8 +94,12 @@ def _hold(x, w, grasp_idx, grasp_offset, grasp_picker, picker_path, s):  # pragm
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
-def _distances(x, w, pairs, rest, compliance, lam, inv_dt2, iterations):  # pragma: no cover
-    """One sweep over the distance constraints (bending, shear, stretch, in that order)."""
+def _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2,
+               iterations):  # pragma: no cover
+    """One sweep over the distance constraints (bending, shear, stretch, in that order).
+
+    A constraint shorter than its ``floor`` (m) is inactive (a bending pair past its yield).
+    """
     for c in range(pairs.shape[0]):
         i, j = pairs[c, 0], pairs[c, 1]
         wi, wj = w[i], w[j]
@@ -103,6 +107,8 @@ def _distances(x, w, pairs, rest, compliance, lam, inv_dt2, iterations):  # prag
         dy = x[i, 1] - x[j, 1]
         dz = x[i, 2] - x[j, 2]
         d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if d < floor[c]:
+            continue
         alpha = compliance[c] * inv_dt2
         den = d * (wi + wj + alpha)
         if den < 1e-20:

@@ -35,6 +35,10 @@ class SolverConfig:
     """Bending compliance at stiffness 0, m/N."""
     bend_compliance_stiff: float = 1e-3
     """Bending compliance at stiffness 1, m/N (log-interpolated in between)."""
+    bend_yield_ratio: float = 0.95
+    """A bending pair stops resisting once its particles are closer than this fraction of
+    their rest distance (a hinge folded past about 36 degrees at 0.95): cloth is stiff for
+    small bends and creases freely, so a fold stays folded; 0 never yields."""
     thickness_m: float = 0.012
     """Self-collision distance between particles, metres (the two layers' gap)."""
     self_collision: bool = True
@@ -68,6 +72,9 @@ class ClothModel:
     """(C, 2) int32 particle pairs of the distance constraints (stretch, shear, bending)."""
     rest_length: np.ndarray
     """(C,) float64 rest lengths, metres."""
+    yield_length: np.ndarray
+    """(C,) float64 length below which a constraint is inactive, metres (bending pairs:
+    ``bend_yield_ratio`` x rest; 0 for the edges)."""
     compliance: np.ndarray
     """(C,) float64 XPBD compliance, m/N."""
     kind: np.ndarray
@@ -293,7 +300,9 @@ def build_model(
     np.add.at(ptr, both[:, 0] + 1, 1)
     return ClothModel(
         rest_positions=rest, inv_mass=1.0 / mass, pairs=pairs.astype(np.int32),
-        rest_length=rest_len, compliance=compliance, kind=kind,
+        rest_length=rest_len,
+        yield_length=np.where(kind == 2, cfg.bend_yield_ratio, 0.0) * rest_len,
+        compliance=compliance, kind=kind,
         exclusion_ptr=np.cumsum(ptr), exclusion_idx=both[:, 1].astype(np.int64),
         triangles=tri.astype(np.int32), mass_kg=float(mass_kg), stiffness=s, config=cfg,
         label=label,

@@ -150,7 +150,8 @@ class ClothSolver:
             path = np.broadcast_to(targets[None], (steps, len(names), 3))
         done, vmax, self._cand, self._raw = _k.advance(
             state.positions, state.velocities, self._x_prev, self._w, self.model.inv_mass,
-            self.model.pairs, self.model.rest_length, self.model.compliance, self._lam,
+            self.model.pairs, self.model.rest_length, self.model.yield_length,
+            self.model.compliance, self._lam,
             self._cand, self._raw, self._work, self._xs, self._cand_state, self._anchor,
             self._pred, self._radius,
             cfg.collision_margin_m, self.model.exclusion_ptr, self.model.exclusion_idx,
