@@ -16,12 +16,16 @@ import argparse
 import json
 import os
 import time
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from garmentfw.types import Observation
+from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 
-__all__ = ["extreme_mask_points", "main"]
+if TYPE_CHECKING:
+    from garmentfw_sapien_cloth.simulator import SapienClothSimulator
+
+__all__ = ["extreme_mask_points", "main", "reachable_pick_place"]
 
 GOALS = {"fling_s": 1.0, "pick_place_s": 0.5, "render_ms": 10.0}
 
@@ -41,11 +45,33 @@ def extreme_mask_points(observation: Observation) -> np.ndarray:
     return pixel_to_world(observation.camera, pixels, depth_m=depth)
 
 
+def reachable_pick_place(sim: SapienClothSimulator, positions: np.ndarray) -> PrimitiveAction:
+    """The pick-and-place the benchmark times: a real, reachable one.
+
+    The highest particle whose move 0.15 m towards the table centre the nearer arm can follow
+    along the default PickPlace path.
+    """
+    from garmentfw.primitives import PickPlaceConfig
+
+    config = PickPlaceConfig()
+    for index in np.argsort(-positions[:, 2])[:200]:
+        pick = positions[int(index)].astype(float)
+        towards = -pick[:2] / max(float(np.linalg.norm(pick[:2])), 1e-6)
+        place = np.array([pick[0] + 0.15 * towards[0], pick[1] + 0.15 * towards[1], 0.0])
+        top = max(pick[2], place[2]) + config.lift_height_m
+        path = np.array([pick, [pick[0], pick[1], top], [place[0], place[1], top],
+                         place + [0.0, 0.0, config.place_offset_m]])
+        arm = "left" if pick[0] < 0 else "right"
+        if sim.reachable({arm: path})[arm]:
+            return PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None],
+                                   places_world=place[None], arms=(arm,))
+    raise RuntimeError("no reachable pick-and-place on this state")
+
+
 def measure(*, task_index: int = 0, render_calls: int = 50, rounds: int = 3) -> dict:
     """Run the three measurements; returns the JSON fields (and a few extras)."""
     from garmentfw.primitives import Fling, PickPlace
     from garmentfw.tasks import make_task
-    from garmentfw.types import PrimitiveAction, PrimitiveKind
     from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 
     sim = SapienClothSimulator()
@@ -62,17 +88,13 @@ def measure(*, task_index: int = 0, render_calls: int = 50, rounds: int = 3) -> 
             fling_runs.append(time.perf_counter() - start)
             fling_sim_s = result.observation.sim_time_s - first.sim_time_s
             assert result.observation.state is not None  # this simulator always sets it
-            positions = result.observation.state.particle_positions
-            pick = positions[int(np.argmax(positions[:, 2]))].astype(float)
-            towards = -pick[:2] / max(float(np.linalg.norm(pick[:2])), 1e-6)
-            place = np.array([pick[0] + 0.15 * towards[0], pick[1] + 0.15 * towards[1], 0.0])
-            action = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None],
-                                     places_world=place[None])
+            action = reachable_pick_place(sim, result.observation.state.particle_positions)
             before = sim.observe().sim_time_s
             start = time.perf_counter()
             result = PickPlace().execute(sim, action)
             pick_place_runs.append(time.perf_counter() - start)
             pick_place_sim_s = result.observation.sim_time_s - before
+            assert result.reachable, "the benchmark's pick-and-place must be reachable"
         fling_s, pick_place_s = min(fling_runs), min(pick_place_runs)
         times = []
         for _ in range(render_calls):
@@ -87,7 +109,7 @@ def measure(*, task_index: int = 0, render_calls: int = 50, rounds: int = 3) -> 
             "pick_place_runs_s": [round(t, 4) for t in pick_place_runs],
             "fling_sim_s": fling_sim_s,
             "pick_place_sim_s": pick_place_sim_s,
-            "particles": len(positions),
+            "particles": int(first.state.particle_positions.shape[0]),
         }
     finally:
         sim.close()

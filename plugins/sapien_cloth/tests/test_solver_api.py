@@ -36,6 +36,36 @@ def test_solver_grasp_attach_drive_release() -> None:
     assert control.arrays()[2].size == 0
 
 
+def test_solver_follow_equals_driving_every_substep() -> None:
+    """One compiled call along a picker path gives bitwise the substeps of stepping one by one
+    (and of ``simulate``); paths of unequal length are refused."""
+    mesh = build_mesh(default_spec("towel"))
+    model = model_from_mesh(mesh)
+    start = mesh.rest_positions.astype(np.float64)
+    pick = start[np.argmax(start[:, 0] + start[:, 1])].copy()
+    path = pick + np.linspace(0.0, 1.0, 120)[:, None] * np.array([-0.1, 0.0, 0.2])
+    results = []
+    for fused in (True, False):
+        solver = ClothSolver(model)
+        state, control = solver.state(start), ClothControl()
+        control.attach("right", state, pick, 0.03)
+        if fused:
+            solver.follow(state, control, {"right": path})
+            solver.simulate(state, control, 0.1)
+        else:
+            for point in path:
+                control.drive("right", point)
+                solver.step(state, state, control)
+            for _ in range(60):
+                solver.step(state, state, control)
+        results.append(state)
+    np.testing.assert_array_equal(results[0].positions, results[1].positions)
+    assert results[0].time_s == results[1].time_s and results[0].step_count == 180
+    with pytest.raises(ValueError, match="lengths"):
+        ClothSolver(model).follow(solver.state(start), control,
+                                  {"right": path, "left": path[:5]})
+
+
 def test_solver_divergence_names_task_and_step() -> None:
     mesh = build_mesh(default_spec("towel"))
     solver = ClothSolver(model_from_mesh(mesh, label="towel/test/hard/00003"))

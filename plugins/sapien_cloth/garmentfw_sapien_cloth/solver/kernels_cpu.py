@@ -119,13 +119,18 @@ def _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2,
             dlam = (rest[c] - d - alpha * lam[c]) * d / den
             lam[c] += dlam
             s = dlam / d
-        ci, cj = wi * s, wj * s
-        x[i, 0] += ci * dx
-        x[i, 1] += ci * dy
-        x[i, 2] += ci * dz
-        x[j, 0] -= cj * dx
-        x[j, 1] -= cj * dy
-        x[j, 2] -= cj * dz
+        _push(x, i, j, wi * s, wj * s, dx, dy, dz)
+
+
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
+def _push(x, i, j, ai, aj, px, py, pz):  # pragma: no cover - compiled
+    """Move particle ``i`` by ``ai p`` and ``j`` by ``-aj p`` (p = (px, py, pz), metres)."""
+    x[i, 0] += ai * px
+    x[i, 1] += ai * py
+    x[i, 2] += ai * pz
+    x[j, 0] -= aj * px
+    x[j, 1] -= aj * py
+    x[j, 2] -= aj * pz
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
@@ -157,13 +162,7 @@ def _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu):  # pragma: no c
         if tl > 1e-12:
             f = min(self_mu * pen / tl, 1.0)
         ai, aj = w[i] / wsum, w[j] / wsum
-        px, py, pz = pen * nx - f * tx, pen * ny - f * ty, pen * nz - f * tz
-        x[i, 0] += ai * px
-        x[i, 1] += ai * py
-        x[i, 2] += ai * pz
-        x[j, 0] -= aj * px
-        x[j, 1] -= aj * py
-        x[j, 2] -= aj * pz
+        _push(x, i, j, ai, aj, pen * nx - f * tx, pen * ny - f * ty, pen * nz - f * tz)
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")

@@ -60,7 +60,7 @@ class ClothSolver:
         self._lam = np.zeros(len(model.pairs))
         self._cand = np.zeros((max(64, 8 * n), 2), np.int64)
         self._raw = np.zeros_like(self._cand)  # scratch twin of the candidate list
-        self._cand_state = np.zeros(4, np.int64)  # [built, count, overflowed, builds]
+        self._cand_state = np.zeros(4, np.int64)  # [built, count, unused, builds]
         self._anchor = np.zeros((n, 3))  # positions the candidate list was built at
         self._work = np.zeros(_k.scratch_size(n), np.int64)  # scratch of the list builds
         self._xs = np.zeros((n, 3))
