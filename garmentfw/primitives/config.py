@@ -89,8 +89,10 @@ class PickPlaceConfig:
 class FoldStepConfig:
     """One fold move of a folding heuristic: one or two pickers pick, lift, carry, place together."""
 
-    lift_height_m: float = 0.12
-    """Lift above the pick points, metres (a fold only needs to clear the cloth)."""
+    lift_height_m: float = 0.08
+    """Lift above the pick points, metres (a fold only needs to clear the cloth; the less cloth
+    hangs below the picker, the less piles up under it when it comes down: sleeve folds of the
+    long sleeve land 0.7-2.4 cm from their place points at 0.08 m, 0.6-5.6 cm at 0.12 m)."""
     place_offset_m: float = 0.02
     """Picker height above the place points at release, metres."""
     lift_speed_m_s: float = 0.5

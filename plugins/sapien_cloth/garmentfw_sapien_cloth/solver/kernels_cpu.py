@@ -21,19 +21,18 @@ __all__ = ["advance", "build_candidates", "color_constraints"]
 @nb.njit(cache=True, fastmath=_FAST)
 def advance(
     x, v, x_prev, w, w_base, pairs, rest, floor, compliance, lam,
-    cand, raw, work, xs, cand_state, anchor, pred, radius, margin, excl_ptr, excl_idx,
+    cand, raw, work, xs, cand_state, anchor, radius, margin, excl_ptr, excl_idx,
     grasp_idx, grasp_offset, grasp_picker, picker_path,
     dt, gravity, decay, iterations, table_z, table_mu, self_d, self_mu, self_collision,
     max_speed,
 ):  # pragma: no cover - compiled
     """Advance positions ``x`` and velocities ``v`` in place by ``len(picker_path)`` substeps.
 
-    Per substep ``s``: refresh the self-collision candidates when stale (at the positions
-    predicted for the substep), integrate (``decay`` is the velocity factor
-    ``exp(-damping dt)``), put each grasped particle ``g`` at
-    ``picker_path[s, grasp_picker[g]] + grasp_offset[g]`` (kinematic), one Gauss-Seidel sweep
-    per iteration over the distance constraints (bending, shear, stretch) and the contacts,
-    table contact, velocities from the position change.
+    Per substep ``s``: integrate (``decay`` is the velocity factor ``exp(-damping dt)``), put
+    each grasped particle ``g`` at ``picker_path[s, grasp_picker[g]] + grasp_offset[g]``
+    (kinematic), then per iteration one Gauss-Seidel sweep over the distance constraints
+    (bending, shear, stretch), a refresh of the self-collision candidates when stale and the
+    contact pass; table contact, velocities from the position change.
 
     Returns (substeps done, the largest particle speed of the last one in m/s (inf for NaN),
     the candidate array and its scratch twin, new ones when they grew); fewer substeps than
@@ -44,11 +43,6 @@ def advance(
     inv_dt = 1.0 / dt
     vmax = 0.0
     for s in range(picker_path.shape[0]):
-        n_cand = 0
-        if self_collision:
-            cand, raw = _refresh(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx,
-                                 cand, raw, work, xs, cand_state)
-            n_cand = cand_state[1]
         for i in range(n):
             w[i] = w_base[i]
             x_prev[i, 0] = x[i, 0]
@@ -66,7 +60,10 @@ def advance(
                 lam[c] = 0.0
         for _it in range(iterations):
             _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2, iterations)
-            _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu)
+            if self_collision:  # the list, checked at the positions the contacts see
+                cand, raw = _refresh(x, anchor, radius, margin, excl_ptr, excl_idx, cand, raw,
+                                     work, xs, cand_state)
+                _self_contacts(x, x_prev, w, cand, cand_state[1], self_d, self_mu)
         _table(x, x_prev, w, table_z, table_mu)
         vmax2 = 0.0
         for i in range(n):
@@ -364,45 +361,42 @@ def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cov
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def _refresh(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx, cand, raw, work, xs,
+def _refresh(x, anchor, radius, margin, excl_ptr, excl_idx, cand, raw, work, xs,
              state):  # pragma: no cover - compiled
     """Rebuild the candidate list when it may have become stale (a Verlet list with a skin).
 
-    The list is built at the predicted positions ``pred = x + v dt`` (where the particles will
-    be during the contact pass of this substep) with ``radius`` = contact distance +
-    ``margin`` (m). A pair outside the list closes by at most the sum of the two particles'
-    displacements since the build, relative to the common translation, so the list stays
-    complete while the two largest predicted displacements sum to less than ``margin``;
+    Called between the constraint sweep and the contact pass, with the positions ``x`` the
+    contacts will see. The list holds the pairs within ``radius`` = contact distance +
+    ``margin`` (m) of the positions ``anchor`` it was built at. A pair outside it closes by at
+    most the sum of the two particles' displacements since then, relative to any common
+    translation (the centre of the displacements' bounding box keeps the largest ones small),
+    so the list is complete while the two largest displacements sum to less than ``margin``;
     otherwise, or when it was never built (``state[0] == 0``), it is rebuilt (grown when too
     small).
 
-    ``state`` is int64 [built, count, unused, builds so far]; ``pred`` (N, 3) is a work
-    buffer. Returns the candidate array and its scratch twin ``raw`` (new ones when they grew).
+    ``state`` is int64 [built, count, unused, builds so far]. Returns the candidate array and
+    its scratch twin ``raw`` (new ones when they grew).
     """
     n = x.shape[0]
-    # common translation: the centre of the displacements' bounding box (any common
-    # translation gives a valid bound; this one keeps the largest ones small)
-    lo0 = lo1 = lo2 = math.inf
-    hi0 = hi1 = hi2 = -math.inf
-    for i in range(n):
-        for k in range(3):
-            pred[i, k] = x[i, k] + v[i, k] * dt
-        u0 = pred[i, 0] - anchor[i, 0]
-        u1 = pred[i, 1] - anchor[i, 1]
-        u2 = pred[i, 2] - anchor[i, 2]
-        lo0, hi0 = min(lo0, u0), max(hi0, u0)
-        lo1, hi1 = min(lo1, u1), max(hi1, u1)
-        lo2, hi2 = min(lo2, u2), max(hi2, u2)
     if state[0] != 0:
+        lo0 = lo1 = lo2 = math.inf
+        hi0 = hi1 = hi2 = -math.inf
+        for i in range(n):
+            u0 = x[i, 0] - anchor[i, 0]
+            u1 = x[i, 1] - anchor[i, 1]
+            u2 = x[i, 2] - anchor[i, 2]
+            lo0, hi0 = min(lo0, u0), max(hi0, u0)
+            lo1, hi1 = min(lo1, u1), max(hi1, u1)
+            lo2, hi2 = min(lo2, u2), max(hi2, u2)
         m0 = 0.5 * (lo0 + hi0)
         m1 = 0.5 * (lo1 + hi1)
         m2 = 0.5 * (lo2 + hi2)
         first = 0.0  # the two largest squared displacements
         second = 0.0
         for i in range(n):
-            d0 = pred[i, 0] - anchor[i, 0] - m0
-            d1 = pred[i, 1] - anchor[i, 1] - m1
-            d2 = pred[i, 2] - anchor[i, 2] - m2
+            d0 = x[i, 0] - anchor[i, 0] - m0
+            d1 = x[i, 1] - anchor[i, 1] - m1
+            d2 = x[i, 2] - anchor[i, 2] - m2
             s2 = d0 * d0 + d1 * d1 + d2 * d2
             if s2 > second:
                 if s2 > first:
@@ -414,17 +408,17 @@ def _refresh(x, v, dt, anchor, pred, radius, margin, excl_ptr, excl_idx, cand, r
             return cand, raw
     for i in range(n):
         for k in range(3):
-            if not math.isfinite(pred[i, k]):
+            if not math.isfinite(x[i, k]):
                 return cand, raw  # the divergence check of the substep reports it
-    count = _build(pred, radius, excl_ptr, excl_idx, cand, raw, work, xs)
+    count = _build(x, radius, excl_ptr, excl_idx, cand, raw, work, xs)
     if count < 0:  # grow the list (kept from now on: the caller takes the returned arrays)
         cand = np.zeros((2 * -count, 2), dtype=np.int64)
         raw = np.empty_like(cand)
-        count = _build(pred, radius, excl_ptr, excl_idx, cand, raw, work, xs)
+        count = _build(x, radius, excl_ptr, excl_idx, cand, raw, work, xs)
     state[0] = 1
     state[1] = count
     state[3] += 1
     for i in range(n):
         for k in range(3):
-            anchor[i, k] = pred[i, k]
+            anchor[i, k] = x[i, k]
     return cand, raw

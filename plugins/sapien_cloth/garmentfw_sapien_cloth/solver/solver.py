@@ -45,9 +45,9 @@ class ClothSolver:
 
     Per substep: integrate gravity and damping, hold grasped particles at their picker targets,
     one Gauss-Seidel sweep over stretch, shear and bending distance constraints, self-collision on
-    a Verlet list of candidate pairs (spatial hash at the predicted positions, rebuilt when two
-    particles together may have closed by the margin),
-    then table contact with friction. Velocities come from the position change.
+    a Verlet list of candidate pairs (spatial hash at the positions the contact pass sees,
+    rebuilt when two particles together may have closed by the margin), then table contact
+    with friction. Velocities come from the position change.
     """
 
     def __init__(self, model: ClothModel) -> None:
@@ -64,7 +64,6 @@ class ClothSolver:
         self._anchor = np.zeros((n, 3))  # positions the candidate list was built at
         self._work = np.zeros(_k.scratch_size(n), np.int64)  # scratch of the list builds
         self._xs = np.zeros((n, 3))
-        self._pred = np.zeros((n, 3))  # work buffer: positions predicted for a substep
         self._radius = cfg.thickness_m + cfg.collision_margin_m
         self._decay = math.exp(-cfg.damping_per_s * cfg.dt_s)
 
@@ -153,7 +152,7 @@ class ClothSolver:
             self.model.pairs, self.model.rest_length, self.model.yield_length,
             self.model.compliance, self._lam,
             self._cand, self._raw, self._work, self._xs, self._cand_state, self._anchor,
-            self._pred, self._radius,
+            self._radius,
             cfg.collision_margin_m, self.model.exclusion_ptr, self.model.exclusion_idx,
             idx, off, picker, np.ascontiguousarray(path, dtype=np.float64), h,
             cfg.gravity_m_s2, self._decay if dt is None else math.exp(-cfg.damping_per_s * h),
