@@ -15,7 +15,24 @@ from garmentfw.primitives.config import FoldStepConfig, PickPlaceConfig
 from garmentfw.primitives.protocols import UnreachableActionError
 from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
 
-__all__ = ["FoldStep", "PickPlace", "carry"]
+__all__ = ["FoldStep", "PickPlace", "carry", "carry_paths"]
+
+
+def carry_paths(picks: np.ndarray, places: np.ndarray,
+                config: PickPlaceConfig | FoldStepConfig) -> list[np.ndarray]:
+    """Each picker's path (4, 3), metres: pick, over the pick, over the place, down to release.
+
+    The pickers carry at one height, ``lift_height_m`` above the highest pick or place point.
+    """
+    places = np.asarray(places, dtype=np.float64)
+    top = max(float(picks[:, 2].max()), float(places[:, 2].max())) + config.lift_height_m
+    paths = []
+    for pick, place in zip(picks, places, strict=True):
+        over_pick = np.array([pick[0], pick[1], max(top, pick[2] + config.lift_height_m)])
+        over_place = np.array([place[0], place[1], over_pick[2]])
+        down = place + [0.0, 0.0, config.place_offset_m]
+        paths.append(np.stack([pick, over_pick, over_place, down]))
+    return paths
 
 
 def carry(sim: Simulator, action: PrimitiveAction, config: PickPlaceConfig | FoldStepConfig,
@@ -32,14 +49,7 @@ def carry(sim: Simulator, action: PrimitiveAction, config: PickPlaceConfig | Fol
     if len(set(arms)) != len(arms):
         raise UnreachableActionError(f"one arm assigned to two grasps: {arms}")
     log = FrameLog(on_frame, keep=config.record_frames)
-    lift = np.array([0.0, 0.0, config.lift_height_m])
-    top = max(float(picks[:, 2].max()), float(places[:, 2].max())) + config.lift_height_m
-    waypoints = {}
-    for arm, pick, place in zip(arms, picks, places, strict=True):
-        over_pick = np.array([pick[0], pick[1], max(top, pick[2] + lift[2])])
-        over_place = np.array([place[0], place[1], over_pick[2]])
-        down = place + [0.0, 0.0, config.place_offset_m]
-        waypoints[arm] = np.stack([pick, over_pick, over_place, down])
+    waypoints = dict(zip(arms, carry_paths(picks, places, config), strict=True))
     if not check_reach(sim, waypoints, config.on_unreachable, action.kind.value):
         return unreachable_result(sim, log, f"{action.kind.value} path")
     counts = sim.grasp({arm: w[0] for arm, w in waypoints.items()})

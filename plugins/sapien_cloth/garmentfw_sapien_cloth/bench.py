@@ -52,15 +52,14 @@ def reachable_pick_place(sim: SapienClothSimulator, positions: np.ndarray) -> Pr
     along the default PickPlace path.
     """
     from garmentfw.primitives import PickPlaceConfig
+    from garmentfw.primitives.pick_place import carry_paths
 
     config = PickPlaceConfig()
     for index in np.argsort(-positions[:, 2])[:200]:
         pick = positions[int(index)].astype(float)
         towards = -pick[:2] / max(float(np.linalg.norm(pick[:2])), 1e-6)
         place = np.array([pick[0] + 0.15 * towards[0], pick[1] + 0.15 * towards[1], 0.0])
-        top = max(pick[2], place[2]) + config.lift_height_m
-        path = np.array([pick, [pick[0], pick[1], top], [place[0], place[1], top],
-                         place + [0.0, 0.0, config.place_offset_m]])
+        (path,) = carry_paths(pick[None], place[None], config)
         arm = "left" if pick[0] < 0 else "right"
         if sim.reachable({arm: path})[arm]:
             return PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None],
