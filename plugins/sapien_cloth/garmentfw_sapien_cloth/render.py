@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import colorsys
 
+import numba as nb
 import numpy as np
 
 from garmentfw.types import CameraModel
@@ -47,16 +48,35 @@ def sample_cloth_rgb(rng: np.random.Generator, hue: tuple[float, float],
 
 
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """(N, 3) float32 unit vertex normals, area-weighted over incident triangles."""
-    v = np.asarray(vertices, dtype=np.float32)
-    t = np.asarray(triangles, dtype=np.int64)
-    face = np.cross(v[t[:, 1]] - v[t[:, 0]], v[t[:, 2]] - v[t[:, 0]])
-    index = t.ravel()
-    repeated = np.repeat(face, 3, axis=0)
-    normals = np.stack(
-        [np.bincount(index, weights=repeated[:, k], minlength=len(v)) for k in range(3)], axis=1
-    ).astype(np.float64)
-    length = np.linalg.norm(normals, axis=1, keepdims=True)
-    normals /= np.maximum(length, 1e-12)
-    normals[length[:, 0] < 1e-12] = (0.0, 0.0, 1.0)
-    return normals.astype(np.float32)
+    """(N, 3) float32 unit vertex normals, area-weighted over incident triangles.
+
+    A vertex without area around it gets +z.
+    """
+    v = np.ascontiguousarray(vertices, dtype=np.float64)
+    t = np.ascontiguousarray(triangles, dtype=np.int64)
+    return _vertex_normals(v, t)
+
+
+@nb.njit(cache=True)
+def _vertex_normals(v, t):  # pragma: no cover - compiled
+    normals = np.zeros(v.shape, dtype=np.float64)
+    for f in range(t.shape[0]):
+        a, b, c = t[f, 0], t[f, 1], t[f, 2]
+        u0, u1, u2 = v[b, 0] - v[a, 0], v[b, 1] - v[a, 1], v[b, 2] - v[a, 2]
+        w0, w1, w2 = v[c, 0] - v[a, 0], v[c, 1] - v[a, 1], v[c, 2] - v[a, 2]
+        n0 = u1 * w2 - u2 * w1  # twice the area times the unit normal
+        n1 = u2 * w0 - u0 * w2
+        n2 = u0 * w1 - u1 * w0
+        for i in (a, b, c):
+            normals[i, 0] += n0
+            normals[i, 1] += n1
+            normals[i, 2] += n2
+    out = np.empty(v.shape, dtype=np.float32)
+    for i in range(v.shape[0]):
+        length = np.sqrt(normals[i, 0] ** 2 + normals[i, 1] ** 2 + normals[i, 2] ** 2)
+        if length < 1e-12:
+            out[i, 0], out[i, 1], out[i, 2] = 0.0, 0.0, 1.0
+        else:
+            for k in range(3):
+                out[i, k] = normals[i, k] / length
+    return out

@@ -26,6 +26,8 @@ __all__ = ["ArmKinematics", "IKResult", "UnreachableError", "ur5_package_dir", "
 
 _URDF = "robots/ur_description/urdf/ur5_joint_limited_robot.urdf"
 _DOWN = np.array([0.0, 0.0, -1.0])
+_EYE3 = np.eye(3)
+_NO_ROTATION = np.zeros(3)
 READY_Q = np.array([0.0, -1.9, 1.9, -1.57, -1.57, 0.0])
 """A seed configuration: elbow up, tool pointing down, tip about 0.5 m in front of the base."""
 PARK_Q = np.array([0.0, -2.9, 2.6, -1.3, -1.57, 0.0])
@@ -145,6 +147,8 @@ class ArmKinematics:
         q = np.array(self.seed(target_local) if q0 is None else q0, dtype=float)
         down_local = self.base_inv.rotation @ _DOWN
         model, data, frame = self.model, self.data, self.tool_frame
+        close2 = (0.2 * self.tolerance_m) ** 2
+        regularizer = damping * np.eye(6 if orient else 3)
         for _ in range(iterations):
             pin.computeJointJacobians(model, data, q)
             pin.updateFramePlacements(model, data)
@@ -152,18 +156,18 @@ class ArmKinematics:
             axis = placement.rotation[:, 2]
             tip = placement.translation + self.tool_length_m * axis
             e_pos = target_local - tip
-            e_rot = np.cross(axis, down_local) if orient else np.zeros(3)
-            if np.linalg.norm(e_pos) < 0.2 * self.tolerance_m and np.linalg.norm(e_rot) < 1e-3:
+            e_rot = _cross(axis, down_local) if orient else _NO_ROTATION
+            if e_pos @ e_pos < close2 and e_rot @ e_rot < 1e-6:
                 break
             jac = pin.getFrameJacobian(model, data, frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
             j_ang = jac[3:]
             j = jac[:3] - _skew(self.tool_length_m * axis) @ j_ang
             e = e_pos
             if orient:
-                projector = np.eye(3) - np.outer(axis, axis)
+                projector = _EYE3 - np.outer(axis, axis)
                 j = np.vstack([j, projector @ j_ang])
                 e = np.concatenate([e_pos, e_rot])
-            dq = j.T @ np.linalg.solve(j @ j.T + damping * np.eye(len(e)), e)
+            dq = j.T @ np.linalg.solve(j @ j.T + regularizer, e)
             q = np.clip(q + dq, self.lower, self.upper)
         tip, axis = self.tip_pose(q)
         position_error = float(np.linalg.norm(tip - np.asarray(target_m, float)))
@@ -223,6 +227,12 @@ class ArmKinematics:
             return 0.0, 0.0
         reachable = np.flatnonzero(ok)
         return float(radii[reachable[0]]), float(radii[reachable[-1]])
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The cross product of two 3-vectors (np.cross costs about 25 us a call, this 1 us)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def _skew(v: np.ndarray) -> np.ndarray:

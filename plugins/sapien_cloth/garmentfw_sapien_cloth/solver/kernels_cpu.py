@@ -239,27 +239,25 @@ def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cov
     each cell is tested against itself and the 13 neighbour cells after it (half stencil), so
     every pair is tested once. Writes pairs (i < j) into ``out`` (K, 2) sorted by (i, j), so
     that the contact pass visits the pairs in contact in the same order whatever else the list
-    holds (the results do not depend on when the list was rebuilt). Returns their count, or
-    ``-count`` when ``out`` was too small (grow it and call again).
+    holds. Returns their count, or ``-count`` when ``out`` was too small (grow it and call
+    again).
 
     ``raw`` (like ``out``), ``work`` (int64, :func:`scratch_size`) and ``xs`` (N, 3) are
     scratch buffers, kept by the caller so that a rebuild allocates nothing.
     """
     n = x.shape[0]
-    lo = np.empty(3)
-    hi = np.empty(3)
-    for k in range(3):
-        lo[k] = x[0, k]
-        hi[k] = x[0, k]
+    lo0 = hi0 = x[0, 0]
+    lo1 = hi1 = x[0, 1]
+    lo2 = hi2 = x[0, 2]
     for i in range(n):
-        for k in range(3):
-            lo[k] = min(lo[k], x[i, k])
-            hi[k] = max(hi[k], x[i, k])
+        lo0, hi0 = min(lo0, x[i, 0]), max(hi0, x[i, 0])
+        lo1, hi1 = min(lo1, x[i, 1]), max(hi1, x[i, 1])
+        lo2, hi2 = min(lo2, x[i, 2]), max(hi2, x[i, 2])
     cell = radius
     while True:
-        d0 = int((hi[0] - lo[0]) / cell) + 1
-        d1 = int((hi[1] - lo[1]) / cell) + 1
-        d2 = int((hi[2] - lo[2]) / cell) + 1
+        d0 = int((hi0 - lo0) / cell) + 1
+        d1 = int((hi1 - lo1) / cell) + 1
+        d2 = int((hi2 - lo2) / cell) + 1
         if d0 * d1 * d2 <= _max_cells(n):
             break
         cell *= 1.5
@@ -267,15 +265,14 @@ def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cov
     ncell = d0 * d1 * d2
     key = work[:n]
     order = work[n:2 * n]
-    ptr = work[2 * n:3 * n + 1]  # later: CSR offsets of each i's partners
+    count = work[2 * n:3 * n + 1]  # the radix sort's counts
     start = work[3 * n + 1:3 * n + 2 + ncell]
     fill = work[3 * n + 2 + ncell:3 * n + 2 + 2 * ncell]
     start[:] = 0
-    ptr[:] = 0
     for i in range(n):
-        ca = min(int((x[i, 0] - lo[0]) * inv), d0 - 1)
-        cb = min(int((x[i, 1] - lo[1]) * inv), d1 - 1)
-        cc = min(int((x[i, 2] - lo[2]) * inv), d2 - 1)
+        ca = min(int((x[i, 0] - lo0) * inv), d0 - 1)
+        cb = min(int((x[i, 1] - lo1) * inv), d1 - 1)
+        cc = min(int((x[i, 2] - lo2) * inv), d2 - 1)
         key[i] = (ca * d1 + cb) * d2 + cc
         start[key[i] + 1] += 1
     for c in range(ncell):
@@ -287,8 +284,37 @@ def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cov
         for k in range(3):
             xs[s, k] = x[i, k]
         fill[key[i]] += 1
-    r2 = radius * radius
-    cap = out.shape[0]  # raw: the pairs in the order found
+    m = _find_pairs(xs, key, order, start, d0, d1, d2, radius * radius, raw, False)
+    if m < 0:  # some cell had no room for all its tests: again, checking every write
+        m = _find_pairs(xs, key, order, start, d0, d1, d2, radius * radius, raw, True)
+    cap = out.shape[0]
+    if m > cap:
+        return -m
+    _sort_pairs(raw, out, m, order, count)
+    kept = 0  # drop the pairs that share a short constraint
+    for k in range(m):
+        i, j = raw[k, 0], raw[k, 1]
+        excluded = False
+        for e in range(excl_ptr[i], excl_ptr[i + 1]):
+            if excl_idx[e] == j:
+                excluded = True
+                break
+        out[kept, 0] = i
+        out[kept, 1] = j
+        kept += not excluded
+    return kept
+
+
+@nb.njit(cache=True, fastmath=_FAST)
+def _find_pairs(xs, key, order, start, d0, d1, d2, r2, raw, guarded):  # pragma: no cover
+    """The grid's pair tests of :func:`_build`: slot pairs (p, q) closer than sqrt(``r2``).
+
+    Writes the cell-order slot pairs into ``raw`` and returns their count. Every tested pair is written and kept on a hit (no branch). Unless ``guarded``, a cell
+    whose tests might not fit in ``raw`` stops the search (returns -1); ``guarded`` checks
+    every write instead and counts the hits that did not fit.
+    """
+    n = order.shape[0]
+    cap = raw.shape[0]
     m = 0
     c = 0
     while c < n:  # the occupied cells, in cell order
@@ -309,55 +335,54 @@ def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cov
                 base = ((ca + da) * d1 + cb + db) * d2
                 q0 = start[base + (cc if own_row else max(cc - 1, 0))]
                 q1 = start[base + min(cc + 2, d2)]
+                if not guarded and m + (p1 - p0) * (q1 - q0) > cap:
+                    return -1
                 for p in range(p0, p1):
                     xp, yp, zp = xs[p, 0], xs[p, 1], xs[p, 2]
-                    op = order[p]
                     for q in range(max(q0, p + 1) if own_row else q0, q1):
                         dx = xp - xs[q, 0]
                         dy = yp - xs[q, 1]
                         dz = zp - xs[q, 2]
-                        hit = dx * dx + dy * dy + dz * dz < r2
-                        if m < cap:  # write every tested pair, keep it on a hit (no branch)
-                            oq = order[q]
-                            raw[m, 0] = min(op, oq)
-                            raw[m, 1] = max(op, oq)
-                        m += hit
-    if m > cap:
-        return -m
-    if excl_idx.shape[0] > 0:  # drop the pairs that share a short constraint
-        kept = 0
-        for k in range(m):
-            i, j = raw[k, 0], raw[k, 1]
-            excluded = False
-            for e in range(excl_ptr[i], excl_ptr[i + 1]):
-                if excl_idx[e] == j:
-                    excluded = True
-                    break
-            if not excluded:
-                raw[kept, 0] = i
-                raw[kept, 1] = j
-                kept += 1
-        m = kept
+                        if not guarded or m < cap:
+                            raw[m, 0] = p
+                            raw[m, 1] = q
+                        m += dx * dx + dy * dy + dz * dz < r2
+    return m
+
+
+@nb.njit(cache=True, fastmath=_FAST)
+def _sort_pairs(raw, tmp, m, order, count):  # pragma: no cover - compiled
+    """Turn the ``m`` cell-order slot pairs of ``raw`` into particle pairs (i < j) sorted by (i, j).
+
+    A two-pass radix sort: a stable counting sort by j into ``tmp``, then by i back into ``raw``.
+    ``order`` maps slots to particles; ``count`` (N + 1, int64) is scratch.
+    """
+    n = order.shape[0]
+    count[:] = 0
     for k in range(m):
-        ptr[raw[k, 0] + 1] += 1
-    # counting sort by i, then an insertion sort of each i's partners
+        a, b = order[raw[k, 0]], order[raw[k, 1]]
+        raw[k, 0] = min(a, b)
+        raw[k, 1] = max(a, b)
+        count[raw[k, 1] + 1] += 1
     for i in range(n):
-        ptr[i + 1] += ptr[i]
-    at = ptr[:n].copy()
+        count[i + 1] += count[i]
     for k in range(m):
-        i = raw[k, 0]
-        out[at[i], 0] = i
-        out[at[i], 1] = raw[k, 1]
-        at[i] += 1
+        j = raw[k, 1]
+        s = count[j]
+        tmp[s, 0] = raw[k, 0]
+        tmp[s, 1] = j
+        count[j] = s + 1
+    count[:] = 0
+    for k in range(m):
+        count[tmp[k, 0] + 1] += 1
     for i in range(n):
-        for s in range(ptr[i] + 1, ptr[i + 1]):
-            j = out[s, 1]
-            t = s
-            while t > ptr[i] and out[t - 1, 1] > j:
-                out[t, 1] = out[t - 1, 1]
-                t -= 1
-            out[t, 1] = j
-    return ptr[n]
+        count[i + 1] += count[i]
+    for k in range(m):
+        i = tmp[k, 0]
+        s = count[i]
+        raw[s, 0] = i
+        raw[s, 1] = tmp[k, 1]
+        count[i] = s + 1
 
 
 @nb.njit(cache=True, fastmath=_FAST)

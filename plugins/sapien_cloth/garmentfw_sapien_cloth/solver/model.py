@@ -51,8 +51,10 @@ class SolverConfig:
     """Table top height, metres; particles stay ``thickness_m / 2`` above it."""
     collision_margin_m: float = 0.0075
     """Skin of the candidate-pair list, metres: pairs within thickness + margin are listed, and
-    the list is rebuilt once two particles may together have closed by the margin (a speed
-    setting only: the contacts, and so the results, do not depend on it)."""
+    the list is rebuilt once two particles may together have closed by the margin. A speed
+    setting: the results depend on it only through the rare pair that the contact pass itself
+    pushes into contact from beyond the margin (in the benchmark fling of the long sleeve,
+    margins of 7.5 and 10 mm first differ at substep 1555 of 1798)."""
     max_speed_m_s: float = 60.0
     """A particle faster than this means the simulation exploded (SimulationError)."""
 
