@@ -18,6 +18,7 @@ import sapien
 from garmentfw.types import CameraModel
 from garmentfw_sapien_cloth.render import depth_from_position, sapien_camera_pose, vertex_normals
 from garmentfw_sapien_cloth.robot.kinematics import ur5_package_dir, ur5_urdf_path
+from garmentfw_sapien_cloth.shaders import lean_shader_dir
 
 __all__ = ["ClothScene", "Picture"]
 
@@ -57,6 +58,8 @@ class ClothScene:
         table_size_m: (x, y) size of the table top, metres; its top is at z = 0.
         arm_bases: Arm name -> (base position (3,) metres, yaw about z in radians).
         cameras: Camera name -> camera model (OpenCV frame, see :mod:`garmentfw.camera`).
+        lean_cameras: Cameras drawn with the lean shader pack (:mod:`.shaders`: the same mask
+            and depth, faster); the others use SAPIEN's default pack.
 
     """
 
@@ -66,6 +69,7 @@ class ClothScene:
         table_size_m: tuple[float, float],
         arm_bases: Mapping[str, tuple[np.ndarray, float]],
         cameras: Mapping[str, CameraModel],
+        lean_cameras: tuple[str, ...] = (),
     ) -> None:
         _renderer()
         self.scene = sapien.Scene()
@@ -95,7 +99,7 @@ class ClothScene:
         self.cameras = dict(cameras)
         self._sapien_cameras: dict[str, sapien.render.RenderCameraComponent] = {}
         for name, model in cameras.items():
-            self._sapien_cameras[name] = self._add_camera(name, model)
+            self._sapien_cameras[name] = self._add_camera(name, model, lean=name in lean_cameras)
         self._cloth = sapien.Entity()
         self._cloth.set_name("cloth")
         self._cloth_body: sapien.render.RenderBodyComponent | None = None
@@ -113,10 +117,15 @@ class ClothScene:
         actor = builder.build_static(name=name)
         actor.set_pose(sapien.Pose(centre))
 
-    def _add_camera(self, name: str, model: CameraModel) -> sapien.render.RenderCameraComponent:
+    def _add_camera(self, name: str, model: CameraModel, *,
+                    lean: bool) -> sapien.render.RenderCameraComponent:
         fy = float(model.intrinsics[1, 1])
         fovy = 2.0 * float(np.arctan(0.5 * model.height / fy))
-        camera = self.scene.add_camera(name, model.width, model.height, fovy, 0.05, 10.0)
+        sapien.render.set_camera_shader_dir(lean_shader_dir() if lean else "default")
+        try:
+            camera = self.scene.add_camera(name, model.width, model.height, fovy, 0.05, 10.0)
+        finally:
+            sapien.render.set_camera_shader_dir("default")
         camera.set_focal_lengths(float(model.intrinsics[0, 0]), fy)
         # SAPIEN's principal point counts from the pixel corner; ours from the centre of pixel 0
         camera.set_principal_point(float(model.intrinsics[0, 2]) + 0.5,

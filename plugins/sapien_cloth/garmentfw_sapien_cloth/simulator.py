@@ -90,7 +90,8 @@ class SapienClothSimulator:
             for name, (base, yaw) in bases.items()
         }
         self.scene = ClothScene(table_size_m=(c.table_width_m, c.table_depth_m), arm_bases=bases,
-                                cameras={OBSERVATION: self.camera, VIEW: self.view_camera})
+                                cameras={OBSERVATION: self.camera, VIEW: self.view_camera},
+                                lean_cameras=(OBSERVATION,))
         self._joints = {arm: PARK_Q.copy() for arm in self.arms}
         self._park_tips = {arm: self.kinematics[arm].tip_pose(PARK_Q)[0] for arm in self.arms}
         self._grippers = dict(self._park_tips)

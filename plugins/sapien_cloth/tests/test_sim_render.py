@@ -8,6 +8,8 @@ import numpy as np
 import pytest
 from garmentfw_sapien_cloth.config import SapienClothConfig
 from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics
+from garmentfw_sapien_cloth.scene import ClothScene
+from garmentfw_sapien_cloth.shaders import lean_shader_dir
 from garmentfw_sapien_cloth.simulator import VIEW, SapienClothSimulator
 
 from garmentfw.camera import pixel_to_world, world_to_pixel
@@ -54,19 +56,43 @@ def test_flat_mask_matches_projected_particles_and_target(sim):
     assert cloth_depth.min() > 2.0 - 0.03 and cloth_depth.max() < 2.0
 
 
-def test_crumpled_mask_matches_projected_particles(sim):
+def _folded() -> np.ndarray:
+    """The long sleeve folded: the left half laid over the right, lifted, with noise."""
     rng = np.random.default_rng(3)
-    mesh = build_mesh(default_spec("long_sleeve"))
-    folded = mesh.rest_positions.copy()  # a fold: the left half laid over the right, lifted
+    folded = build_mesh(default_spec("long_sleeve")).rest_positions.copy()
     left = folded[:, 0] < 0
     folded[left, 0] *= -1.0
     folded[left, 2] += 0.03
     folded[:, 2] += rng.uniform(0.0, 0.02, len(folded)).astype(np.float32)
-    task = dataclasses.replace(flat_task(), initial_positions=folded)
+    return folded
+
+
+def test_crumpled_mask_matches_projected_particles(sim):
+    task = dataclasses.replace(flat_task(), initial_positions=_folded())
     observation = sim.reset(task)
     rendered = int(observation.mask.sum())
     projected = int(projected_mask(observation).sum())
     assert abs(rendered - projected) <= 0.03 * projected
+
+
+def test_lean_shaders_draw_the_default_mask_and_depth(sim):
+    assert lean_shader_dir().endswith("garmentfw_lean")  # built, not the fallback
+    observation = sim.reset(dataclasses.replace(flat_task(), initial_positions=_folded()))
+    scene = ClothScene(table_size_m=(sim.config.table_width_m, sim.config.table_depth_m),
+                       arm_bases={}, cameras={"lean": sim.camera, "default": sim.camera},
+                       lean_cameras=("lean",))
+    try:
+        scene.set_cloth_mesh(build_mesh(default_spec("long_sleeve")).triangles,
+                             np.array([0.2, 0.6, 0.3]))
+        scene.set_cloth_vertices(observation.state.particle_positions)
+        lean, default = scene.take("lean"), scene.take("default")
+    finally:
+        scene.close()
+    assert default.cloth_mask.sum() > 500
+    np.testing.assert_array_equal(lean.cloth_mask, default.cloth_mask)
+    np.testing.assert_array_equal(lean.depth, default.depth)
+    changed = np.abs(lean.rgb.astype(int) - default.rgb).max(axis=2) > 5
+    assert changed.mean() < 0.01  # the same shading, up to some edge pixels
 
 
 def test_same_seed_same_images_other_seed_other_colour(sim):
