@@ -11,7 +11,7 @@ PYTEST_ARGS ?=
 help:
 	@echo "make demo   - set up if needed, then run the default recipe end to end"
 	@echo "make test   - set up if needed, then run the whole test suite"
-	@echo "make lint   - ruff and mypy on garmentfw/"
+	@echo "make lint   - ruff, and mypy on garmentfw/ and the SAPIEN plugin"
 	@echo "make bench  - every registered benchmark"
 
 setup:
@@ -22,12 +22,12 @@ demo: setup
 
 test: setup
 	$(BIN)/ruff check garmentfw plugins tests hydra_plugins docs/examples
-	$(BIN)/mypy garmentfw
+	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 lint: setup
 	$(BIN)/ruff check garmentfw plugins tests
-	$(BIN)/mypy garmentfw
+	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth
 
 bench: setup
 	@for name in $$($(BIN)/garmentfw bench --list | awk '{print $$1}'); do \

@@ -108,7 +108,7 @@ def measure(*, task_index: int = 0, render_calls: int = 50, rounds: int = 3) -> 
             "pick_place_runs_s": [round(t, 4) for t in pick_place_runs],
             "fling_sim_s": fling_sim_s,
             "pick_place_sim_s": pick_place_sim_s,
-            "particles": int(first.state.particle_positions.shape[0]),
+            "particles": int(sim.state().particle_positions.shape[0]),
         }
     finally:
         sim.close()

@@ -83,7 +83,8 @@ def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
             radius_m=0.5 * cfg.thickness_m, self_contact=True)
         make().step()
         compile_s = time.perf_counter() - t0
-        ours_seg, theirs_seg = [], []
+        ours_seg: list[float] = []
+        theirs_seg: list[float] = []
         for _ in range(rounds):  # ours is short (0.1 s): three tries per peer run (3 s)
             ours_seg.extend(ours_run(peer_substeps)[0] for _ in range(3))
             sim = make()

@@ -72,7 +72,7 @@ def _play(scenario: Scenario, mesh, dt: float, step: Callable, positions: Callab
     """Drive one simulator through the phases: ``hold(indices)``, ``step(held_positions)``."""
     held = np.zeros(0, np.int64)
     offsets = np.zeros((0, 3))
-    picker = np.zeros(3)
+    picker: np.ndarray = np.zeros(3)
     for phase in scenario.phases:
         kind = phase[0]
         if kind == "grasp":

@@ -72,7 +72,7 @@ class NewtonCloth:
         self.contacts = self.pipeline.contacts()
         self.dt = dt_s
         self._inv_mass = model.particle_inv_mass.numpy().copy()
-        self._held = np.zeros(0, np.int64)
+        self._held: np.ndarray = np.zeros(0, np.int64)
 
     def hold(self, indices: np.ndarray) -> None:
         """Make ``indices`` kinematic (all others dynamic again)."""
