@@ -71,8 +71,13 @@ class PickPlaceConfig:
 
     lift_height_m: float = 0.25
     """Lift above the pick point, metres (Cloth Funnels: 0.25 m)."""
-    place_offset_m: float = 0.05
-    """Picker height above the place point at release, metres (Cloth Funnels: grasp + 0.05 m)."""
+    place_offset_m: float = 0.005
+    """Picker height above the place point at release, metres: the picked point is set down
+    (the SAPIEN cloth rests 6 mm above what it lies on). Cloth Funnels releases 0.05 m above
+    the grasp height; set 0.05 to reproduce that. Dropped from there, the point lands where
+    the cloth that piled up under the picker throws it: over 32 towel corner moves (folds of 15
+    and 20 cm, pulls of 10 cm, four stiffnesses) 34 % end within 2 cm of the place point
+    (median 3.0 cm, max 9.1 cm), against 81 % (median 1.1 cm, max 5.4 cm) set down."""
     lift_speed_m_s: float = 1.0
     """Picker speed while lifting and lowering, metres per second."""
     move_speed_m_s: float = 1.0

@@ -60,15 +60,17 @@ def test_check_primitive_pick_place():
     check_primitive(PickPlace(), SapienClothSimulator, flat_task(), action)
 
 
-def _fold_corner(sim, stiffness: float, sign: tuple[int, int]) -> float:
-    """Fold a towel corner 20 cm inwards with the default pick-and-place; the corner particle's
-    distance from the place point after settling, metres."""
+def _fold_corner(sim, stiffness: float, sign: tuple[int, int],
+                 move_m: tuple[float, float] = (-0.2, 0.0)) -> float:
+    """Move a towel corner by ``move_m`` (x, y; mirrored with ``sign``, so -x folds it inwards)
+    with the default pick-and-place; the corner particle's distance from the place point after
+    settling, metres."""
     task = dataclasses.replace(flat_task("towel"), stiffness=stiffness)
     observation = sim.reset(task)
     positions = observation.state.particle_positions
     corner = int(np.argmax(sign[0] * positions[:, 0] + sign[1] * positions[:, 1]))
     pick = positions[corner].astype(float)
-    place = pick + np.array([-0.2 * sign[0], 0.0, 0.0])
+    place = pick + np.array([move_m[0] * sign[0], move_m[1] * sign[1], 0.0])
     place[2] = 0.0
     result = PickPlace().execute(sim, PrimitiveAction(
         kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None], places_world=place[None]))
@@ -79,7 +81,16 @@ def _fold_corner(sim, stiffness: float, sign: tuple[int, int]) -> float:
 
 
 def test_pick_place_brings_the_particle_within_2cm(sim):
-    assert _fold_corner(sim, 0.0, (1, 1)) < 0.02
+    # 32 corner moves: folds of 20 and 15 cm, pulls of 10 cm outwards and diagonally, at
+    # stiffness 0 and the task stiffness, both corners; where a point lands after the release
+    # is close to chaotic (docs/simulator.md), so the bounds are on the distribution.
+    # Measured: 81 % within 2 cm, median 1.1 cm, max 5.4 cm (released 5 cm up: 34 %, 3.0, 9.1)
+    errors = np.array([_fold_corner(sim, s, sign, move)
+                       for move in ((-0.2, 0.0), (-0.15, 0.0), (0.1, 0.0), (0.1, 0.1))
+                       for s in (0.0, 0.85, 0.9, 0.95) for sign in ((1, 1), (-1, -1))])
+    assert np.mean(errors < 0.02) >= 0.75, errors
+    assert np.median(errors) < 0.015, errors
+    assert errors.max() < 0.06, errors
 
 
 def test_pick_place_folds_stay_folded_at_task_stiffness(sim):
