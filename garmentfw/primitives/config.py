@@ -74,14 +74,20 @@ class PickPlaceConfig:
     place_offset_m: float = 0.005
     """Picker height above the place point at release, metres: the picked point is set down
     (the SAPIEN cloth rests 6 mm above what it lies on). Cloth Funnels releases 0.05 m above
-    the grasp height; set 0.05 to reproduce that. Dropped from there, the point lands where
-    the cloth that piled up under the picker throws it: over 32 towel corner moves (folds of 15
-    and 20 cm, pulls of 10 cm, four stiffnesses) 34 % end within 2 cm of the place point
-    (median 3.0 cm, max 9.1 cm), against 81 % (median 1.1 cm, max 5.4 cm) set down."""
+    the grasp height: ``place_offset_m=0.05, approach_m=0`` reproduces that. Dropped from
+    there, the point lands where the cloth that piled up under the picker throws it: over 32
+    towel corner moves (folds of 15 and 20 cm, pulls of 10 cm, four stiffnesses) 34 % end
+    within 2 cm of the place point (median 3.0 cm, max 9.1 cm); set down with the slow
+    approach, 91 % (median 0.8 cm, max 3.6 cm)."""
     lift_speed_m_s: float = 1.0
     """Picker speed while lifting and lowering, metres per second."""
     move_speed_m_s: float = 1.0
     """Picker speed of the horizontal move, metres per second."""
+    approach_m: float = 0.005
+    """The last stretch of the lowering, taken at ``approach_speed_m_s``, metres (0: none)."""
+    approach_speed_m_s: float = 0.025
+    """Picker speed of that approach, metres per second: 0.2 s for the default 5 mm, so the
+    cloth around the held point comes to rest before the release."""
     settle_time_s: float = 1.0
     """Longest simulated settling after the release, seconds."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG
@@ -104,6 +110,10 @@ class FoldStepConfig:
     """Picker speed while lifting and lowering, metres per second."""
     move_speed_m_s: float = 0.5
     """Picker speed of the carry, metres per second (slow: the fold must not drag the rest)."""
+    approach_m: float = 0.0
+    """The last stretch of the lowering, taken at ``approach_speed_m_s``, metres (0: none)."""
+    approach_speed_m_s: float = 0.025
+    """Picker speed of that approach, metres per second."""
     settle_time_s: float = 1.0
     """Longest simulated settling after the release, seconds."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG

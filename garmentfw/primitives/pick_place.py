@@ -1,8 +1,8 @@
 """Pick-and-place (one arm) and fold steps (one or two arms), against the Simulator protocol.
 
 Each picker: grasp its pick point, lift ``lift_height_m`` straight up, carry at that height to
-above its place point, lower to ``place_offset_m`` above it, release; then settle. With two
-pickers both move together.
+above its place point, lower to ``place_offset_m`` above it (the last ``approach_m`` slowly, at
+``approach_speed_m_s``), release; then settle. With two pickers both move together.
 """
 
 from __future__ import annotations
@@ -20,9 +20,11 @@ __all__ = ["FoldStep", "PickPlace", "carry", "carry_paths"]
 
 def carry_paths(picks: np.ndarray, places: np.ndarray,
                 config: PickPlaceConfig | FoldStepConfig) -> list[np.ndarray]:
-    """Each picker's path (4, 3), metres: pick, over the pick, over the place, down to release.
+    """Each picker's path, metres: pick, over the pick, over the place, [approach,] release.
 
-    The pickers carry at one height, ``lift_height_m`` above the highest pick or place point.
+    The pickers carry at one height, ``lift_height_m`` above the highest pick or place point;
+    with ``approach_m`` > 0 the path has a fifth point that far above the release point, where
+    the slow approach starts. Rows: (4 or 5, 3).
     """
     places = np.asarray(places, dtype=np.float64)
     top = max(float(picks[:, 2].max()), float(places[:, 2].max())) + config.lift_height_m
@@ -31,7 +33,8 @@ def carry_paths(picks: np.ndarray, places: np.ndarray,
         over_pick = np.array([pick[0], pick[1], max(top, pick[2] + config.lift_height_m)])
         over_place = np.array([place[0], place[1], over_pick[2]])
         down = place + [0.0, 0.0, config.place_offset_m]
-        paths.append(np.stack([pick, over_pick, over_place, down]))
+        approach = [down + [0.0, 0.0, config.approach_m]] if config.approach_m > 0 else []
+        paths.append(np.stack([pick, over_pick, over_place, *approach, down]))
     return paths
 
 
@@ -53,8 +56,10 @@ def carry(sim: Simulator, action: PrimitiveAction, config: PickPlaceConfig | Fol
     if not check_reach(sim, waypoints, config.on_unreachable, action.kind.value):
         return unreachable_result(sim, log, f"{action.kind.value} path")
     counts = sim.grasp({arm: w[0] for arm, w in waypoints.items()})
-    speeds = (config.lift_speed_m_s, config.move_speed_m_s, config.lift_speed_m_s)
-    for leg, speed in zip((1, 2, 3), speeds, strict=True):
+    speeds = [config.lift_speed_m_s, config.move_speed_m_s, config.lift_speed_m_s]
+    if config.approach_m > 0:
+        speeds.append(config.approach_speed_m_s)
+    for leg, speed in enumerate(speeds, start=1):
         sim.move({arm: w[leg] for arm, w in waypoints.items()}, speed_m_s=speed, on_frame=log)
     sim.release(tuple(arms))
     sim.settle(max_time_s=config.settle_time_s, on_frame=log)

@@ -84,13 +84,14 @@ def test_pick_place_brings_the_particle_within_2cm(sim):
     # 32 corner moves: folds of 20 and 15 cm, pulls of 10 cm outwards and diagonally, at
     # stiffness 0 and the task stiffness, both corners; where a point lands after the release
     # is close to chaotic (docs/simulator.md), so the bounds are on the distribution.
-    # Measured: 81 % within 2 cm, median 1.1 cm, max 5.4 cm (released 5 cm up: 34 %, 3.0, 9.1)
+    # Measured: 91 % within 2 cm, median 0.8 cm, max 3.6 cm (set down without the slow
+    # approach: 81 %, 1.1, 5.4; released 5 cm up as in Cloth Funnels: 34 %, 3.0, 9.1)
     errors = np.array([_fold_corner(sim, s, sign, move)
                        for move in ((-0.2, 0.0), (-0.15, 0.0), (0.1, 0.0), (0.1, 0.1))
                        for s in (0.0, 0.85, 0.9, 0.95) for sign in ((1, 1), (-1, -1))])
-    assert np.mean(errors < 0.02) >= 0.75, errors
-    assert np.median(errors) < 0.015, errors
-    assert errors.max() < 0.06, errors
+    assert np.mean(errors < 0.02) >= 0.8, errors
+    assert np.median(errors) < 0.012, errors
+    assert errors.max() < 0.05, errors
 
 
 def test_pick_place_folds_stay_folded_at_task_stiffness(sim):
