@@ -309,9 +309,10 @@ def _build(x, radius, excl_ptr, excl_idx, out, raw, work, xs):  # pragma: no cov
 def _find_pairs(xs, key, order, start, d0, d1, d2, r2, raw, guarded):  # pragma: no cover
     """The grid's pair tests of :func:`_build`: slot pairs (p, q) closer than sqrt(``r2``).
 
-    Writes the cell-order slot pairs into ``raw`` and returns their count. Every tested pair is written and kept on a hit (no branch). Unless ``guarded``, a cell
-    whose tests might not fit in ``raw`` stops the search (returns -1); ``guarded`` checks
-    every write instead and counts the hits that did not fit.
+    Writes the cell-order slot pairs into ``raw`` and returns their count. Every tested pair
+    is written and kept on a hit (no branch). Unless ``guarded``, a cell whose tests might not
+    fit in ``raw`` stops the search (returns -1); ``guarded`` checks every write instead and
+    counts the hits that did not fit.
     """
     n = order.shape[0]
     cap = raw.shape[0]
@@ -357,32 +358,28 @@ def _sort_pairs(raw, tmp, m, order, count):  # pragma: no cover - compiled
     A two-pass radix sort: a stable counting sort by j into ``tmp``, then by i back into ``raw``.
     ``order`` maps slots to particles; ``count`` (N + 1, int64) is scratch.
     """
-    n = order.shape[0]
-    count[:] = 0
     for k in range(m):
         a, b = order[raw[k, 0]], order[raw[k, 1]]
         raw[k, 0] = min(a, b)
         raw[k, 1] = max(a, b)
-        count[raw[k, 1] + 1] += 1
-    for i in range(n):
-        count[i + 1] += count[i]
-    for k in range(m):
-        j = raw[k, 1]
-        s = count[j]
-        tmp[s, 0] = raw[k, 0]
-        tmp[s, 1] = j
-        count[j] = s + 1
+    _counting_sort(raw, tmp, m, 1, count)
+    _counting_sort(tmp, raw, m, 0, count)
+
+
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
+def _counting_sort(src, dst, m, column, count):  # pragma: no cover - compiled
+    """Copy the first ``m`` rows of ``src`` into ``dst``, stably sorted by ``src[:, column]``."""
     count[:] = 0
     for k in range(m):
-        count[tmp[k, 0] + 1] += 1
-    for i in range(n):
+        count[src[k, column] + 1] += 1
+    for i in range(count.shape[0] - 1):
         count[i + 1] += count[i]
     for k in range(m):
-        i = tmp[k, 0]
-        s = count[i]
-        raw[s, 0] = i
-        raw[s, 1] = tmp[k, 1]
-        count[i] = s + 1
+        key = src[k, column]
+        s = count[key]
+        dst[s, 0] = src[k, 0]
+        dst[s, 1] = src[k, 1]
+        count[key] = s + 1
 
 
 @nb.njit(cache=True, fastmath=_FAST)
