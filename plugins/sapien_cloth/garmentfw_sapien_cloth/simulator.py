@@ -295,7 +295,7 @@ class SapienClothSimulator:
         self._require_task()
         if not 0.0 < speed_m_s <= self.config.max_speed_m_s:
             raise GarmentfwError(f"speed {speed_m_s} m/s outside (0, {self.config.max_speed_m_s}]"
-                                 " m/s; pick a slower move")
+                                 " m/s; give the primitive a speed in that range")
         starts = {arm: self._grippers[arm].copy() for arm in targets_world}
         ends = {arm: np.asarray(t, dtype=np.float64).reshape(3) for arm, t in targets_world.items()}
         plans = {}
