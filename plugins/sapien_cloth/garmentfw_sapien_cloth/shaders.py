@@ -66,13 +66,13 @@ def lean_shader_dir() -> str:
         for old, new in _EDITS:
             text = text.replace(old, new)
         root.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(dir=root))  # complete it, then move it into place
-        shutil.copytree(source / "common", staging / "common")  # the pack includes ../common
-        shutil.copytree(source / "minimal", staging / _PACK)
-        (staging / _PACK / "gbuffer.frag").write_text(text)
-        for name in ("common", _PACK):
-            _place(staging / name, root / name)
-        shutil.rmtree(staging, ignore_errors=True)
+        with tempfile.TemporaryDirectory(dir=root) as folder:  # complete it, then move it in
+            staging = Path(folder)
+            shutil.copytree(source / "common", staging / "common")  # the pack includes ../common
+            shutil.copytree(source / "minimal", staging / _PACK)
+            (staging / _PACK / "gbuffer.frag").write_text(text)
+            for name in ("common", _PACK):
+                _place(staging / name, root / name)
     except (OSError, ValueError) as error:
         if (target / "gbuffer.frag").is_file():  # another process finished it first
             return str(target)
