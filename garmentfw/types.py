@@ -191,6 +191,10 @@ class PrimitiveAction:
     """(K, 2) release pixels (row, col), when known."""
     arms: tuple[str, ...] = ()
     """Arm assigned to each grasp (``left``/``right``); empty lets the primitive choose."""
+    grasp_keypoints: tuple[str, ...] = ()
+    """Privileged: the keypoint whose particle group each grasp holds, for experts that read
+    the simulator's state; a simulator that can (``PrivilegedGrasp``) grasps those particles
+    wherever they lie instead of the top-most cloth at ``picks_world``. Empty: a real grasp."""
     rotation_rad: float | None = None
     """Rotation of the transformed image that held the chosen action, radians."""
     scale: float | None = None

@@ -1,7 +1,10 @@
 """``scripted``: an expert that reads privileged keypoints (a reference, not a learner).
 
 It flings at the shoulders (``flings`` times, again while coverage is low), then picks the
-keypoint farthest from its target and places it onto the target.
+keypoint farthest from its target and places it onto the target. Being privileged, it also
+grasps by keypoint (``PrimitiveAction.grasp_keypoints``): a simulator that can
+(:class:`garmentfw.primitives.PrivilegedGrasp`) holds the keypoint's own particles even where
+they lie buried in a pile, which a real gripper coming down from above could not reach.
 """
 
 from __future__ import annotations
@@ -71,12 +74,16 @@ class ScriptedPolicy:
                 return True
         return False
 
-    def _recentre(self, observation: Observation, particles: np.ndarray) -> PrimitiveAction:
-        """Drag the garment so its particle centroid moves to the table centre."""
-        centroid = particles[:, :2].mean(axis=0)
-        pick = particles[int(np.argmin(np.linalg.norm(particles[:, :2] - centroid, axis=1)))]
+    def _recentre(self, observation: Observation, particles: np.ndarray,
+                  point_xy: np.ndarray | None = None) -> PrimitiveAction:
+        """Drag the garment so that ``point_xy`` (metres) moves to the table centre.
+
+        The pick is the particle nearest that point (the garment's centroid by default).
+        """
+        centre = particles[:, :2].mean(axis=0) if point_xy is None else np.asarray(point_xy)[:2]
+        pick = particles[int(np.argmin(np.linalg.norm(particles[:, :2] - centre, axis=1)))]
         place = pick.copy()
-        place[:2] -= centroid
+        place[:2] -= centre
         place[2] = self.config.lift_place_m
         pick, place = pick[None].astype(np.float64), place[None].astype(np.float64)
         camera = observation.camera
@@ -115,8 +122,8 @@ class ScriptedPolicy:
                 picks, (a, b) = picks[::-1].copy(), (b, a)
             unreachable = self._out_of_reach(observation, picks, ("left", "right"))
             if unreachable and self._recentres < self.config.max_recentres:
-                self._recentres += 1  # fling once the garment is nearer the centre
-                return self._recentre(observation, state.particle_positions)
+                self._recentres += 1  # fling once the grasp points are nearer the centre
+                return self._recentre(observation, state.particle_positions, picks.mean(axis=0))
             self._flings += 1  # an unreachable fling is skipped, not issued
             if not unreachable:
                 return self._fling(observation, picks, (a, b))
@@ -129,6 +136,7 @@ class ScriptedPolicy:
             picks_world=picks,
             picks_pixel=world_to_pixel(observation.camera, picks),
             arms=("left", "right"),
+            grasp_keypoints=names,
             info={"policy": "scripted", "keypoints": list(names)},
         )
 
@@ -163,6 +171,7 @@ class ScriptedPolicy:
             picks_pixel=world_to_pixel(camera, pick),
             places_pixel=world_to_pixel(camera, place),
             arms=(arm,),
+            grasp_keypoints=(name,),
             info={"policy": "scripted", "keypoint": name, "error_m": errors[name]},
         )
 

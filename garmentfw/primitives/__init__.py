@@ -1,7 +1,7 @@
 """The built-in manipulation primitives: fling, pick-and-place and fold steps.
 
 Written against :class:`garmentfw.core.Simulator` only, so they drive any simulator; optional
-capabilities (:class:`ReachabilityAware`, :class:`TautnessSensor`) are used when present.
+capabilities (:class:`ReachabilityAware`, :class:`TautnessSensor`, :class:`PrivilegedGrasp`) are used when present.
 Importing this package imports only NumPy.
 """
 
@@ -9,6 +9,7 @@ from garmentfw.primitives.config import FlingConfig, FoldStepConfig, OnUnreachab
 from garmentfw.primitives.fling import Fling, fling_waypoints
 from garmentfw.primitives.pick_place import FoldStep, PickPlace
 from garmentfw.primitives.protocols import (
+    PrivilegedGrasp,
     ReachabilityAware,
     TautnessSensor,
     UnreachableActionError,
@@ -22,6 +23,7 @@ __all__ = [
     "OnUnreachable",
     "PickPlace",
     "PickPlaceConfig",
+    "PrivilegedGrasp",
     "ReachabilityAware",
     "TautnessSensor",
     "UnreachableActionError",

@@ -10,6 +10,7 @@ import numpy as np
 from garmentfw.core.simulator import FrameCallback, Simulator
 from garmentfw.primitives.config import OnUnreachable
 from garmentfw.primitives.protocols import (
+    PrivilegedGrasp,
     ReachabilityAware,
     TautnessSensor,
     UnreachableActionError,
@@ -20,7 +21,8 @@ __all__ = [
     "FrameLog",
     "assign_arms",
     "check_reach",
-    "cloth_sag_m",
+    "cloth_tension_n",
+    "grasp",
     "privileged_sag_m",
     "unreachable_result",
 ]
@@ -125,9 +127,31 @@ def privileged_sag_m(positions: np.ndarray, a: np.ndarray, b: np.ndarray, *, bin
     return float(0.5 * (a[2] + b[2]) - tops.min())
 
 
-def cloth_sag_m(sim: Simulator, arms: Sequence[str], grippers: Mapping[str, np.ndarray]) -> float:
-    """The simulator's own sag measurement, or the privileged estimate when it has none."""
+def grasp(sim: Simulator, action: PrimitiveAction, points: Mapping[str, np.ndarray]
+          ) -> Mapping[str, int]:
+    """Close the grippers on ``points`` (arm -> world point, metres).
+
+    An action that names ``grasp_keypoints``, on a simulator that can, grasps those keypoints'
+    own particles instead.
+    """
+    if action.grasp_keypoints and isinstance(sim, PrivilegedGrasp):
+        arms = assign_arms(sim, action)
+        return sim.grasp_keypoints(dict(zip(arms, action.grasp_keypoints, strict=True)))
+    return sim.grasp(points)
+
+
+def cloth_tension_n(sim: Simulator, arms: Sequence[str], axis: np.ndarray
+                    ) -> tuple[float, float] | None:
+    """(tension, load) between two grippers from the simulator's force sensors, newtons.
+
+    The tension is the mean over the two grippers of the cloth force's component towards the
+    other gripper, along ``axis`` (a unit vector from the first arm's gripper to the second's);
+    the load is the mean downward force. None when the simulator has no force sensors.
+    """
+    if not isinstance(sim, TautnessSensor):
+        return None
     left, right = arms
-    if isinstance(sim, TautnessSensor):
-        return float(sim.cloth_sag_m((left, right)))
-    return privileged_sag_m(sim.state().particle_positions, grippers[left], grippers[right])
+    forces = sim.gripper_forces_n((left, right))
+    tension = 0.5 * (float(forces[left] @ axis) - float(forces[right] @ axis))
+    load = -0.5 * (float(forces[left][2]) + float(forces[right][2]))
+    return tension, load

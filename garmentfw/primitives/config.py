@@ -37,8 +37,15 @@ class FlingConfig:
     """Largest distance between the pickers while stretching, metres (Cloth Funnels: 0.5 m)."""
     stretch_step_m: float = 0.02
     """Increase of the picker distance per stretch step, metres (Cloth Funnels: 0.02 m)."""
+    hang_s: float = 0.3
+    """Longest pause after the lift for the cloth to stop swinging, seconds (the grippers'
+    load is read at its end)."""
+    taut_tension_ratio: float = 5.0
+    """With gripper force sensors: the cloth is taut once the tension pulling the grippers
+    together reaches this multiple of the load each one carries (dimensionless)."""
     taut_sag_m: float = 0.03
-    """The cloth is taut when its top edge between the pickers sags less than this, metres."""
+    """Without force sensors: the cloth is taut once its top edge between the pickers sags
+    less than this (measured from privileged particle positions), metres."""
     forward_m: float | None = None
     """f_m: forward swing distance, metres; None: ``amplitude_factor`` x the hanging length."""
     amplitude_factor: float = 0.5
@@ -53,7 +60,7 @@ class FlingConfig:
     """h_p: picker height at the end of the lay-down, metres (Cloth Funnels: 0.06 m)."""
     lift_speed_m_s: float = 0.8
     """Picker speed while lifting and stretching, metres per second."""
-    swing_speed_m_s: float = 1.4
+    swing_speed_m_s: float = 0.8
     """Picker speed of the forward and backward swing, metres per second."""
     lay_speed_m_s: float = 0.9
     """Picker speed while laying the cloth down, metres per second."""

@@ -15,7 +15,9 @@ from garmentfw.primitives._motion import (
     FrameLog,
     assign_arms,
     check_reach,
-    cloth_sag_m,
+    cloth_tension_n,
+    grasp,
+    privileged_sag_m,
     unreachable_result,
 )
 from garmentfw.primitives.config import FlingConfig
@@ -71,11 +73,11 @@ class Fling:
                 right: np.stack([p_right, p_right + rise, lift[1], *(w[1] for w in worst)])}
         if not check_reach(sim, plan, c.on_unreachable, "fling"):
             return unreachable_result(sim, log, "fling path")
-        counts = sim.grasp({left: p_left, right: p_right})
+        counts = grasp(sim, action, {left: p_left, right: p_right})
         sim.move({left: p_left + rise, right: p_right + rise}, speed_m_s=c.lift_speed_m_s,
                  on_frame=log)
         sim.move({left: lift[0], right: lift[1]}, speed_m_s=c.lift_speed_m_s, on_frame=log)
-        width, sag = self._stretch(sim, left, right, width, log)
+        width, reading = self._stretch(sim, left, right, width, log)
         hang = float(lift[0][2] - sim.state().particle_positions[:, 2].min())
         forward = c.forward_m if c.forward_m is not None else c.amplitude_factor * hang
         backward = c.backward_m if c.backward_m is not None else c.backward_factor * forward
@@ -92,23 +94,43 @@ class Fling:
             sim.move({left: lay[0], right: lay[1]}, speed_m_s=c.lay_speed_m_s, on_frame=log)
         sim.release((left, right))
         sim.settle(max_time_s=c.settle_time_s, on_frame=log)
-        info = {"grasped": dict(counts), "width_m": width, "sag_m": sag, "forward_m": forward,
+        info = {"grasped": dict(counts), "width_m": width, **reading, "forward_m": forward,
                 "backward_m": backward, "hang_m": hang, "wall_s": log.wall_s}
         return PrimitiveResult(observation=sim.observe(), frames=tuple(log.frames),
                                reachable=reachable, info=info)
 
     def _stretch(self, sim: Simulator, left: str, right: str, width: float,
-                 log: FrameLog) -> tuple[float, float]:
-        """Pull the pickers apart until the cloth is taut; returns (width, last sag), metres."""
+                 log: FrameLog) -> tuple[float, dict[str, float]]:
+        """Pull the pickers apart until the cloth between them is taut, or ``max_width_m``.
+
+        The cloth first hangs still for up to ``hang_s``. Taut: with force sensors
+        (:class:`TautnessSensor`), the tension along the grasp line, read after each step,
+        reaches ``taut_tension_ratio`` x the load each gripper carried while hanging still;
+        without them, the privileged top-edge sag falls below ``taut_sag_m``. Returns the width (metres) and
+        the last reading (``tension_n`` and ``load_n``, or ``sag_m``).
+        """
         c = self.config
         cx, cy = c.centre_xy_m
         z = c.lift_height_m
-        grippers = {left: np.array([cx - width / 2, cy, z]), right: np.array([cx + width / 2, cy, z])}
-        sag = cloth_sag_m(sim, (left, right), grippers)
-        while sag > c.taut_sag_m and width < c.max_width_m - 1e-9:
-            width = min(width + c.stretch_step_m, c.max_width_m)
+        sim.settle(max_time_s=c.hang_s, on_frame=log)  # let the lifted cloth stop swinging
+        along = np.array([1.0, 0.0, 0.0])  # the grasp line, left to right
+        sensed = cloth_tension_n(sim, (left, right), along)
+        load = sensed[1] if sensed is not None else 0.0
+        while True:
             grippers = {left: np.array([cx - width / 2, cy, z]),
                         right: np.array([cx + width / 2, cy, z])}
-            sim.move(grippers, speed_m_s=c.lift_speed_m_s, on_frame=log)
-            sag = cloth_sag_m(sim, (left, right), grippers)
-        return width, sag
+            sensed = cloth_tension_n(sim, (left, right), along)
+            if sensed is not None:
+                reading = {"tension_n": sensed[0], "load_n": load}
+                taut = sensed[0] >= c.taut_tension_ratio * max(load, 1e-3)
+            else:
+                sag = privileged_sag_m(sim.state().particle_positions, grippers[left],
+                                       grippers[right])
+                reading = {"sag_m": sag}
+                taut = sag <= c.taut_sag_m
+            if taut or width >= c.max_width_m - 1e-9:
+                return width, reading
+            width = min(width + c.stretch_step_m, c.max_width_m)
+            sim.move({left: np.array([cx - width / 2, cy, z]),
+                      right: np.array([cx + width / 2, cy, z])},
+                     speed_m_s=c.lift_speed_m_s, on_frame=log)

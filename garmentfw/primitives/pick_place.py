@@ -10,7 +10,13 @@ from __future__ import annotations
 import numpy as np
 
 from garmentfw.core.simulator import FrameCallback, Simulator
-from garmentfw.primitives._motion import FrameLog, assign_arms, check_reach, unreachable_result
+from garmentfw.primitives._motion import (
+    FrameLog,
+    assign_arms,
+    check_reach,
+    grasp,
+    unreachable_result,
+)
 from garmentfw.primitives.config import FoldStepConfig, PickPlaceConfig
 from garmentfw.primitives.protocols import UnreachableActionError
 from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
@@ -55,7 +61,7 @@ def carry(sim: Simulator, action: PrimitiveAction, config: PickPlaceConfig | Fol
     waypoints = dict(zip(arms, carry_paths(picks, places, config), strict=True))
     if not check_reach(sim, waypoints, config.on_unreachable, action.kind.value):
         return unreachable_result(sim, log, f"{action.kind.value} path")
-    counts = sim.grasp({arm: w[0] for arm, w in waypoints.items()})
+    counts = grasp(sim, action, {arm: w[0] for arm, w in waypoints.items()})
     speeds = [config.lift_speed_m_s, config.move_speed_m_s, config.lift_speed_m_s]
     if config.approach_m > 0:
         speeds.append(config.approach_speed_m_s)

@@ -9,7 +9,7 @@ import numpy as np
 
 from garmentfw.errors import GarmentfwError
 
-__all__ = ["ReachabilityAware", "TautnessSensor", "UnreachableActionError"]
+__all__ = ["PrivilegedGrasp", "ReachabilityAware", "TautnessSensor", "UnreachableActionError"]
 
 
 class UnreachableActionError(GarmentfwError):
@@ -27,8 +27,26 @@ class ReachabilityAware(Protocol):
 
 @runtime_checkable
 class TautnessSensor(Protocol):
-    """A simulator that measures how taut the cloth is between two grippers."""
+    """A simulator whose grippers carry force sensors (the fling stretches by them)."""
 
-    def cloth_sag_m(self, arms: tuple[str, str]) -> float:
-        """Vertical sag of the cloth's top edge between two grippers, metres (inf: no cloth)."""
+    def gripper_forces_n(self, arms: tuple[str, ...]) -> Mapping[str, np.ndarray]:
+        """Arm name -> (3,) force the cloth exerts on that gripper, newtons, world frame.
+
+        As a wrist force sensor reads it, filtered over the last short stretch of simulated
+        time; zero for an empty gripper.
+        """
+        ...
+
+
+@runtime_checkable
+class PrivilegedGrasp(Protocol):
+    """A simulator that can grasp a keypoint's own particles (for privileged experts)."""
+
+    def grasp_keypoints(self, keypoints: Mapping[str, str]) -> Mapping[str, int]:
+        """Arm name -> keypoint name: hold the keypoint's particle group, wherever it lies.
+
+        Returns:
+            Arm name -> number of particles grasped.
+
+        """
         ...

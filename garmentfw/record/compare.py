@@ -53,7 +53,7 @@ def _observation(prefix: str, a: Observation, b: Observation) -> list[str]:
 
 def _action(a: PrimitiveAction, b: PrimitiveAction) -> list[str]:
     names = ("kind", "picks_world", "places_world", "picks_pixel", "places_pixel", "arms",
-             "rotation_rad", "scale", "transform_index", "value", "value_map")
+             "grasp_keypoints", "rotation_rad", "scale", "transform_index", "value", "value_map")
     out = _fields("action", {n: (getattr(a, n), getattr(b, n)) for n in names})
     return out + _fields("action", {"info": (dict(a.info), dict(b.info))})
 

@@ -346,6 +346,7 @@ def _action(entry: Mapping[str, Any]) -> PrimitiveAction:
         places_world=_optional_array(a["places_world"]),
         picks_pixel=_optional_array(a["picks_pixel"]),
         places_pixel=_optional_array(a["places_pixel"]), arms=tuple(a["arms"]),
+        grasp_keypoints=tuple(a.get("grasp_keypoints", ())),
         rotation_rad=a["rotation_rad"], scale=a["scale"], transform_index=a["transform_index"],
         value=a["value"], value_map=entry.get("value_map"), info=a.get("info") or {},
     )

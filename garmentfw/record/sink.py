@@ -254,7 +254,8 @@ class McapSink:
             "step": step, "before": before, "primitive": str(action.kind),
             "picks_world": action.picks_world, "places_world": action.places_world,
             "picks_pixel": action.picks_pixel, "places_pixel": action.places_pixel,
-            "arms": list(action.arms), "rotation_rad": action.rotation_rad, "scale": action.scale,
+            "arms": list(action.arms), "grasp_keypoints": list(action.grasp_keypoints),
+            "rotation_rad": action.rotation_rad, "scale": action.scale,
             "transform_index": action.transform_index, "value": action.value,
             "has_value_map": action.value_map is not None, "info": _plain_info(action.info),
         })

@@ -94,3 +94,30 @@ def test_fling_arms_from_the_action_are_respected():
             and f.gripper_positions["left"][2] > 0.6]
     assert high and all(f.gripper_positions["left"][0] < f.gripper_positions["right"][0]
                         for f in high)
+
+
+class _SensingFake(FakeSimulator):
+    """The fake with wrist force sensors: 1 N load each; tension 50 N/m past 0.3 m apart."""
+
+    def gripper_forces_n(self, arms):
+        apart = abs(self._grippers["right"][0] - self._grippers["left"][0])
+        tension = 50.0 * max(0.0, apart - 0.3)
+        return {"left": np.array([tension, 0.0, -1.0]), "right": np.array([-tension, 0.0, -1.0])}
+
+
+def test_fling_stretches_until_the_force_sensors_read_taut():
+    from garmentfw.primitives import TautnessSensor
+
+    sim = _SensingFake()
+    assert isinstance(sim, TautnessSensor)
+    sim.reset(TASK)
+    action = PrimitiveAction(kind=PrimitiveKind.FLING,
+                             picks_world=np.array([[-0.1, 0.0, 0.0], [0.1, 0.0, 0.0]]))
+    result = Fling(FlingConfig(taut_tension_ratio=1.5)).execute(sim, action)
+    # 0.20 m apart, then 2 cm steps: 50 (w - 0.3) >= 1.5 x 1 N first at w = 0.34 m
+    assert result.info["width_m"] == pytest.approx(0.34)
+    assert result.info["tension_n"] == pytest.approx(2.0)
+    assert result.info["load_n"] == pytest.approx(1.0)
+    plain = FakeSimulator()
+    plain.reset(TASK)
+    assert "sag_m" in Fling().execute(plain, action).info  # no sensors: the privileged sag

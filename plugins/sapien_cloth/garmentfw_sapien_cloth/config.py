@@ -92,7 +92,12 @@ class SapienClothConfig:
     table_depth_m: float = 1.53
     """Table size along y, metres."""
     grasp_radius_m: float = 0.025
-    """Particles within this distance of a grasp point are attached, metres."""
+    """A grasp point off the cloth's outline (no triangle under it) still grasps the highest
+    particle within this horizontal distance, metres; farther, the grasp misses."""
+    pad_radius_m: float = 0.025
+    """Reach of the gripper pads from the contact particle, metres: the pinch holds the
+    contact's mesh neighbours within it (at 2 cm spacing: the contact and its four edge
+    neighbours, also where the cloth is stretched a little; not the diagonal ones)."""
     reach_map_heights_m: tuple[float, ...] = (0.03, 0.13, 0.25)
     """Picker heights at which the per-arm reachability maps sent with every observation must
     hold, metres: a pixel is reachable when it is at every height (grasp, rise, pick-and-place

@@ -21,10 +21,14 @@ def garmentfw_register_simulators() -> dict[str, ComponentFactory]:
 
 @hookimpl
 def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench sim``."""
+    """``garmentfw bench sim`` and ``garmentfw bench unfold``."""
     return {
         "sim": ComponentFactory(
             target="garmentfw_sapien_cloth.bench:main",
             summary="wall seconds of one fling and one pick-and-place, ms per observation",
-        )
+        ),
+        "unfold": ComponentFactory(
+            target="garmentfw_sapien_cloth.unfold_bench:main",
+            summary="coverage after the privileged shoulder fling (stored hard and easy tasks)",
+        ),
     }

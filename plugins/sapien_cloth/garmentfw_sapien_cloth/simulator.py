@@ -30,6 +30,7 @@ from garmentfw.types import (
     TaskSpec,
 )
 from garmentfw_sapien_cloth.config import CameraConfig, SapienClothConfig, UnreachableMode
+from garmentfw_sapien_cloth.gripper import MeshGraph, contact_particle, pinch
 from garmentfw_sapien_cloth.render import sample_cloth_rgb
 from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics, UnreachableError
 
@@ -105,6 +106,7 @@ class SapienClothSimulator:
         self._solver: Any = None
         self._cloth_state: Any = None
         self._control: Any = None
+        self._graph: Any = None
         self._target: GarmentTarget | None = None
         self.unreachable_paths: list[str] = []
         """Arms whose last commanded path was unreachable (``flag`` mode), since the last reset."""
@@ -147,6 +149,7 @@ class SapienClothSimulator:
         else:
             positions = mesh.rest_positions
         self._task, self._mesh, self._solver = task, mesh, solver
+        self._graph = MeshGraph.from_triangles(mesh.triangles, mesh.particle_count)
         self._cloth_state = solver.state(positions)
         self._control = ClothControl()
         self._target = self._targets[shape]
@@ -263,27 +266,71 @@ class SapienClothSimulator:
 
     # -- grippers ------------------------------------------------------------------------------
     def grasp(self, points_world: Mapping[str, np.ndarray]) -> Mapping[str, int]:
-        """Lower each picker at the point's (x, y) onto the cloth and grasp what it touches.
+        """Lower each picker at the point's (x, y) onto the cloth and pinch what it touches.
 
-        The picker stops on the highest particle within ``grasp_radius_m`` of the vertical
-        line through the point, and grasps the particles within that radius of its tip.
+        The picker meets the top-most cloth under the point (:func:`~.gripper.contact_particle`)
+        and closes on that particle and its mesh neighbours within ``pad_radius_m``
+        (:func:`~.gripper.pinch`): one layer, two at a seam.
         """
         self._require_task()
         positions = self._cloth_state.positions
-        counts: dict[str, int] = {}
-        radius = self.config.grasp_radius_m
+        picks = {}
         for arm, point in points_world.items():
             p = np.asarray(point, dtype=np.float64).reshape(3).copy()
-            near = np.linalg.norm(positions[:, :2] - p[:2], axis=1) <= radius
-            if near.any():
-                p[2] = float(positions[near, 2].max())
-            _dense, q, ok = self._plan(arm, p[None])
-            self._check(arm, ok, f"reach the grasp point {np.round(p, 3).tolist()}")
+            contact = contact_particle(positions, self._mesh.triangles, p[:2],
+                                       search_radius_m=self.config.grasp_radius_m)
+            held = np.zeros(0, np.int32)
+            if contact is not None:
+                p[2] = float(positions[contact, 2])
+                held = pinch(positions, self._graph, contact, pad_radius_m=self.config.pad_radius_m)
+            picks[arm] = (p, held)
+        return self._hold(picks)
+
+    def grasp_keypoints(self, keypoints: Mapping[str, str]) -> Mapping[str, int]:
+        """Privileged grasp: each named arm holds the whole particle group of a keypoint.
+
+        The picker is put at the group's mean position, wherever the keypoint lies in the
+        pile; a real gripper can only take the top-most cloth (:meth:`grasp`). For experts
+        that read the simulator's state.
+
+        Raises:
+            GarmentfwError: A keypoint this garment does not have.
+
+        """
+        self._require_task()
+        positions = self._cloth_state.positions
+        unknown = sorted(set(keypoints.values()) - set(self._mesh.keypoints))
+        if unknown:
+            raise GarmentfwError(f"keypoints {unknown} not on this garment; it has "
+                                 f"{sorted(self._mesh.keypoints)}")
+        picks = {}
+        for arm, name in keypoints.items():
+            group = np.asarray(self._mesh.keypoints[name], dtype=np.int32)
+            picks[arm] = (positions[group].mean(axis=0), group)
+        return self._hold(picks)
+
+    def _hold(self, picks: Mapping[str, tuple[np.ndarray, np.ndarray]]) -> dict[str, int]:
+        """Move each arm's picker to its point (IK) and hold the given particles there."""
+        counts: dict[str, int] = {}
+        for arm, (point, held) in picks.items():
+            _dense, q, ok = self._plan(arm, point[None])
+            self._check(arm, ok, f"reach the grasp point {np.round(point, 3).tolist()}")
             self._joints[arm] = q[-1]
-            self._grippers[arm] = p
-            grasp = self._control.attach(arm, self._cloth_state, p, radius)
+            self._grippers[arm] = point
+            grasp = self._control.hold(arm, self._cloth_state, held, point)
             counts[arm] = len(grasp.indices)
         return counts
+
+    def gripper_forces_n(self, arms: tuple[str, ...]) -> dict[str, np.ndarray]:
+        """Arm name -> (3,) force the cloth exerts on its picker, newtons (zero when empty).
+
+        What a wrist force sensor reads: the cloth's pull on the held particles (their
+        constraints and contacts with the rest of the cloth) and their weight, averaged over
+        the last simulated chunk (one frame interval while moving).
+        """
+        self._require_task()
+        forces = self._solver.picker_forces()
+        return {arm: forces.get(arm, np.zeros(3)) for arm in arms}
 
     def move(self, targets_world: Mapping[str, np.ndarray], *, speed_m_s: float,
              on_frame: FrameCallback | None = None) -> None:

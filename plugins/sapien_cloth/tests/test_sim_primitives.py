@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from garmentfw_sapien_cloth.config import SapienClothConfig
 from garmentfw_sapien_cloth.simulator import SapienClothSimulator
+from garmentfw_sapien_cloth.unfold_bench import corner_move_error, corner_moves
 
 from garmentfw.camera import pixel_to_world
 from garmentfw.garments import build_mesh, default_spec
@@ -60,44 +61,23 @@ def test_check_primitive_pick_place():
     check_primitive(PickPlace(), SapienClothSimulator, flat_task(), action)
 
 
-def _fold_corner(sim, stiffness: float, sign: tuple[int, int],
-                 move_m: tuple[float, float] = (-0.2, 0.0)) -> float:
-    """Move a towel corner by ``move_m`` (x, y; mirrored with ``sign``, so -x folds it inwards)
-    with the default pick-and-place; the corner particle's distance from the place point after
-    settling, metres."""
-    task = dataclasses.replace(flat_task("towel"), stiffness=stiffness)
-    observation = sim.reset(task)
-    positions = observation.state.particle_positions
-    corner = int(np.argmax(sign[0] * positions[:, 0] + sign[1] * positions[:, 1]))
-    pick = positions[corner].astype(float)
-    place = pick + np.array([move_m[0] * sign[0], move_m[1] * sign[1], 0.0])
-    place[2] = 0.0
-    result = PickPlace().execute(sim, PrimitiveAction(
-        kind=PrimitiveKind.PICK_PLACE, picks_world=pick[None], places_world=place[None]))
-    assert result.reachable and sum(result.info["grasped"].values()) > 0
-    assert result.observation.sim_time_s > observation.sim_time_s
-    final = result.observation.state.particle_positions[corner]
-    return float(np.linalg.norm(final[:2] - place[:2]))
-
-
 def test_pick_place_brings_the_particle_within_2cm(sim):
     # 32 corner moves: folds of 20 and 15 cm, pulls of 10 cm outwards and diagonally, at
     # stiffness 0 and the task stiffness, both corners; where a point lands after the release
     # is close to chaotic (docs/simulator.md), so the bounds are on the distribution.
-    # Measured: 91 % within 2 cm, median 0.8 cm, max 3.6 cm (set down without the slow
-    # approach: 81 %, 1.1, 5.4; released 5 cm up as in Cloth Funnels: 34 %, 3.0, 9.1)
-    errors = np.array([_fold_corner(sim, s, sign, move)
-                       for move in ((-0.2, 0.0), (-0.15, 0.0), (0.1, 0.0), (0.1, 0.1))
-                       for s in (0.0, 0.85, 0.9, 0.95) for sign in ((1, 1), (-1, -1))])
-    assert np.mean(errors < 0.02) >= 0.8, errors
-    assert np.median(errors) < 0.012, errors
-    assert errors.max() < 0.05, errors
+    # Measured with the pinch grasp and air drag: 97 % within 2 cm, median 0.7 cm, max 5.5 cm
+    # (one pull of 10 cm); with the sphere grasp and no drag: 91 %, 0.8, 3.6
+    errors = np.array([corner_move_error(sim, *move) for move in corner_moves()])
+    assert np.mean(errors < 0.02) >= 0.9, errors
+    assert np.median(errors) < 0.01, errors
+    assert errors.max() < 0.06, errors
 
 
 def test_pick_place_folds_stay_folded_at_task_stiffness(sim):
     # the released corner lands on the cloth piled under the picker and ends a few centimetres
     # from the place point; before the bending yield a fold sprang back open (~20 cm)
-    errors = [_fold_corner(sim, s, sign) for s in (0.85, 0.9, 0.95) for sign in ((1, 1), (-1, -1))]
+    errors = [corner_move_error(sim, s, sign, (-0.2, 0.0)) for s in (0.85, 0.9, 0.95)
+              for sign in ((1, 1), (-1, -1))]
     assert max(errors) < 0.05, errors
     assert float(np.median(errors)) < 0.025, errors
 

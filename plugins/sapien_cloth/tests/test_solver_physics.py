@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from garmentfw_sapien_cloth.solver import ClothControl, ClothSolver, model_from_mesh
+from garmentfw_sapien_cloth.solver import ClothControl, ClothSolver, SolverConfig, model_from_mesh
 
 from garmentfw.camera import top_down_camera
 from garmentfw.garments import BACK, FRONT, build_mesh, default_spec, target
@@ -46,7 +46,9 @@ def test_solver_laid_flat_covers_template_area(category: str) -> None:
 
 
 def test_solver_drop_test_free_fall_then_rest() -> None:
-    mesh, solver = _solver("towel")
+    mesh = build_mesh(default_spec("towel"))
+    vacuum = SolverConfig(thickness_m=mesh.layer_gap_m, air_density_kg_m3=0.0)
+    solver = ClothSolver(model_from_mesh(mesh, config=vacuum))
     state = solver.state(mesh.rest_positions + np.array([0.0, 0.0, 0.5]))
     solver.simulate(state, None, 0.2)
     fall = 0.5 + mesh.rest_positions[:, 2].mean() - state.positions[:, 2].mean()
@@ -58,6 +60,22 @@ def test_solver_drop_test_free_fall_then_rest() -> None:
     cam = top_down_camera()
     cover = target(mesh, cam, positions=state.positions).mask.sum()
     assert cover > 0.85 * target(mesh, cam).mask.sum()  # a flat drop stays mostly flat
+
+
+@pytest.mark.parametrize("mass_kg", [0.2, 1.0])
+def test_solver_air_drag_gives_a_falling_sheet_its_terminal_speed(mass_kg: float) -> None:
+    """A flat towel falling face down reaches v_t = sqrt(m g / (0.5 rho C_d A)) (no table)."""
+    mesh = build_mesh(default_spec("towel"))
+    config = SolverConfig(thickness_m=mesh.layer_gap_m, table_height_m=-100.0, damping_per_s=0.0)
+    solver = ClothSolver(model_from_mesh(mesh, mass_kg=mass_kg, config=config))
+    state = solver.state()
+    solver.simulate(state, None, 2.0)
+    speed = -float(state.velocities[:, 2].mean())
+    area = mesh.flat_area_m2
+    terminal = np.sqrt(mass_kg * 9.81 / (0.5 * config.air_density_kg_m3
+                                          * config.drag_coefficient * area))
+    assert speed == pytest.approx(terminal, rel=0.05)
+    assert np.abs(_strain(solver, state.positions)).mean() < 0.01  # falls flat
 
 
 def test_solver_layers_do_not_pass_through_after_drop() -> None:
@@ -117,4 +135,7 @@ def test_solver_crumpled_states_keep_particles_apart(category: str) -> None:
                                  0.5 * model.config.thickness_m, model.exclusion_ptr,
                                  model.exclusion_idx, out)
         close.append(count)
-    assert max(close) <= 3 and sum(close) <= 6
+    # measured on the sets crumpled with air drag: at most 5 in a task, 1-10 in 20 tasks (the
+    # sets before it: at most 3, at most 6)
+    assert max(close) <= 5 and sum(close) <= 12
+

@@ -20,19 +20,26 @@ __all__ = ["advance", "build_candidates", "color_constraints"]
 
 @nb.njit(cache=True, fastmath=_FAST)
 def advance(
-    x, v, x_prev, w, w_base, pairs, rest, floor, compliance, lam,
+    x, v, x_prev, w, w_base, pairs, rest, floor, compliance, crease, lam,
     cand, raw, work, xs, cand_state, anchor, radius, margin, excl_ptr, excl_idx,
-    grasp_idx, grasp_offset, grasp_picker, picker_path,
+    grasp_idx, grasp_offset, grasp_picker, picker_path, holder, picker_force,
+    triangles, drag_share, drag,
     dt, gravity, decay, iterations, table_z, table_mu, self_d, self_mu, self_collision,
     max_speed,
 ):  # pragma: no cover - compiled
     """Advance positions ``x`` and velocities ``v`` in place by ``len(picker_path)`` substeps.
 
-    Per substep ``s``: integrate (``decay`` is the velocity factor ``exp(-damping dt)``), put
-    each grasped particle ``g`` at ``picker_path[s, grasp_picker[g]] + grasp_offset[g]``
-    (kinematic), then per iteration one Gauss-Seidel sweep over the distance constraints
-    (bending, shear, stretch), a refresh of the self-collision candidates when stale and the
-    contact pass; table contact, velocities from the position change.
+    Per substep ``s``: integrate (``decay`` is the velocity factor ``exp(-damping dt)``, air
+    drag on the ``triangles`` with ``drag`` = 0.5 rho C_d in kg/m^3), put each grasped
+    particle ``g`` at ``picker_path[s, grasp_picker[g]] + grasp_offset[g]`` (kinematic), then
+    per iteration one Gauss-Seidel sweep over the distance constraints (bending, shear,
+    stretch), a refresh of the self-collision candidates when stale and the contact pass;
+    table contact, velocities from the position change.
+
+    ``picker_force`` (P, 3) accumulates, summed over the substeps, the force in newtons that
+    the cloth exerts on each picker through its held particles (``holder[i]`` is the picker
+    holding particle ``i``, or -1): the reaction to the constraint and contact corrections
+    the held particles impose on their free neighbours.
 
     Returns (substeps done, the largest particle speed of the last one in m/s (inf for NaN),
     the candidate array and its scratch twin, new ones when they grew); fewer substeps than
@@ -42,7 +49,10 @@ def advance(
     inv_dt2 = 1.0 / (dt * dt)
     inv_dt = 1.0 / dt
     vmax = 0.0
+    sensing = grasp_idx.shape[0] > 0
     for s in range(picker_path.shape[0]):
+        if drag > 0.0:
+            _air_drag(x, v, w_base, triangles, drag_share, drag, dt)
         for i in range(n):
             w[i] = w_base[i]
             x_prev[i, 0] = x[i, 0]
@@ -59,11 +69,13 @@ def advance(
             for c in range(lam.shape[0]):
                 lam[c] = 0.0
         for _it in range(iterations):
-            _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2, iterations)
+            _distances(x, w, pairs, rest, floor, compliance, crease, lam, inv_dt2, iterations,
+                       holder, picker_force, sensing)
             if self_collision:  # the list, checked at the positions the contacts see
                 cand, raw = _refresh(x, anchor, radius, margin, excl_ptr, excl_idx, cand, raw,
                                      work, xs, cand_state)
-                _self_contacts(x, x_prev, w, cand, cand_state[1], self_d, self_mu)
+                _self_contacts(x, x_prev, w, cand, cand_state[1], self_d, self_mu, holder,
+                               picker_force, inv_dt2, sensing)
         _table(x, x_prev, w, table_z, table_mu)
         vmax2 = 0.0
         for i in range(n):
@@ -91,11 +103,51 @@ def _hold(x, w, grasp_idx, grasp_offset, grasp_picker, picker_path, s):  # pragm
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
-def _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2,
-               iterations):  # pragma: no cover
+def _air_drag(x, v, w, triangles, drag_share, drag, dt):  # pragma: no cover - compiled
+    """Pressure drag of still air on each triangle (``drag`` = 0.5 rho C_d, kg/m^3).
+
+    A triangle of area A moving with its vertices' mean velocity u feels the force
+    ``-drag_share drag A (u.n)|u.n| n`` along its normal n, shared equally by its vertices
+    (``drag_share``: its layer's share of the garment's drag); the velocity change of a
+    substep is capped so that it never reverses u.n.
+    """
+    for t in range(triangles.shape[0]):
+        a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
+        e1x, e1y, e1z = x[b, 0] - x[a, 0], x[b, 1] - x[a, 1], x[b, 2] - x[a, 2]
+        e2x, e2y, e2z = x[c, 0] - x[a, 0], x[c, 1] - x[a, 1], x[c, 2] - x[a, 2]
+        nx = e1y * e2z - e1z * e2y  # |n| = 2 A
+        ny = e1z * e2x - e1x * e2z
+        nz = e1x * e2y - e1y * e2x
+        n2 = nx * nx + ny * ny + nz * nz
+        if n2 < 1e-16:
+            continue
+        third = 1.0 / 3.0
+        ux = (v[a, 0] + v[b, 0] + v[c, 0]) * third
+        uy = (v[a, 1] + v[b, 1] + v[c, 1]) * third
+        uz = (v[a, 2] + v[b, 2] + v[c, 2]) * third
+        length = math.sqrt(n2)
+        mx, my, mz = nx / length, ny / length, nz / length
+        un = ux * mx + uy * my + uz * mz  # normal speed, m/s
+        # per vertex: F / 3 with F = -drag A un |un|, A = |n| / 2
+        impulse = -drag * drag_share[t] * 0.5 * length * un * abs(un) * third * dt  # N s
+        for k in (a, b, c):
+            dvn = impulse * w[k]
+            if abs(dvn) > abs(un):  # never reverse the normal motion in one substep
+                dvn = -un
+            v[k, 0] += dvn * mx
+            v[k, 1] += dvn * my
+            v[k, 2] += dvn * mz
+
+
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
+def _distances(x, w, pairs, rest, floor, compliance, crease, lam, inv_dt2, iterations,
+               holder, picker_force, sensing):  # pragma: no cover
     """One sweep over the distance constraints (bending, shear, stretch, in that order).
 
-    A constraint shorter than its ``floor`` (m) is inactive (a bending pair past its yield).
+    A constraint shorter than its ``floor`` (m), a bending pair folded past its yield, takes
+    its ``crease`` compliance (m/N) instead of ``compliance`` (inf: inactive). While
+    ``sensing``, the reaction of every correction that a held particle (``holder`` >= 0)
+    imposes on a free one is added to its picker's force (N).
     """
     for c in range(pairs.shape[0]):
         i, j = pairs[c, 0], pairs[c, 1]
@@ -104,9 +156,12 @@ def _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2,
         dy = x[i, 1] - x[j, 1]
         dz = x[i, 2] - x[j, 2]
         d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        comp = compliance[c]
         if d < floor[c]:
-            continue
-        alpha = compliance[c] * inv_dt2
+            comp = crease[c]
+            if comp == math.inf:
+                continue
+        alpha = comp * inv_dt2
         den = d * (wi + wj + alpha)
         if den < 1e-20:
             continue
@@ -117,6 +172,27 @@ def _distances(x, w, pairs, rest, floor, compliance, lam, inv_dt2,
             lam[c] += dlam
             s = dlam / d
         _push(x, i, j, wi * s, wj * s, dx, dy, dz)
+        if sensing and (wi == 0.0 or wj == 0.0):
+            _sense(holder, picker_force, i, j, wi, wj, s * inv_dt2, dx, dy, dz)
+
+
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
+def _sense(holder, picker_force, i, j, wi, wj, f, px, py, pz):  # pragma: no cover - compiled
+    """Add the reaction of a correction between held and free particles to the picker force.
+
+    The free particle moved by ``-w_j s p`` (or ``+w_i s p``), a force ``m dx / dt^2`` =
+    ``-/+ s p / dt^2`` on it; the holder's picker feels the opposite (``f`` = s / dt^2).
+    """
+    if wi == 0.0 and wj != 0.0 and holder[i] >= 0:
+        k = holder[i]
+        picker_force[k, 0] += f * px
+        picker_force[k, 1] += f * py
+        picker_force[k, 2] += f * pz
+    elif wj == 0.0 and wi != 0.0 and holder[j] >= 0:
+        k = holder[j]
+        picker_force[k, 0] -= f * px
+        picker_force[k, 1] -= f * py
+        picker_force[k, 2] -= f * pz
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
@@ -131,8 +207,13 @@ def _push(x, i, j, ai, aj, px, py, pz):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
-def _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu):  # pragma: no cover
-    """Push apart candidate pairs closer than ``self_d`` (m), with Coulomb-like friction."""
+def _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu, holder, picker_force, inv_dt2,
+                   sensing):  # pragma: no cover
+    """Push apart candidate pairs closer than ``self_d`` (m), with Coulomb-like friction.
+
+    While ``sensing``, a push between a held and a free particle adds its reaction to the
+    holder's picker force (N), as in :func:`_distances`.
+    """
     d2max = self_d * self_d
     for c in range(n_cand):
         i, j = cand[c, 0], cand[c, 1]
@@ -159,7 +240,11 @@ def _self_contacts(x, x_prev, w, cand, n_cand, self_d, self_mu):  # pragma: no c
         if tl > 1e-12:
             f = min(self_mu * pen / tl, 1.0)
         ai, aj = w[i] / wsum, w[j] / wsum
-        _push(x, i, j, ai, aj, pen * nx - f * tx, pen * ny - f * ty, pen * nz - f * tz)
+        px, py, pz = pen * nx - f * tx, pen * ny - f * ty, pen * nz - f * tz
+        _push(x, i, j, ai, aj, px, py, pz)
+        if sensing and (w[i] == 0.0 or w[j] == 0.0):
+            # the free particle moved by -aj p (or +ai p); m = 1 / w, so s = 1 / wsum
+            _sense(holder, picker_force, i, j, w[i], w[j], inv_dt2 / wsum, px, py, pz)
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")

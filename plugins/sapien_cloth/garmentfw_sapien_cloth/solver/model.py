@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,9 +37,17 @@ class SolverConfig:
     bend_compliance_stiff: float = 1e-3
     """Bending compliance at stiffness 1, m/N (log-interpolated in between)."""
     bend_yield_ratio: float = 0.95
-    """A bending pair stops resisting once its particles are closer than this fraction of
-    their rest distance (a hinge folded past about 36 degrees at 0.95): cloth is stiff for
-    small bends and creases freely, so a fold stays folded; 0 never yields."""
+    """A bending pair yields once its particles are closer than this fraction of their rest
+    distance (a hinge folded past about 36 degrees at 0.95); 0 never yields."""
+    bend_crease_compliance: float = math.inf
+    """Compliance of a yielded bending pair, m/N: the weak pull of a crease back towards flat
+    (inf: a crease does not resist at all)."""
+    air_density_kg_m3: float = 1.2
+    """Density of the still air around the cloth, kg/m^3 (room conditions; 0: vacuum)."""
+    drag_coefficient: float = 2.0
+    """Pressure drag coefficient of the cloth moving along its normal, dimensionless: about
+    1.2 for a flat plate and 1.4-2.3 for a cup opening into the flow (a billowing sheet, a
+    parachute canopy); both layers of a garment together count as one sheet."""
     thickness_m: float = 0.012
     """Self-collision distance between particles, metres (the two layers' gap)."""
     self_collision: bool = True
@@ -79,6 +88,8 @@ class ClothModel:
     ``bend_yield_ratio`` x rest; 0 for the edges)."""
     compliance: np.ndarray
     """(C,) float64 XPBD compliance, m/N."""
+    crease_compliance: np.ndarray
+    """(C,) float64 compliance below ``yield_length``, m/N (inf: inactive there)."""
     kind: np.ndarray
     """(C,) int8 constraint kind: 0 stretch, 1 shear, 2 bending."""
     exclusion_ptr: np.ndarray
@@ -86,7 +97,10 @@ class ClothModel:
     exclusion_idx: np.ndarray
     """CSR column indices (particles sharing a constraint shorter than 1.2 thickness)."""
     triangles: np.ndarray
-    """(M, 3) int32 triangles (for rendering and area)."""
+    """(M, 3) int32 triangles (for rendering, area and air drag)."""
+    drag_share: np.ndarray
+    """(M,) float64 share of each triangle in the air drag of its patch of garment: 1 for a
+    single sheet, 1/2 for each of the two layers of a garment (stacked, they are one plate)."""
     mass_kg: float
     """Total mass, kilograms."""
     stiffness: float
@@ -158,10 +172,18 @@ class ClothControl:
         """
         p = np.asarray(point, dtype=np.float64).reshape(3)
         d = np.linalg.norm(state.positions - p, axis=1)
-        idx = np.flatnonzero(d <= radius_m).astype(np.int32)
+        return self.hold(name, state, np.flatnonzero(d <= radius_m), p)
+
+    def hold(self, name: str, state: ClothState, indices: np.ndarray, point: np.ndarray) -> Grasp:
+        """Grasp the particles ``indices`` with picker ``name`` at ``point`` (3,) metres.
+
+        Particles another picker already holds are left to it; the rest keep their offsets
+        from the picker. Replaces that picker's previous grasp.
+        """
+        p = np.asarray(point, dtype=np.float64).reshape(3)
         taken = {int(i) for g in self.grasps.values() if g is not self.grasps.get(name)
                  for i in g.indices}
-        idx = np.array([i for i in idx if int(i) not in taken], dtype=np.int32)
+        idx = np.array([int(i) for i in indices if int(i) not in taken], dtype=np.int32)
         grasp = Grasp(idx, state.positions[idx] - p, p.copy())
         self.grasps[name] = grasp
         self._flat = None
@@ -305,7 +327,10 @@ def build_model(
         rest_length=rest_len,
         yield_length=np.where(kind == 2, cfg.bend_yield_ratio, 0.0) * rest_len,
         compliance=compliance, kind=kind,
+        crease_compliance=np.where(kind == 2, cfg.bend_crease_compliance, compliance),
         exclusion_ptr=np.cumsum(ptr), exclusion_idx=both[:, 1].astype(np.int64),
-        triangles=tri.astype(np.int32), mass_kg=float(mass_kg), stiffness=s, config=cfg,
+        triangles=tri.astype(np.int32),
+        drag_share=np.full(len(tri), 0.5 if layer is not None and (layer == 1).any() else 1.0),
+        mass_kg=float(mass_kg), stiffness=s, config=cfg,
         label=label,
     )

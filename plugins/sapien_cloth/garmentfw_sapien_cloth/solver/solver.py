@@ -66,6 +66,20 @@ class ClothSolver:
         self._xs = np.zeros((n, 3))
         self._radius = cfg.thickness_m + cfg.collision_margin_m
         self._decay = math.exp(-cfg.damping_per_s * cfg.dt_s)
+        self._holder = np.full(n, -1, np.int64)  # picker index of each held particle, or -1
+        self._drag = 0.5 * cfg.air_density_kg_m3 * cfg.drag_coefficient
+        self._forces: dict[str, np.ndarray] = {}
+
+    def picker_forces(self) -> dict[str, np.ndarray]:
+        """Picker name -> (3,) force the cloth exerts on it, newtons, over the last run.
+
+        The mean over the substeps of the last ``step``, ``simulate``, ``follow`` or
+        ``settle`` chunk: the reaction to the corrections that the held particles impose on
+        their free neighbours (constraints and contacts) plus the weight of the held
+        particles themselves, as a wrist force sensor would read it (low-passed over that
+        chunk, 1/30 s for the simulator's moves).
+        """
+        return {name: f.copy() for name, f in self._forces.items()}
 
     @property
     def candidate_count(self) -> int:
@@ -147,17 +161,26 @@ class ClothSolver:
         names, targets, idx, off, picker = (control or _NO_GRASP).arrays()
         if path is None:
             path = np.broadcast_to(targets[None], (steps, len(names), 3))
+        self._holder[idx] = picker
+        force = np.zeros((len(names), 3))
         done, vmax, self._cand, self._raw = _k.advance(
             state.positions, state.velocities, self._x_prev, self._w, self.model.inv_mass,
             self.model.pairs, self.model.rest_length, self.model.yield_length,
-            self.model.compliance, self._lam,
+            self.model.compliance, self.model.crease_compliance, self._lam,
             self._cand, self._raw, self._work, self._xs, self._cand_state, self._anchor,
             self._radius,
             cfg.collision_margin_m, self.model.exclusion_ptr, self.model.exclusion_idx,
-            idx, off, picker, np.ascontiguousarray(path, dtype=np.float64), h,
+            idx, off, picker, np.ascontiguousarray(path, dtype=np.float64), self._holder, force,
+            self.model.triangles, self.model.drag_share, self._drag, h,
             cfg.gravity_m_s2, self._decay if dt is None else math.exp(-cfg.damping_per_s * h),
             cfg.iterations, cfg.table_height_m + 0.5 * cfg.thickness_m, cfg.table_friction,
             cfg.thickness_m, cfg.self_friction, cfg.self_collision, cfg.max_speed_m_s)
+        self._holder[idx] = -1
+        held_weight = np.zeros((len(names), 3))
+        if len(idx):
+            np.add.at(held_weight[:, 2], picker, -cfg.gravity_m_s2 / self.model.inv_mass[idx])
+        self._forces = {name: force[k] / max(done, 1) - held_weight[k]
+                        for k, name in enumerate(names)}
         for _ in range(done):  # the same sum as stepping one substep at a time
             state.time_s += h
         state.step_count += done
