@@ -37,5 +37,8 @@ class ScriptedPolicyConfig:
     fling_keypoints: tuple[str, str] = ("left_shoulder", "right_shoulder")
     """Keypoints the fling grasps; when the garment lacks them: waist, then top corners, then the
     two keypoints farthest apart."""
+    buried_m: float = 0.015
+    """A keypoint more than this below the cloth's top surface is not picked (the gripper
+    would take the cloth lying over it), metres."""
     lift_place_m: float = 0.0
     """Height of the place point above the target keypoint, metres."""

@@ -1,10 +1,12 @@
 """``scripted``: an expert that reads privileged keypoints (a reference, not a learner).
 
 It flings at the shoulders (``flings`` times, again while coverage is low), then picks the
-keypoint farthest from its target and places it onto the target. Being privileged, it also
-grasps by keypoint (``PrimitiveAction.grasp_keypoints``): a simulator that can
-(:class:`garmentfw.primitives.PrivilegedGrasp`) holds the keypoint's own particles even where
-they lie buried in a pile, which a real gripper coming down from above could not reach.
+keypoint farthest from its target and places it onto the target. Being privileged, it flings
+by keypoint (``PrimitiveAction.grasp_keypoints``): a simulator that can
+(:class:`garmentfw.primitives.PrivilegedGrasp`) holds the shoulders' own particles even where
+they lie buried in a pile, which a real gripper coming down from above could not reach. Its
+pick-and-place grasps as a real gripper does, the top-most cloth at the keypoint (a buried
+sleeve end held by its own particles would drag the garment lying over it along).
 """
 
 from __future__ import annotations
@@ -115,19 +117,37 @@ class ScriptedPolicy:
                 "(observation.target); use it in simulation only"
             )
         keypoints = {n: np.asarray(p, np.float64) for n, p in state.keypoints.items()}
+        particles = state.particle_positions
         if self._wants_fling(observation):
-            a, b = fling_pair(keypoints, self.config.fling_keypoints)
-            picks = np.stack([keypoints[a], keypoints[b]])
-            if picks[0, 0] > picks[1, 0]:  # the left arm (base at -x) takes the smaller x
-                picks, (a, b) = picks[::-1].copy(), (b, a)
-            unreachable = self._out_of_reach(observation, picks, ("left", "right"))
-            if unreachable and self._recentres < self.config.max_recentres:
-                self._recentres += 1  # fling once the grasp points are nearer the centre
-                return self._recentre(observation, state.particle_positions, picks.mean(axis=0))
-            self._flings += 1  # an unreachable fling is skipped, not issued
-            if not unreachable:
-                return self._fling(observation, picks, (a, b))
-        return self._place_worst(observation, keypoints, state.particle_positions)
+            fling = self._fling_or_recentre(observation, keypoints, particles)
+            if fling is not None:
+                return fling
+        place = self._place_worst(observation, keypoints)
+        if place is None and self._flings < self.config.max_flings:
+            # no keypoint on top within reach: shake the garment out again instead
+            fling = self._fling_or_recentre(observation, keypoints, particles)
+            if fling is not None:
+                return fling
+        if place is None:
+            place = self._fallback(observation, keypoints, particles)
+        return place
+
+    def _fling_or_recentre(self, observation: Observation, keypoints: Mapping[str, np.ndarray],
+                           particles: np.ndarray) -> PrimitiveAction | None:
+        """A fling by the fling keypoints, or the recentring drag it needs first.
+
+        None when the fling is out of reach and no recentring is left (it counts as done).
+        """
+        a, b = fling_pair(keypoints, self.config.fling_keypoints)
+        picks = np.stack([keypoints[a], keypoints[b]])
+        if picks[0, 0] > picks[1, 0]:  # the left arm (base at -x) takes the smaller x
+            picks, (a, b) = picks[::-1].copy(), (b, a)
+        unreachable = self._out_of_reach(observation, picks, ("left", "right"))
+        if unreachable and self._recentres < self.config.max_recentres:
+            self._recentres += 1  # fling once the grasp points are nearer the centre
+            return self._recentre(observation, particles, picks.mean(axis=0))
+        self._flings += 1  # an unreachable fling is skipped, not issued
+        return None if unreachable else self._fling(observation, picks, (a, b))
 
     def _fling(self, observation: Observation, picks: np.ndarray, names: tuple[str, str]
                ) -> PrimitiveAction:
@@ -140,30 +160,56 @@ class ScriptedPolicy:
             info={"policy": "scripted", "keypoints": list(names)},
         )
 
-    def _place_worst(self, observation: Observation, keypoints: Mapping[str, np.ndarray],
-                     particles: np.ndarray) -> PrimitiveAction:
-        target, camera = observation.target, observation.camera
-        assert target is not None
-        names = common_keypoints(keypoints, target.keypoints_world)
-        errors = {n: float(np.linalg.norm(keypoints[n] - target.keypoints_world[n])) for n in names}
-        candidates = []  # worst keypoint first; each with an arm that reaches pick and place
-        for name in sorted(names, key=lambda n: -errors[n]):
-            pick = keypoints[name][None]
-            place = np.asarray(target.keypoints_world[name], np.float64)[None].copy()
-            place[:, 2] += self.config.lift_place_m
+    def _place_worst(self, observation: Observation, keypoints: Mapping[str, np.ndarray]
+                     ) -> PrimitiveAction | None:
+        """Pick-and-place the worst keypoint onto its target, or None when there is none to take.
+
+        The keypoint farthest from its target among those on top of the cloth whose pick and
+        place one arm reaches.
+        """
+        target = observation.target
+        assert target is not None and observation.state is not None
+        particles = observation.state.particle_positions
+        errors = self._errors(observation, keypoints)
+        for name in sorted(errors, key=lambda n: -errors[n]):
+            if not _on_top(keypoints[name], particles, self.config.buried_m):
+                continue  # a gripper would lift the cloth lying over it
+            pick, place = self._pick_place_points(observation, keypoints, name)
             arm = self._arm_for(observation, pick, place)
             if arm is not None:
-                candidates.append((name, pick, place, arm))
-        if not candidates:
-            if self._recentres < self.config.max_recentres:
-                self._recentres += 1
-                return self._recentre(observation, particles)
-            name = max(names, key=lambda n: errors[n])
-            pick = keypoints[name][None]
-            place = np.asarray(target.keypoints_world[name], np.float64)[None].copy()
-            place[:, 2] += self.config.lift_place_m
-            candidates.append((name, pick, place, nearest_arm(pick[0])))
-        name, pick, place, arm = candidates[0]
+                return self._pick_place(observation, name, pick, place, arm, errors[name])
+        return None
+
+    def _fallback(self, observation: Observation, keypoints: Mapping[str, np.ndarray],
+                  particles: np.ndarray) -> PrimitiveAction:
+        """Recentre while allowed, else place the worst keypoint with the nearer arm anyway."""
+        if self._recentres < self.config.max_recentres:
+            self._recentres += 1
+            return self._recentre(observation, particles)
+        errors = self._errors(observation, keypoints)
+        name = max(errors, key=lambda n: errors[n])
+        pick, place = self._pick_place_points(observation, keypoints, name)
+        return self._pick_place(observation, name, pick, place, nearest_arm(pick[0]), errors[name])
+
+    @staticmethod
+    def _errors(observation: Observation, keypoints: Mapping[str, np.ndarray]) -> dict[str, float]:
+        """Keypoint name -> distance from its target, metres."""
+        assert observation.target is not None
+        goal = observation.target.keypoints_world
+        return {n: float(np.linalg.norm(keypoints[n] - goal[n]))
+                for n in common_keypoints(keypoints, goal)}
+
+    def _pick_place_points(self, observation: Observation, keypoints: Mapping[str, np.ndarray],
+                           name: str) -> tuple[np.ndarray, np.ndarray]:
+        assert observation.target is not None
+        place = np.asarray(observation.target.keypoints_world[name], np.float64)[None].copy()
+        place[:, 2] += self.config.lift_place_m
+        return keypoints[name][None], place
+
+    @staticmethod
+    def _pick_place(observation: Observation, name: str, pick: np.ndarray, place: np.ndarray,
+                    arm: str, error_m: float) -> PrimitiveAction:
+        camera = observation.camera
         return PrimitiveAction(
             kind=PrimitiveKind.PICK_PLACE,
             picks_world=pick,
@@ -171,8 +217,7 @@ class ScriptedPolicy:
             picks_pixel=world_to_pixel(camera, pick),
             places_pixel=world_to_pixel(camera, place),
             arms=(arm,),
-            grasp_keypoints=(name,),
-            info={"policy": "scripted", "keypoint": name, "error_m": errors[name]},
+            info={"policy": "scripted", "keypoint": name, "error_m": error_m},
         )
 
     def _arm_for(self, observation: Observation, pick: np.ndarray, place: np.ndarray) -> str | None:
@@ -182,3 +227,12 @@ class ScriptedPolicy:
             if not self._out_of_reach(observation, np.concatenate([pick, place]), (arm, arm)):
                 return arm
         return None
+
+
+def _on_top(point: np.ndarray, particles: np.ndarray, buried_m: float) -> bool:
+    """Whether ``point`` lies within ``buried_m`` (metres) of the cloth's top surface above it.
+
+    The surface height is that of the highest particle within 2 cm of the vertical through it.
+    """
+    near = np.linalg.norm(particles[:, :2] - point[:2], axis=1) <= 0.02
+    return not near.any() or float(particles[near, 2].max()) - float(point[2]) <= buried_m
