@@ -3,7 +3,8 @@
 Each scenario is a list of phases (grasp/move/hold/release/free) applied identically to both
 simulators from the same initial state. Reported per scenario: final coverage (projected mask
 area over the flat target's), sag (height of the held points above the lowest particle, for the
-phases that end held) and the mean particle distance between the two final states.
+phases that end held) and the mean particle distance between the two final states. Newton has
+no air, so our solver runs these scenarios in vacuum (``air_density_kg_m3=0``).
 """
 
 from __future__ import annotations
@@ -101,10 +102,11 @@ def _play(scenario: Scenario, mesh, dt: float, step: Callable, positions: Callab
 
 
 def _ours(scenario: Scenario, mesh, start: np.ndarray) -> np.ndarray:
-    from garmentfw_sapien_cloth.solver.model import ClothControl, Grasp
+    from garmentfw_sapien_cloth.solver.model import ClothControl, Grasp, SolverConfig
     from garmentfw_sapien_cloth.solver.solver import ClothSolver, model_from_mesh
 
-    solver = ClothSolver(model_from_mesh(mesh, mass_kg=0.5, stiffness=0.9))
+    vacuum = SolverConfig(thickness_m=mesh.layer_gap_m, air_density_kg_m3=0.0)  # as the peer
+    solver = ClothSolver(model_from_mesh(mesh, mass_kg=0.5, stiffness=0.9, config=vacuum))
     state, control = solver.state(start), ClothControl()
     held: list[np.ndarray] = [np.zeros(0, np.int64)]
 
