@@ -63,7 +63,11 @@ class Simulator(Protocol):
         ...
 
     def settle(self, *, max_time_s: float, on_frame: FrameCallback | None = None) -> None:
-        """Step the cloth with no grasp until it rests or ``max_time_s`` simulated seconds pass."""
+        """Step the cloth until it rests or ``max_time_s`` simulated seconds pass.
+
+        Grippers that hold cloth keep holding it where they are (the fling lets the lifted
+        cloth hang still this way); after a release nothing is held.
+        """
         ...
 
     def close(self) -> None:

@@ -1,7 +1,8 @@
 """The built-in manipulation primitives: fling, pick-and-place and fold steps.
 
 Written against :class:`garmentfw.core.Simulator` only, so they drive any simulator; optional
-capabilities (:class:`ReachabilityAware`, :class:`TautnessSensor`, :class:`PrivilegedGrasp`) are used when present.
+capabilities (:class:`ReachabilityAware`, :class:`TautnessSensor`, :class:`PrivilegedGrasp`)
+are used when present.
 Importing this package imports only NumPy.
 """
 

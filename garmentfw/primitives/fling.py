@@ -106,8 +106,8 @@ class Fling:
         The cloth first hangs still for up to ``hang_s``. Taut: with force sensors
         (:class:`TautnessSensor`), the tension along the grasp line, read after each step,
         reaches ``taut_tension_ratio`` x the load each gripper carried while hanging still;
-        without them, the privileged top-edge sag falls below ``taut_sag_m``. Returns the width (metres) and
-        the last reading (``tension_n`` and ``load_n``, or ``sag_m``).
+        without them, the privileged top-edge sag falls below ``taut_sag_m``. Returns the
+        width (metres) and the last reading (``tension_n`` and ``load_n``, or ``sag_m``).
         """
         c = self.config
         cx, cy = c.centre_xy_m

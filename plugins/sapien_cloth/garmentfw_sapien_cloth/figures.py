@@ -2,7 +2,7 @@
 
 Writes ``scene.png`` (the view camera with the arms holding a garment, and the observation's
 RGB, depth, mask and reachability maps) and ``fling_before_after.png`` (a crumpled long sleeve
-before and after one fling at its two extreme mask points).
+before and after one fling by its shoulders, the ``scripted`` expert's fling).
 """
 
 from __future__ import annotations
@@ -27,10 +27,10 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib.pyplot as plt
 
     from garmentfw.metrics import coverage
-    from garmentfw.primitives import Fling
+    from garmentfw.policies import ScriptedPolicy
+    from garmentfw.primitives import Fling, PickPlace
     from garmentfw.tasks import make_task
-    from garmentfw.types import PrimitiveAction, PrimitiveKind
-    from garmentfw_sapien_cloth.bench import extreme_mask_points
+    from garmentfw.types import PrimitiveKind
     from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -41,8 +41,13 @@ def main(argv: list[str] | None = None) -> int:
     sim = SapienClothSimulator()
     task = make_task("long_sleeve", "train", args.task)
     before = sim.reset(task)
+    policy = ScriptedPolicy()
+    policy.reset(seed=task.seed)
+    action = policy.act(before)
+    while action.kind != PrimitiveKind.FLING:  # the expert's recentring comes first
+        before = PickPlace().execute(sim, action).observation
+        action = policy.act(before)
     view_before = sim.render_view()
-    action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_mask_points(before))
     snapshots: list[np.ndarray] = []
 
     def grab(frame) -> None:
@@ -80,7 +85,7 @@ def main(argv: list[str] | None = None) -> int:
     axes[1].imshow(before.rgb)
     axes[1].set_title(f"before: coverage {cov[0]:.2f}")
     axes[2].imshow(view_after)
-    axes[2].set_title("after one fling (view camera)")
+    axes[2].set_title("after one shoulder fling (view camera)")
     axes[3].imshow(after.rgb)
     axes[3].set_title(f"after: coverage {cov[1]:.2f}")
     for ax in axes:

@@ -46,7 +46,8 @@ def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
     from garmentfw_sapien_cloth.solver import ClothSolver, SolverConfig, model_from_mesh
 
     mesh = build_mesh(default_spec("long_sleeve"))
-    cfg = SolverConfig(thickness_m=mesh.layer_gap_m)
+    # in vacuum, as the peer (Newton's XPBD has no air drag): the same work on both sides
+    cfg = SolverConfig(thickness_m=mesh.layer_gap_m, air_density_kg_m3=0.0)
     model = model_from_mesh(mesh, mass_kg=0.5, stiffness=0.9, config=cfg)
     start = _drop_start(mesh.rest_positions.astype(np.float64))
     warm = ClothSolver(model)

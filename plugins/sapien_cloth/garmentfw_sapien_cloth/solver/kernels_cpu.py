@@ -111,6 +111,7 @@ def _air_drag(x, v, w, triangles, drag_share, drag, dt):  # pragma: no cover - c
     (``drag_share``: its layer's share of the garment's drag); the velocity change of a
     substep is capped so that it never reverses u.n.
     """
+    third = 1.0 / 3.0
     for t in range(triangles.shape[0]):
         a, b, c = triangles[t, 0], triangles[t, 1], triangles[t, 2]
         e1x, e1y, e1z = x[b, 0] - x[a, 0], x[b, 1] - x[a, 1], x[b, 2] - x[a, 2]
@@ -119,24 +120,21 @@ def _air_drag(x, v, w, triangles, drag_share, drag, dt):  # pragma: no cover - c
         ny = e1z * e2x - e1x * e2z
         nz = e1x * e2y - e1y * e2x
         n2 = nx * nx + ny * ny + nz * nz
-        if n2 < 1e-16:
+        un = ((v[a, 0] + v[b, 0] + v[c, 0]) * nx + (v[a, 1] + v[b, 1] + v[c, 1]) * ny
+              + (v[a, 2] + v[b, 2] + v[c, 2]) * nz) * third  # u.n = |n| x normal speed
+        if n2 < 1e-16 or un == 0.0:
             continue
-        third = 1.0 / 3.0
-        ux = (v[a, 0] + v[b, 0] + v[c, 0]) * third
-        uy = (v[a, 1] + v[b, 1] + v[c, 1]) * third
-        uz = (v[a, 2] + v[b, 2] + v[c, 2]) * third
-        length = math.sqrt(n2)
-        mx, my, mz = nx / length, ny / length, nz / length
-        un = ux * mx + uy * my + uz * mz  # normal speed, m/s
-        # per vertex: F / 3 with F = -drag A un |un|, A = |n| / 2
-        impulse = -drag * drag_share[t] * 0.5 * length * un * abs(un) * third * dt  # N s
-        for k in (a, b, c):
-            dvn = impulse * w[k]
-            if abs(dvn) > abs(un):  # never reverse the normal motion in one substep
-                dvn = -un
-            v[k, 0] += dvn * mx
-            v[k, 1] += dvn * my
-            v[k, 2] += dvn * mz
+        # per vertex dv = -(k w |u.n|) (u.n) n / |n|^2, k = drag share dt / 6: that is
+        # F / 3 = -drag A un |un| n_hat / 3 with A = |n| / 2, un = u.n / |n|; the factor
+        # k w |u.n| (the share of the normal speed removed) is capped at 1
+        k = drag * drag_share[t] * dt * (0.5 * third) * abs(un)
+        base = un / n2
+        for m in range(3):
+            i = a if m == 0 else (b if m == 1 else c)
+            f = -min(k * w[i], 1.0) * base
+            v[i, 0] += f * nx
+            v[i, 1] += f * ny
+            v[i, 2] += f * nz
 
 
 @nb.njit(cache=True, fastmath=_FAST, inline="always")
