@@ -29,7 +29,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from garmentfw.errors import SimulationError
-from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind, TaskSpec
+from garmentfw.types import (
+    GarmentCategory,
+    Observation,
+    PrimitiveAction,
+    PrimitiveKind,
+    TaskSpec,
+)
 
 if TYPE_CHECKING:
     from garmentfw.primitives import FlingConfig
@@ -211,7 +217,7 @@ def main(argv: list[str]) -> int:
                                      description=__doc__.split("\n")[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--category", default="long_sleeve",
-                        help="garment category (long_sleeve, pants, skirt, tshirt, towel)")
+                        choices=[c.value for c in GarmentCategory], help="garment category")
     parser.add_argument("--tasks", type=int, default=None,
                         help="only the first N stored hard tasks (default: all 50)")
     parser.add_argument("--easy", type=int, default=50, help="easy test tasks (default 50)")
