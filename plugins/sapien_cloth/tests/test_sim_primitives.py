@@ -6,11 +6,11 @@ import dataclasses
 
 import numpy as np
 import pytest
+from garmentfw_sapien_cloth.bench import extreme_mask_points
 from garmentfw_sapien_cloth.config import SapienClothConfig
 from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 from garmentfw_sapien_cloth.unfold_bench import corner_move_error, corner_moves
 
-from garmentfw.camera import pixel_to_world
 from garmentfw.garments import build_mesh, default_spec
 from garmentfw.metrics import coverage
 from garmentfw.primitives import (
@@ -38,15 +38,6 @@ def sim():
     simulator = SapienClothSimulator()
     yield simulator
     simulator.close()
-
-
-def extreme_points(observation) -> np.ndarray:
-    """World points of the garment's leftmost and rightmost mask pixels (far apart)."""
-    rows, cols = np.nonzero(observation.mask)
-    i, j = int(np.argmin(cols)), int(np.argmax(cols))
-    pixels = np.array([[rows[i], cols[i]], [rows[j], cols[j]]], dtype=float)
-    depth = observation.depth[rows[[i, j]], cols[[i, j]]]
-    return pixel_to_world(observation.camera, pixels, depth_m=depth)
 
 
 def test_check_simulator():
@@ -128,7 +119,7 @@ def test_fling_far_apart_points_raises_mean_coverage(sim):
         observation = sim.reset(task)
         area = observation.target.flat_area_m2
         before.append(coverage(observation.mask, observation.camera, area))
-        action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_points(observation))
+        action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_mask_points(observation))
         result = Fling().execute(sim, action)
         after.append(coverage(result.observation.mask, result.observation.camera, area))
     assert np.mean(after) > np.mean(before) + 0.05, (before, after)
@@ -139,7 +130,7 @@ def test_same_task_same_fling(sim):
     results = []
     for _ in range(2):
         observation = sim.reset(task)
-        action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_points(observation))
+        action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=extreme_mask_points(observation))
         results.append(Fling().execute(sim, action).observation)
     np.testing.assert_array_equal(results[0].rgb, results[1].rgb)
     np.testing.assert_array_equal(results[0].state.particle_positions,
