@@ -111,19 +111,21 @@ class Fling:
         """
         c = self.config
         cx, cy = c.centre_xy_m
-        z = c.lift_height_m
+
+        def at(apart: float) -> dict[str, np.ndarray]:
+            return {left: np.array([cx - apart / 2, cy, c.lift_height_m]),
+                    right: np.array([cx + apart / 2, cy, c.lift_height_m])}
+
         sim.settle(max_time_s=c.hang_s, on_frame=log)  # let the lifted cloth stop swinging
         along = np.array([1.0, 0.0, 0.0])  # the grasp line, left to right
         sensed = cloth_tension_n(sim, (left, right), along)
         load = sensed[1] if sensed is not None else 0.0
         while True:
-            grippers = {left: np.array([cx - width / 2, cy, z]),
-                        right: np.array([cx + width / 2, cy, z])}
-            sensed = cloth_tension_n(sim, (left, right), along)
             if sensed is not None:
                 reading = {"tension_n": sensed[0], "load_n": load}
                 taut = sensed[0] >= c.taut_tension_ratio * max(load, 1e-3)
             else:
+                grippers = at(width)
                 sag = privileged_sag_m(sim.state().particle_positions, grippers[left],
                                        grippers[right])
                 reading = {"sag_m": sag}
@@ -131,6 +133,5 @@ class Fling:
             if taut or width >= c.max_width_m - 1e-9:
                 return width, reading
             width = min(width + c.stretch_step_m, c.max_width_m)
-            sim.move({left: np.array([cx - width / 2, cy, z]),
-                      right: np.array([cx + width / 2, cy, z])},
-                     speed_m_s=c.lift_speed_m_s, on_frame=log)
+            sim.move(at(width), speed_m_s=c.lift_speed_m_s, on_frame=log)
+            sensed = cloth_tension_n(sim, (left, right), along)

@@ -100,6 +100,7 @@ class SapienClothSimulator:
         self._reach_maps: dict[str, np.ndarray] | None = None
         self._models: dict[tuple, Any] = {}
         self._targets: dict[tuple, GarmentTarget] = {}
+        self._graphs: dict[tuple, MeshGraph] = {}
         # set by reset(); Any because they are None until then (_require_task guards)
         self._task: Any = None
         self._mesh: Any = None
@@ -136,7 +137,8 @@ class SapienClothSimulator:
         solver = ClothSolver(dataclasses.replace(self._models[model_key], label=task.task_id))
         if shape not in self._targets:
             self._targets[shape] = target(mesh, self.camera)
-        for cache in (self._models, self._targets):  # a few recent garments, oldest out first
+            self._graphs[shape] = MeshGraph.from_triangles(mesh.triangles, mesh.particle_count)
+        for cache in (self._models, self._targets, self._graphs):  # a few recent, oldest out
             while len(cache) > 8:
                 cache.pop(next(iter(cache)))
         if task.initial_positions is not None:
@@ -149,7 +151,7 @@ class SapienClothSimulator:
         else:
             positions = mesh.rest_positions
         self._task, self._mesh, self._solver = task, mesh, solver
-        self._graph = MeshGraph.from_triangles(mesh.triangles, mesh.particle_count)
+        self._graph = self._graphs[shape]
         self._cloth_state = solver.state(positions)
         self._control = ClothControl()
         self._target = self._targets[shape]
