@@ -12,7 +12,7 @@ help:
 	@echo "make demo   - set up if needed, then run the default recipe end to end"
 	@echo "make test   - set up if needed, then run the whole test suite"
 	@echo "make lint   - ruff, and mypy on garmentfw/ and the SAPIEN plugin"
-	@echo "make bench  - every registered benchmark"
+	@echo "make bench  - every registered benchmark (installs the bench extra, Newton, if missing)"
 
 setup:
 	@VENV=$(VENV) .ci/setup
@@ -29,7 +29,12 @@ lint: setup
 	$(BIN)/ruff check garmentfw plugins tests
 	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth
 
+# Benchmarks report ratios against a peer measured in the same run: `bench cloth` needs Newton,
+# the SAPIEN plugin's `bench` extra, which setup leaves out (large, for benchmarks only).
 bench: setup
+	@$(BIN)/python -c "import newton, warp" 2>/dev/null || { \
+		echo "garmentfw: installing the bench extra (Newton, the peer cloth solver)..." >&2; \
+		$(BIN)/python -m pip --disable-pip-version-check -q install -e "plugins/sapien_cloth[bench]"; }
 	@for name in $$($(BIN)/garmentfw bench --list | awk '{print $$1}'); do \
 		echo "== $$name"; $(BIN)/garmentfw bench $$name || exit 1; done
 

@@ -17,8 +17,11 @@ __all__ = [
     "METADATA_EPISODE",
     "METADATA_VERSIONS",
     "NEXT_DONE",
+    "NEXT_REACHABLE",
     "NEXT_REWARD",
     "NEXT_SUCCESS",
+    "NEXT_TERMINATED",
+    "NEXT_TRUNCATED",
     "OBS_DEPTH",
     "OBS_IMAGE_TOP",
     "OBS_STATE",
@@ -64,8 +67,14 @@ class TOPIC:
     """foxglove.RawImage 32FC1: the value map the action was chosen from (*reader*)."""
     ACTION: Final = "/policy/action"
     """JSON: primitive, picks/places in pixels and world, rotation, scale, value (*reader*)."""
+    ACTION_3D: Final = "/policy/action_3d"
+    """foxglove.SceneUpdate: the action's picks (spheres) and places (cubes), green when the arms
+    could follow it, red and labelled ``unreachable`` when not."""
+    LOG: Final = "/log"
+    """foxglove.Log: a warning for each unreachable action, and how the episode ended."""
     METRICS: Final = "/metrics"
-    """JSON: the step's metrics, reward terms, reward, done; closes a step (*reader*)."""
+    """JSON: the step's metrics, reward terms, reward, terminated, truncated, done, reachable and
+    the primitive's info; closes a step (*reader*)."""
     SAMPLE: Final = "/garmentfw/sample"
     """JSON: one per observation or dense frame; its MCAP ``sequence`` ties the images,
     point cloud and value map of the same sample together (*reader*)."""
@@ -81,6 +90,7 @@ class SCHEMA:
     JOINT_STATES: Final = "foxglove.JointStates"
     IMAGE_ANNOTATIONS: Final = "foxglove.ImageAnnotations"
     SCENE_UPDATE: Final = "foxglove.SceneUpdate"
+    LOG: Final = "foxglove.Log"
     ACTION: Final = "garmentfw.PrimitiveAction"
     METRICS: Final = "garmentfw.StepMetrics"
     SAMPLE: Final = "garmentfw.Sample"
@@ -98,7 +108,9 @@ METADATA_VERSIONS: Final = "garmentfw.versions"
 OBS_IMAGE_TOP: Final = "observation.images.top"
 """(H, W, 3) uint8 top camera image (``image`` or ``video`` feature)."""
 OBS_DEPTH: Final = "observation.depth"
-"""(H, W, 1) float32 depth, metres."""
+"""(H, W, 1) depth image in LeRobot's depth convention (``info.is_depth_map``): float32 metres,
+stored losslessly (raw TIFF); ``LeRobotDataset`` returns (1, H, W) float32 millimetres by default,
+metres with ``depth_output_unit="m"``."""
 OBS_STATE: Final = "observation.state"
 """float32 joint angles of every arm in sorted arm-name order, radians."""
 ACTION: Final = "action"
@@ -106,7 +118,13 @@ ACTION: Final = "action"
 NEXT_REWARD: Final = "next.reward"
 """(1,) float32 reward of the step."""
 NEXT_DONE: Final = "next.done"
-"""(1,) bool, true on the episode's last frame."""
+"""(1,) bool, the episode ends after this frame: ``next.terminated or next.truncated``."""
+NEXT_TERMINATED: Final = "next.terminated"
+"""(1,) bool, the task's success condition ended the episode (Gymnasium's ``terminated``)."""
+NEXT_TRUNCATED: Final = "next.truncated"
+"""(1,) bool, the step limit ended the episode without success (Gymnasium's ``truncated``)."""
+NEXT_REACHABLE: Final = "next.reachable"
+"""(1,) bool, false when the arms could not follow the whole trajectory of this frame's action."""
 NEXT_SUCCESS: Final = "next.success"
 """(1,) bool, the task counts as solved after this step."""
 

@@ -19,6 +19,7 @@ import numpy as np
 
 __all__ = [
     "CameraModel",
+    "Direction",
     "EpisodeMeta",
     "Frame",
     "GarmentCategory",
@@ -34,6 +35,21 @@ __all__ = [
 ]
 
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
+
+
+class Direction(enum.StrEnum):
+    """Which way a metric improves."""
+
+    HIGHER = "higher"
+    LOWER = "lower"
+
+    def best(self, values: list[float]) -> float:
+        """The best of ``values``."""
+        return max(values) if self is Direction.HIGHER else min(values)
+
+    def reached(self, value: float, threshold: float) -> bool:
+        """``value`` is at least as good as ``threshold``."""
+        return value >= threshold if self is Direction.HIGHER else value <= threshold
 
 
 class GarmentCategory(enum.StrEnum):
@@ -273,12 +289,23 @@ class StepRecord:
     """Raw reward terms (e.g. r_c, r_i, r_k, their deltas) beside the weighted ``reward``."""
     reward: float
     """Weighted reward of the step."""
-    done: bool
-    """True on the episode's last step."""
+    terminated: bool = False
+    """The task's success condition holds after the step (Gymnasium's ``terminated``)."""
+    truncated: bool = False
+    """The step limit ended the episode here without success (Gymnasium's ``truncated``)."""
+    reachable: bool = True
+    """False when the arms could not follow the whole trajectory of the action."""
+    info: Mapping[str, Any] = _EMPTY
+    """The primitive's diagnostics (:attr:`PrimitiveResult.info`), JSON-serialisable."""
     frames: tuple[Frame, ...] = ()
     """Dense samples recorded during the primitive."""
     wall_time_s: float = 0.0
     """Wall-clock seconds the step took (policy + primitive)."""
+
+    @property
+    def done(self) -> bool:
+        """The episode ends with this step (``terminated or truncated``)."""
+        return self.terminated or self.truncated
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ defaults:
 seed: 0
 episodes: 2
 max_steps: 3
+success: {metric: coverage, threshold: 0.95}  # an episode ends once coverage >= 0.95
 dense: false
 snapshots: true
 metrics: [unfold]

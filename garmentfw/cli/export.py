@@ -6,6 +6,8 @@ import argparse
 import time
 from pathlib import Path
 
+from garmentfw.validation import check_output_dir
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``export`` subcommand."""
@@ -35,6 +37,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run_lerobot(args: argparse.Namespace) -> int:
+    check_output_dir(args.out_root / args.repo_id, what="the dataset folder OUT_ROOT/REPO_ID",
+                     hint="choose another OUT_ROOT")  # before anything is read or written
     from garmentfw.export.lerobot import export_lerobot
 
     _quiet_progress_bars()

@@ -62,6 +62,7 @@ def describe(path: Path) -> str:
         f"{path}: {len(found.messages)} messages, {found.chunks} chunks, {steps} steps, "
         f"{duration:.3f} s of simulated time"
         + (f" (profile {header.profile!r}, written by {header.library})" if header else ""),
+        "checks passed: " + (", ".join(found.checks) or "none"),
         "topics:",
     ]
     for cid, channel in sorted(found.channels.items(), key=lambda c: c[1].topic):

@@ -14,7 +14,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``recipes`` subcommand."""
     parser = subparsers.add_parser(
         "recipes", help="list recipes and config groups",
-        description="List the whole recipes (garmentfw run --recipe NAME) and, for each config "
+        description="List the whole recipes (garmentfw run --recipe NAME; a YAML file's path works "
+        "too) and, for each config "
         "group, the options selectable with GROUP=NAME (YAML files and registered components).",
     )
     parser.add_argument("--json", action="store_true", help="print JSON")
@@ -37,7 +38,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"recipes": recipes, "groups": options}, indent=2))
         return 0
-    print("recipes (garmentfw run --recipe NAME): " + ", ".join(recipes))
+    print("recipes (garmentfw run --recipe NAME, or --recipe PATH.yaml): " + ", ".join(recipes))
     for group, names in options.items():
         print(f"  {group:12s} {', '.join(names) or '(none)'}")
     return 0

@@ -1,4 +1,9 @@
-"""``garmentfw run [--recipe NAME] [-m] KEY=VALUE ...``: the Hydra app."""
+"""``garmentfw run [--recipe NAME|FILE.yaml] [-m] KEY=VALUE ...``: the Hydra app.
+
+Before Hydra starts, the recipe is composed and checked (every sweep value too) and the run
+directory checked, so that bad input fails in one line before any episode runs or any folder
+is created.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from garmentfw.config.recipes import DEFAULT_RECIPE, compose_recipe, recipes_dir
+from omegaconf import OmegaConf
+
+from garmentfw.config.recipes import DEFAULT_RECIPE, compose_recipe, find_recipe, sweep_variants
 from garmentfw.errors import GarmentfwError
 
 
@@ -20,7 +27,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "and snapshots/. Example: garmentfw run policy=random episodes=3; "
         "garmentfw run -m seed=0,1,2 hydra/launcher=joblib.",
     )
-    parser.add_argument("--recipe", default=DEFAULT_RECIPE, help="whole recipe to start from (see `garmentfw recipes`)")
+    parser.add_argument("--recipe", default=DEFAULT_RECIPE,
+                        help="whole recipe to start from: a name (see `garmentfw recipes`) or the "
+                        "path of a .yaml file")
     parser.add_argument("-m", "--multirun", action="store_true", help="sweep over comma-separated values")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides KEY=VALUE")
     parser.set_defaults(func=_run)
@@ -33,13 +42,14 @@ def _run(args: argparse.Namespace) -> int:
 
     from garmentfw.rollout.runner import run_recipe
 
-    compose_recipe(args.recipe, args.overrides)  # fail early, in one line, on a bad recipe
+    source = find_recipe(args.recipe)
+    _check_before_running(args)
 
-    @hydra.main(version_base="1.3", config_path=str(recipes_dir()), config_name=args.recipe)
+    @hydra.main(version_base="1.3", config_path=str(source.folder), config_name=source.name)
     def app(cfg: DictConfig) -> None:
         run_dir = Path(HydraConfig.get().runtime.output_dir)
         try:
-            summary = run_recipe(cfg, run_dir)
+            summary = run_recipe(cfg, run_dir)  # run.json says running, then finished or failed
         except GarmentfwError as error:
             print(f"garmentfw: error: {error}", file=sys.stderr)
             raise SystemExit(2) from None
@@ -47,9 +57,23 @@ def _run(args: argparse.Namespace) -> int:
         print(f"run directory: {run_dir}" + (f" (final: {finals})" if finals else ""))
 
     argv = sys.argv
-    sys.argv = ["garmentfw run", *args.overrides, *(["--multirun"] if args.multirun else [])]
+    sys.argv = ["garmentfw run", *source.overrides, *args.overrides,
+                *(["--multirun"] if args.multirun else [])]
     try:
         app()
+    except SystemExit as stop:  # a Hydra job ends by exiting: the code for main() to return
+        return stop.code if isinstance(stop.code, int) else int(stop.code is not None)
     finally:
         sys.argv = argv
     return 0
+
+
+def _check_before_running(args: argparse.Namespace) -> None:
+    """Compose and check the recipe with every sweep value, and check the output folder."""
+    from garmentfw.rollout.rundir import check_run_dir
+
+    cfg = compose_recipe(args.recipe, args.overrides, return_hydra_config=True)
+    for variant in sweep_variants(args.overrides)[1:] if args.multirun else ():
+        compose_recipe(args.recipe, variant)
+    key = "hydra.sweep.dir" if args.multirun else "hydra.run.dir"
+    check_run_dir(Path(str(OmegaConf.select(cfg, key))), hint=f"choose another with {key}=<folder>")

@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import yaml
@@ -18,15 +19,45 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
 from omegaconf import DictConfig, OmegaConf
 
+from garmentfw.config.checks import check_recipe
 from garmentfw.config.store import register_configs
 from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
 
-__all__ = ["DEFAULT_RECIPE", "compose_recipe", "list_recipes", "recipes_dir", "single_run_overrides"]
+__all__ = [
+    "DEFAULT_RECIPE",
+    "RecipeSource",
+    "compose_recipe",
+    "find_recipe",
+    "list_recipes",
+    "recipes_dir",
+    "single_run_overrides",
+    "sweep_variants",
+]
 
 DEFAULT_RECIPE = "config"
 RECIPES_ENV = "GARMENTFW_RECIPES"
 _GROUP_NAMES = {k.group: k for k in ComponentKind}
+_OMEGACONF_TYPES = {"Integer": "an integer", "Float": "a number", "Boolean": "true or false",
+                    "String": "a string"}
+
+
+@dataclass(frozen=True)
+class RecipeSource:
+    """Where Hydra finds a whole recipe: a folder and a config name in it."""
+
+    folder: Path
+    """Hydra's primary config folder."""
+    name: str
+    """Config name (the YAML file's stem)."""
+    label: str
+    """How messages name the recipe: ``recipe 'config'`` or ``recipe file path/to/x.yaml``."""
+
+    @property
+    def overrides(self) -> list[str]:
+        """Overrides that keep the shipped groups (``reward/none.yaml``) reachable from elsewhere."""
+        shipped = recipes_dir()
+        return [] if self.folder == shipped else [f"hydra.searchpath=['file://{shipped}']"]
 
 
 def recipes_dir() -> Path:
@@ -41,6 +72,27 @@ def recipes_dir() -> Path:
 def list_recipes() -> list[str]:
     """Names of the whole recipes (top-level YAML files)."""
     return sorted(p.stem for p in recipes_dir().glob("*.yaml"))
+
+
+def find_recipe(recipe: str) -> RecipeSource:
+    """The recipe named ``recipe`` in the recipe folder, or the YAML file at the path ``recipe``.
+
+    Raises:
+        ConfigError: No such recipe or file.
+
+    """
+    if not recipe.endswith((".yaml", ".yml")) and "/" not in recipe and os.sep not in recipe:
+        if recipe not in list_recipes():
+            raise ConfigError(f"unknown recipe '{recipe}'; known recipes: {', '.join(list_recipes())}"
+                              " (or give the path of a .yaml file)")
+        return RecipeSource(recipes_dir(), recipe, f"recipe '{recipe}'")
+    path = Path(recipe).expanduser()
+    if path.suffix != ".yaml":
+        raise ConfigError(f"recipe file {path} must end in .yaml (Hydra reads no other name)")
+    if not path.is_file():
+        raise ConfigError(f"recipe file {path} not found; give an existing .yaml file or a recipe "
+                          "name (`garmentfw recipes` lists them)")
+    return RecipeSource(path.resolve().parent, path.stem, f"recipe file {path}")
 
 
 def single_run_overrides(overrides: Sequence[str]) -> list[str]:
@@ -63,32 +115,68 @@ def single_run_overrides(overrides: Sequence[str]) -> list[str]:
     return single
 
 
-def compose_recipe(recipe: str = DEFAULT_RECIPE, overrides: Sequence[str] = ()) -> DictConfig:
-    """Compose a recipe with overrides, turning Hydra's errors into one-line ConfigErrors."""
+def sweep_variants(overrides: Sequence[str]) -> list[list[str]]:
+    """Single-run override lists that between them use every value of every sweep once.
+
+    The first is :func:`single_run_overrides`; each further one changes one sweep to one of its
+    other values, so checking each checks every value a multirun will use (not every product).
+    """
+    first = single_run_overrides(overrides)
+    variants = [first]
+    for position, override in enumerate(OverridesParser.create().parse_overrides(list(overrides))):
+        if override.is_sweep_override():
+            for value in list(override.sweep_string_iterator())[1:]:
+                variant = list(first)
+                variant[position] = f"{override.get_key_element()}={value}"
+                variants.append(variant)
+    return variants
+
+
+def compose_recipe(
+    recipe: str = DEFAULT_RECIPE, overrides: Sequence[str] = (), *, return_hydra_config: bool = False
+) -> DictConfig:
+    """Compose a recipe (a name or a YAML file's path) with overrides and check its values.
+
+    Every top-level key and every component's fields are checked against their declared ranges
+    (:mod:`garmentfw.validation`) before anything is built.
+
+    Raises:
+        ConfigError: In one line: the recipe, an override, a YAML file or a value is wrong.
+
+    """
     register_configs()
-    if recipe not in list_recipes():
-        raise ConfigError(f"unknown recipe '{recipe}'; known recipes: {', '.join(list_recipes())}")
+    source = find_recipe(recipe)
     single = single_run_overrides(overrides)
     failure: ConfigCompositionException
     GlobalHydra.instance().clear()
     try:
-        with initialize_config_dir(version_base="1.3", config_dir=str(recipes_dir()), job_name="garmentfw"):
-            return compose(config_name=recipe, overrides=single)
+        with initialize_config_dir(version_base="1.3", config_dir=str(source.folder), job_name="garmentfw"):
+            cfg = compose(config_name=source.name, overrides=[*source.overrides, *single],
+                          return_hydra_config=return_hydra_config)
     except MissingConfigException as error:
         raise _unknown_option(error) from None
     except yaml.YAMLError as error:
-        where = getattr(error, "problem_mark", None)
-        line = f" (line {where.line + 1})" if where is not None else ""
-        problem = getattr(error, "problem", None) or type(error).__name__
-        raise ConfigError(f"recipe '{recipe}' is not valid YAML{line}: {problem}; fix the file") from None
+        raise _invalid_yaml(source, error) from None
     except ConfigCompositionException as error:
         failure = error
     except (ValueError, TypeError) as error:
         first = str(error).strip().splitlines()[0]
-        raise ConfigError(f"cannot compose recipe '{recipe}' with {' '.join(single)}: {first}") from None
+        raise ConfigError(f"cannot compose {source.label} with {' '.join(single)}: {first}") from None
+    else:
+        check_recipe(cfg)
+        return cfg
     finally:
         GlobalHydra.instance().clear()
     raise _bad_override(recipe, single, failure) from None
+
+
+def _invalid_yaml(source: RecipeSource, error: yaml.YAMLError) -> ConfigError:
+    where = getattr(error, "problem_mark", None)
+    name = str(getattr(where, "name", "") or "")
+    blamed = name if Path(name).is_file() else source.label  # the group file, not the recipe
+    line = f", line {where.line + 1}" if where is not None else ""
+    problem = getattr(error, "problem", None) or type(error).__name__
+    return ConfigError(f"{blamed}{line} is not valid YAML: {problem}; fix the file")
 
 
 def _unknown_option(error: MissingConfigException) -> ConfigError:
@@ -109,6 +197,9 @@ def _unknown_option(error: MissingConfigException) -> ConfigError:
 
 def _bad_override(recipe: str, overrides: list[str], error: ConfigCompositionException) -> ConfigError:
     text = f"{error} {error.__cause__ or ''}"
+    wrong_type = _wrong_type(recipe, overrides, text)
+    if wrong_type is not None:
+        return wrong_type
     match = re.search(r"Could not override '([^']+)'", text)
     key = match.group(1) if match else ""
     if key and ("not in struct" in text or re.search(r"Key '[^']+' not in", text)):
@@ -123,11 +214,34 @@ def _bad_override(recipe: str, overrides: list[str], error: ConfigCompositionExc
             name = node.get("name", parent)
             fields = ", ".join(str(k) for k in node if k != "name") or "none"
             return ConfigError(f"'{field}' is not a field of {parent} '{name}'; its fields: {fields}")
-        return ConfigError(f"'{key}' is not a key of recipe '{recipe}'; check the spelling")
-    cause = str(error.__cause__ or error).strip().splitlines()
-    detail = cause[0] if cause else ""
+        return ConfigError(f"'{key}' is not a key of {find_recipe(recipe).label}; check the spelling")
+    lines = [line.strip() for line in str(error.__cause__ or error).strip().splitlines()]
+    detail = next((line for line in lines if line and not line.endswith("while composing config:")), "")
     if not key:
         key = next((o.split("=")[0] for o in overrides if o.split("=")[0] in detail), "")
-    match = re.search(r"full_key: (\S+)", str(error.__cause__ or ""))
-    key = key or (match.group(1) if match else " ".join(overrides))
-    return ConfigError(f"cannot apply override '{key}': {detail}")
+    if key:
+        return ConfigError(f"cannot apply override '{key}': {detail}")
+    match = re.search(r"full_key: (\S+)", text)  # a value in the YAML files, not an override
+    where = f"{match.group(1)}: " if match else ""
+    return ConfigError(f"cannot compose {find_recipe(recipe).label}: {where}{detail}")
+
+
+def _wrong_type(recipe: str, overrides: list[str], text: str) -> ConfigError | None:
+    """``episodes = 'many' is not an integer (...)`` for a value of the wrong type, else None."""
+    key = re.search(r"full_key: (\S+)", text)
+    converted = re.search(r"Value '(.*?)' of type '\w+' could not be converted to (\w+)", text)
+    choice = re.search(r"Invalid value '(.*?)', expected one of \[([^\]]*)\]", text)
+    if key is None or (converted is None and choice is None):
+        return None
+    field = key.group(1)
+    if converted is not None:
+        value = converted.group(1)
+        expected = _OMEGACONF_TYPES.get(converted.group(2), f"of type {converted.group(2)}")
+    else:
+        assert choice is not None
+        value, expected = choice.group(1), f"one of {choice.group(2).lower()}"
+    candidates = [o for o in overrides if o.lstrip("+~").split("=")[0] == field]
+    given = next((o for o in candidates if o.split("=", 1)[1] == value), None) or next(
+        reversed(candidates), None)
+    origin = f"the override {given}" if given else find_recipe(recipe).label
+    return ConfigError(f"{field} = {value!r} is not {expected} (in {origin})")

@@ -5,19 +5,37 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["RunConfig"]
+from garmentfw.validation import at_least
+
+__all__ = ["RunConfig", "SuccessConfig"]
+
+
+@dataclass
+class SuccessConfig:
+    """The task's success condition: an episode terminates once it holds after a step."""
+
+    metric: str = ""
+    """Metric key compared, e.g. ``coverage`` (empty: only the step limit ends an episode)."""
+    threshold: float = 0.95
+    """Reached when the metric is at least this (at most, for a lower-is-better metric)."""
 
 
 @dataclass
 class RunConfig:
     """Top-level keys of every recipe; the component groups fill the ``Any`` fields."""
 
-    seed: int = 0
+    seed: int = field(default=0, metadata=at_least(0))
     """Run seed: episode i uses tasks and policy randomness derived from (seed, i)."""
-    episodes: int = 1
-    """Number of episodes."""
-    max_steps: int = 10
-    """Decisions per episode."""
+    episodes: int | None = field(default=1, metadata=at_least(1))
+    """Number of episodes; None: every task of an ordered task set (1 for a sampled one)."""
+    max_steps: int = field(default=10, metadata=at_least(1))
+    """Decisions per episode (the step limit: Gymnasium's ``truncated``)."""
+    success: SuccessConfig = field(default_factory=SuccessConfig)
+    """When an episode terminates early (Gymnasium's ``terminated``)."""
+    num_workers: int = field(default=1, metadata=at_least(1))
+    """Rollout workers (Ray actors, each with its own simulator); 1 runs in this process."""
+    ray_address: str = ""
+    """Ray cluster to run the workers on (``ray://host:10001`` or ``auto``); empty: local."""
     dense: bool = False
     """Record frames sampled during each primitive (smooth playback), not only step ends."""
     snapshots: bool = True

@@ -19,6 +19,7 @@ from garmentfw import registry
 from garmentfw.config.schema import RunConfig
 from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind, Registered
+from garmentfw.validation import validate_values
 
 __all__ = ["SCHEMA_NAME", "component_config", "node_class", "register_configs"]
 
@@ -54,8 +55,22 @@ def register_configs(store: ConfigStore | None = None) -> None:
             store.store(group=kind.group, name=name, node=node_class(entry))
 
 
-def component_config(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> tuple[Registered, Any]:
-    """The registered component a config node names, and its config dataclass instance."""
+def component_config(
+    kind: ComponentKind, node: DictConfig | dict[str, Any], *, path: str = ""
+) -> tuple[Registered, Any]:
+    """The registered component a config node names, and its config dataclass instance.
+
+    Args:
+        kind: The component kind the node selects.
+        node: The node: ``name`` plus field values.
+        path: Where the node sits in the recipe (``sim``, ``primitives.fling``), named in
+            messages; empty: the kind's group.
+
+    Raises:
+        ConfigError: The node names no component, or a field is out of its declared range.
+        UnknownComponentError: No plugin registers the named component.
+
+    """
     raw = OmegaConf.to_container(node, resolve=True) if isinstance(node, DictConfig) else node
     data = {str(k): v for k, v in dict(raw).items()} if isinstance(raw, dict) else {}
     if "name" not in data:
@@ -67,6 +82,11 @@ def component_config(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> 
             raise ConfigError(f"{kind.singular} '{entry.name}' takes no fields, got: {', '.join(data)}")
         return entry, None
     merged = OmegaConf.merge(OmegaConf.structured(config_class), data)
+    # Checked here, before the dataclasses are built, so that a nested field is named by its
+    # whole path (sim.camera.height_m); their __post_init__ checks again, without the path.
+    values = OmegaConf.to_container(merged, resolve=True)
+    fields = {str(k): v for k, v in values.items()} if isinstance(values, dict) else {}
+    validate_values(config_class, fields, path=path or kind.group)
     return entry, OmegaConf.to_object(merged)
 
 

@@ -7,7 +7,7 @@ from garmentfw.core.primitive import Primitive
 from garmentfw.core.reward import Metric, Reward
 from garmentfw.core.simulator import FrameCallback, Simulator
 from garmentfw.core.sink import EpisodeSink
-from garmentfw.core.task import TaskSampler
+from garmentfw.core.task import TaskSampler, TaskSet
 
 __all__ = [
     "EpisodeSink",
@@ -20,5 +20,6 @@ __all__ = [
     "Reward",
     "Simulator",
     "TaskSampler",
+    "TaskSet",
     "seeded_rng",
 ]

@@ -25,3 +25,12 @@ class TaskSampler(Protocol):
     def __len__(self) -> int:
         """Number of distinct tasks (a fixed set), or 0 for an unbounded generator."""
         ...
+
+
+@runtime_checkable
+class TaskSet(TaskSampler, Protocol):
+    """A fixed, ordered set of tasks: an evaluation runs each once, in this order."""
+
+    def __getitem__(self, index: int) -> TaskSpec:
+        """The ``index``-th task, 0 <= index < ``len(self)``."""
+        ...

@@ -18,8 +18,11 @@ from garmentfw.keys import (
     ARM_CODES,
     MAX_GRASPS,
     NEXT_DONE,
+    NEXT_REACHABLE,
     NEXT_REWARD,
     NEXT_SUCCESS,
+    NEXT_TERMINATED,
+    NEXT_TRUNCATED,
     OBS_DEPTH,
     OBS_IMAGE_TOP,
     OBS_STATE,
@@ -51,13 +54,16 @@ class Layout:
             OBS_IMAGE_TOP: {"dtype": "video" if self.use_videos else "image",
                             "shape": (self.height, self.width, 3),
                             "names": ["height", "width", "channels"]},
-            OBS_DEPTH: {"dtype": "float32", "shape": (self.height, self.width, 1),
-                        "names": ["height", "width", "channels"]},
+            # LeRobot's depth convention: float32 metres, written as raw (lossless) TIFF
+            OBS_DEPTH: {"dtype": "image", "shape": (self.height, self.width, 1),
+                        "names": ["height", "width", "channels"],
+                        "info": {"is_depth_map": True, "depth_unit": "m"}},
             OBS_STATE: {"dtype": "float32", "shape": (len(state_names),), "names": state_names},
             ACTION: {"dtype": "float32", "shape": (len(ACTION_NAMES),), "names": list(ACTION_NAMES)},
             NEXT_REWARD: {"dtype": "float32", "shape": (1,), "names": None},
-            NEXT_DONE: {"dtype": "bool", "shape": (1,), "names": None},
-            NEXT_SUCCESS: {"dtype": "bool", "shape": (1,), "names": None},
+            **{key: {"dtype": "bool", "shape": (1,), "names": None}
+               for key in (NEXT_DONE, NEXT_TERMINATED, NEXT_TRUNCATED, NEXT_REACHABLE,
+                           NEXT_SUCCESS)},
         }
 
     def state(self, joints: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -117,8 +123,27 @@ def _success(step: StepRecord, success_coverage: float) -> bool:
     return float(step.metrics.get("coverage", 0.0)) >= success_coverage
 
 
+@dataclass(frozen=True)
+class _Outcome:
+    """The ``next.*`` values of a frame."""
+
+    reward: float = 0.0
+    terminated: bool = False
+    truncated: bool = False
+    reachable: bool = True
+    success: bool = False
+
+
+def _outcome(step: StepRecord, success: bool, *, last: bool) -> _Outcome:
+    """The step's outcome on its last frame; on earlier (dense) frames only its reachability."""
+    if not last:
+        return _Outcome(reachable=step.reachable)
+    return _Outcome(reward=step.reward, terminated=step.terminated, truncated=step.truncated,
+                    reachable=step.reachable, success=success)
+
+
 def _frame(layout: Layout, rgb: np.ndarray, depth: np.ndarray, joints: Mapping[str, np.ndarray],
-           action: np.ndarray, reward: float, done: bool, success: bool, task: str) -> dict[str, Any]:
+           action: np.ndarray, outcome: _Outcome, task: str) -> dict[str, Any]:
     if rgb.shape[:2] != (layout.height, layout.width):
         raise RecordingError(f"an image of {rgb.shape[:2]} in a dataset of "
                              f"{(layout.height, layout.width)} images; export such runs separately")
@@ -127,9 +152,12 @@ def _frame(layout: Layout, rgb: np.ndarray, depth: np.ndarray, joints: Mapping[s
         OBS_DEPTH: np.asarray(depth, np.float32).reshape(layout.height, layout.width, 1),
         OBS_STATE: layout.state(joints),
         ACTION: action,
-        NEXT_REWARD: np.array([reward], np.float32),
-        NEXT_DONE: np.array([done], bool),
-        NEXT_SUCCESS: np.array([success], bool),
+        NEXT_REWARD: np.array([outcome.reward], np.float32),
+        NEXT_DONE: np.array([outcome.terminated or outcome.truncated], bool),
+        NEXT_TERMINATED: np.array([outcome.terminated], bool),
+        NEXT_TRUNCATED: np.array([outcome.truncated], bool),
+        NEXT_REACHABLE: np.array([outcome.reachable], bool),
+        NEXT_SUCCESS: np.array([outcome.success], bool),
         "task": task,
     }
 
@@ -139,10 +167,10 @@ def episode_frames(meta: EpisodeMeta, steps: Sequence[StepRecord],
                    success_coverage: float = 0.9) -> Iterator[dict[str, Any]]:
     """LeRobot frames of one episode.
 
-    One frame per primitive: the observation acted on, the action, and the step's reward, done and
-    success. With ``dense``, each primitive's dense frames that carry an image follow its decision
-    frame with the same action (depth: the decision frame's; reward and done on the primitive's
-    last frame only).
+    One frame per primitive: the observation acted on, the action, and the step's reward,
+    terminated, truncated, done, reachable and success. With ``dense``, each primitive's dense
+    frames that carry an image follow its decision frame with the same action (depth: the
+    decision frame's; reachable on every frame of the primitive, the rest on its last frame only).
     """
     task = task_string(meta)
     for step in steps:
@@ -151,11 +179,10 @@ def episode_frames(meta: EpisodeMeta, steps: Sequence[StepRecord],
         dense_frames = [f for f in step.frames if f.rgb is not None] if dense else []
         last = not dense_frames
         yield _frame(layout, step.before.rgb, step.before.depth, step.before.joint_positions,
-                     action, step.reward if last else 0.0, step.done and last,
-                     success and last, task)
+                     action, _outcome(step, success, last=last), task)
         for k, frame in enumerate(dense_frames):
             last = k == len(dense_frames) - 1
             assert frame.rgb is not None
             yield _frame(layout, frame.rgb, step.before.depth, frame.joint_positions or
-                         step.before.joint_positions, action, step.reward if last else 0.0,
-                         step.done and last, success and last, task)
+                         step.before.joint_positions, action, _outcome(step, success, last=last),
+                         task)

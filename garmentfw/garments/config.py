@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from garmentfw.validation import non_negative, positive, validate
 
 __all__ = ["GarmentTemplateConfig"]
 
@@ -13,7 +15,10 @@ class GarmentTemplateConfig:
 
     category: str = "long_sleeve"
     """Garment category: long_sleeve, pants, skirt, tshirt or towel."""
-    resolution_m: float = 0.02
+    resolution_m: float = field(default=0.02, metadata=positive("m"))
     """Target edge length of the particle mesh, metres."""
-    layer_gap_m: float = 0.012
+    layer_gap_m: float = field(default=0.012, metadata=non_negative("m"))
     """Gap between the front and back layer in the flat pose, metres."""
+
+    def __post_init__(self) -> None:
+        validate(self)

@@ -10,6 +10,7 @@ import functools
 import importlib.metadata
 import os
 import pkgutil
+import types
 from typing import Any
 
 import pluggy
@@ -66,14 +67,52 @@ def plugin_manager() -> pluggy.PluginManager:
     return manager
 
 
+UNKNOWN_VERSION = "unknown"
+"""Version of a plugin registered by hand from a module that no installed distribution holds."""
+
+
 def distribution_of(plugin: Any) -> tuple[str, str]:
-    """(distribution name, version) of a registered plugin object (the core's by default)."""
-    return _DISTRIBUTIONS.get(id(plugin), ("garmentfw", importlib.metadata.version("garmentfw")))
+    """(distribution name, version) of a registered plugin object.
+
+    Entry-point plugins carry their distribution; the built-ins are the core's; a plugin
+    registered by hand (:func:`plugin_manager().register`) is looked up by the top-level package
+    of its module, e.g. ``("garmentfw-sapien-cloth", "0.1.0")``, or named by that package with
+    version :data:`UNKNOWN_VERSION` when no installed distribution holds it (a script, a test).
+    """
+    known = _DISTRIBUTIONS.get(id(plugin))
+    if known is not None:
+        return known
+    module = plugin.__name__ if isinstance(plugin, types.ModuleType) else (
+        getattr(plugin, "__module__", None) or type(plugin).__module__)
+    package = module.partition(".")[0]
+    if package == hookspecs.PROJECT:
+        return hookspecs.PROJECT, importlib.metadata.version(hookspecs.PROJECT)
+    names = _packages_distributions().get(package, [])
+    if not names:
+        return package, UNKNOWN_VERSION
+    return names[0], importlib.metadata.version(names[0])
+
+
+@functools.cache
+def _packages_distributions() -> dict[str, list[str]]:
+    """Top-level import package -> installed distributions (slow: read once)."""
+    return dict(importlib.metadata.packages_distributions())
+
+
+def plugin_distributions() -> dict[str, str]:
+    """Distribution name -> version of every loaded plugin (the core's built-ins included).
+
+    This is what a run records: pluggy's ``list_plugin_distinfo()`` knows only the plugins it
+    loaded itself, and garmentfw registers every plugin by hand.
+    """
+    found = dict(distribution_of(plugin) for plugin in plugin_manager().get_plugins())
+    return dict(sorted(found.items()))
 
 
 def reset() -> None:
     """Forget the loaded plugins (tests, or after installing a plugin in-process)."""
     plugin_manager.cache_clear()
+    _packages_distributions.cache_clear()
     from garmentfw import registry
 
     registry.reset()

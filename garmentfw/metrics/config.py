@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from garmentfw.validation import at_least, positive, validate
 
 __all__ = ["DeformableDistanceConfig", "ParticleCoverageConfig", "UnfoldMetricsConfig"]
 
@@ -11,20 +13,26 @@ __all__ = ["DeformableDistanceConfig", "ParticleCoverageConfig", "UnfoldMetricsC
 class ParticleCoverageConfig:
     """FlingBot's camera-independent particle-grid coverage."""
 
-    particle_radius_m: float = 0.01
+    particle_radius_m: float = field(default=0.01, metadata=positive("m"))
     """Half the side of the square each particle marks, metres (about half the mesh spacing)."""
-    grid_size: int = 100
+    grid_size: int = field(default=100, metadata=at_least(1))
     """Cells per side of the grid over the particles' bounding box."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 @dataclass
 class DeformableDistanceConfig:
     """Cloth Funnels' deformable distance."""
 
-    inlier_fraction: float = 0.3
+    inlier_fraction: float = field(default=0.3, metadata=positive())
     """Alignment inlier threshold as a fraction of ``sqrt(flat area)`` (dimensionless)."""
-    iterations: int = 5
+    iterations: int = field(default=5, metadata=at_least(0))
     """Trimmed refits of the rigid alignment."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 @dataclass
@@ -33,5 +41,8 @@ class UnfoldMetricsConfig:
 
     particles: bool = True
     """Also report particle-grid coverage and mean particle distance when a state is present."""
-    particle_radius_m: float = 0.01
+    particle_radius_m: float = field(default=0.01, metadata=positive("m"))
     """Particle radius of the particle-grid coverage, metres."""
+
+    def __post_init__(self) -> None:
+        validate(self)

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from types import MappingProxyType
+from typing import ClassVar
 
 from garmentfw.camera import world_to_pixel
 from garmentfw.errors import GarmentfwError
@@ -28,7 +30,7 @@ from garmentfw.metrics.config import (
 from garmentfw.metrics.image import coverage, iou
 from garmentfw.metrics.keypoints import keypoint_distance
 from garmentfw.metrics.particles import deformable_distance, particle_coverage, particle_distance
-from garmentfw.types import GarmentTarget, Observation, PrivilegedState, TaskSpec
+from garmentfw.types import Direction, GarmentTarget, Observation, PrivilegedState, TaskSpec
 
 __all__ = [
     "CoverageMetric",
@@ -43,6 +45,14 @@ __all__ = [
     "require_state",
     "require_target",
 ]
+
+
+_UP, _DOWN = Direction.HIGHER, Direction.LOWER
+_KD = {"kd": _DOWN, "kd_px": _DOWN, "kd_norm": _DOWN}
+
+
+def _directions(**keys: Direction) -> Mapping[str, Direction]:
+    return MappingProxyType(keys)
 
 
 class MetricInputError(GarmentfwError):
@@ -84,6 +94,8 @@ def keypoint_metrics(observation: Observation) -> dict[str, float]:
 class CoverageMetric:
     """``coverage``: garment mask area on the table / the garment's flat area."""
 
+    directions: ClassVar = _directions(coverage=_UP)
+
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Coverage of the observation."""
         target = require_target(observation)
@@ -93,6 +105,8 @@ class CoverageMetric:
 class IoUMetric:
     """``iou``: intersection over union with the canonical target mask."""
 
+    directions: ClassVar = _directions(iou=_UP)
+
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """IoU of the observation's mask with the target mask."""
         return {"iou": iou(observation.mask, require_target(observation).mask)}
@@ -101,6 +115,8 @@ class IoUMetric:
 class KeypointDistanceMetric:
     """``kd`` (m), ``kd_px`` (px), ``kd_norm``: privileged keypoints against their targets."""
 
+    directions: ClassVar = _directions(**_KD)
+
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Keypoint distances of the observation."""
         return keypoint_metrics(observation)
@@ -108,6 +124,8 @@ class KeypointDistanceMetric:
 
 class ParticleCoverageMetric:
     """``coverage_particles``: FlingBot's camera-independent grid coverage."""
+
+    directions: ClassVar = _directions(coverage_particles=_UP)
 
     def __init__(self, config: ParticleCoverageConfig | None = None) -> None:
         self.config = config or ParticleCoverageConfig()
@@ -127,6 +145,8 @@ class ParticleCoverageMetric:
 class ParticleDistanceMetric:
     """``particle_distance``: mean particle distance to the target state, metres."""
 
+    directions: ClassVar = _directions(particle_distance=_DOWN)
+
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Mean particle distance of the observation's state."""
         state, target = require_state(observation), require_target(observation)
@@ -139,6 +159,8 @@ class ParticleDistanceMetric:
 
 class DeformableDistanceMetric:
     """``deformable_distance`` and ``rigid_distance`` (Cloth Funnels), dimensionless."""
+
+    directions: ClassVar = _directions(deformable_distance=_DOWN, rigid_distance=_DOWN)
 
     def __init__(self, config: DeformableDistanceConfig | None = None) -> None:
         self.config = config or DeformableDistanceConfig()
@@ -162,6 +184,9 @@ class UnfoldMetrics:
     Always ``coverage`` and ``iou``; with a privileged state also ``kd``, ``kd_px``, ``kd_norm``,
     ``coverage_particles`` and ``particle_distance`` (skipped on a real robot).
     """
+
+    directions: ClassVar = _directions(coverage=_UP, iou=_UP, **_KD, coverage_particles=_UP,
+                                       particle_distance=_DOWN)
 
     def __init__(self, config: UnfoldMetricsConfig | None = None) -> None:
         self.config = config or UnfoldMetricsConfig()

@@ -7,7 +7,9 @@ each field says where its default comes from.
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from garmentfw.validation import non_negative, positive, validate
 
 __all__ = ["FlingConfig", "FoldStepConfig", "OnUnreachable", "PickPlaceConfig"]
 
@@ -29,56 +31,59 @@ class FlingConfig:
     (left arm at -x), forward along +y.
     """
 
-    lift_height_m: float = 0.7
+    lift_height_m: float = field(default=0.7, metadata=positive("m"))
     """h_l: picker height of the lift and the swing, metres (Cloth Funnels: 0.7 m)."""
     centre_xy_m: tuple[float, float] = (0.0, 0.0)
     """Table point (x, y) the cloth is lifted above and flung over, metres."""
-    max_width_m: float = 0.5
+    max_width_m: float = field(default=0.5, metadata=positive("m"))
     """Largest distance between the pickers while stretching, metres (Cloth Funnels: 0.5 m)."""
-    stretch_step_m: float = 0.02
+    stretch_step_m: float = field(default=0.02, metadata=positive("m"))
     """Increase of the picker distance per stretch step, metres (Cloth Funnels: 0.02 m)."""
-    hang_s: float = 0.3
+    hang_s: float = field(default=0.3, metadata=non_negative("s"))
     """Longest pause after the lift for the cloth to stop swinging, seconds (the grippers'
     load is read at its end)."""
-    taut_tension_ratio: float = 5.0
+    taut_tension_ratio: float = field(default=5.0, metadata=positive())
     """With gripper force sensors: the cloth is taut once the tension pulling the grippers
     together reaches this multiple of the load each one carries (dimensionless)."""
-    taut_sag_m: float = 0.03
+    taut_sag_m: float = field(default=0.03, metadata=positive("m"))
     """Without force sensors: the cloth is taut once its top edge between the pickers sags
     less than this (measured from privileged particle positions), metres."""
-    forward_m: float | None = None
+    forward_m: float | None = field(default=None, metadata=positive("m"))
     """f_m: forward swing distance, metres; None: ``amplitude_factor`` x the hanging length."""
-    amplitude_factor: float = 0.5
+    amplitude_factor: float = field(default=0.5, metadata=positive())
     """Swing amplitude as a fraction of the cloth's hanging length (Cloth Funnels: one half)."""
-    backward_m: float | None = None
+    backward_m: float | None = field(default=None, metadata=non_negative("m"))
     """b_m: backward swing offset from the forward point, metres; None: ``backward_factor`` x
     f_m."""
-    backward_factor: float = 1.72
+    backward_factor: float = field(default=1.72, metadata=non_negative())
     """b_m / f_m when ``backward_m`` is None: back to 0.9 x 0.8 = 0.72 amplitudes behind the
     centre, as Cloth Funnels' lowering target."""
-    place_height_m: float = 0.06
+    place_height_m: float = field(default=0.06, metadata=non_negative("m"))
     """h_p: picker height at the end of the lay-down, metres (Cloth Funnels: 0.06 m)."""
-    lift_speed_m_s: float = 0.8
+    lift_speed_m_s: float = field(default=0.8, metadata=positive("m/s"))
     """Picker speed while lifting and stretching, metres per second."""
-    swing_speed_m_s: float = 0.8
+    swing_speed_m_s: float = field(default=0.8, metadata=positive("m/s"))
     """Picker speed of the forward and backward swing, metres per second."""
-    lay_speed_m_s: float = 0.9
+    lay_speed_m_s: float = field(default=0.9, metadata=positive("m/s"))
     """Picker speed while laying the cloth down, metres per second."""
-    settle_time_s: float = 1.5
+    settle_time_s: float = field(default=1.5, metadata=non_negative("s"))
     """Longest simulated settling after the release, seconds."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG
     """Reject or flag actions the arms cannot follow (when the simulator can tell)."""
     record_frames: bool = False
     """Keep the dense frames in ``PrimitiveResult.frames``."""
 
+    def __post_init__(self) -> None:
+        validate(self)
+
 
 @dataclass
 class PickPlaceConfig:
     """Single-arm pick-and-place: pick, lift, move, lower, release."""
 
-    lift_height_m: float = 0.25
+    lift_height_m: float = field(default=0.25, metadata=positive("m"))
     """Lift above the pick point, metres (Cloth Funnels: 0.25 m)."""
-    place_offset_m: float = 0.005
+    place_offset_m: float = field(default=0.005, metadata=non_negative("m"))
     """Picker height above the place point at release, metres: the picked point is set down
     (the SAPIEN cloth rests 6 mm above what it lies on). Cloth Funnels releases 0.05 m above
     the grasp height: ``place_offset_m=0.05, approach_m=0`` reproduces that. Dropped from
@@ -86,44 +91,50 @@ class PickPlaceConfig:
     towel corner moves (folds of 15 and 20 cm, pulls of 10 cm, four stiffnesses) 34 % end
     within 2 cm of the place point (median 3.0 cm, max 9.1 cm); set down with the slow
     approach, 91 % (median 0.8 cm, max 3.6 cm)."""
-    lift_speed_m_s: float = 1.0
+    lift_speed_m_s: float = field(default=1.0, metadata=positive("m/s"))
     """Picker speed while lifting and lowering, metres per second."""
-    move_speed_m_s: float = 1.0
+    move_speed_m_s: float = field(default=1.0, metadata=positive("m/s"))
     """Picker speed of the horizontal move, metres per second."""
-    approach_m: float = 0.005
+    approach_m: float = field(default=0.005, metadata=non_negative("m"))
     """The last stretch of the lowering, taken at ``approach_speed_m_s``, metres (0: none)."""
-    approach_speed_m_s: float = 0.025
+    approach_speed_m_s: float = field(default=0.025, metadata=positive("m/s"))
     """Picker speed of that approach, metres per second: 0.2 s for the default 5 mm, so the
     cloth around the held point comes to rest before the release."""
-    settle_time_s: float = 1.0
+    settle_time_s: float = field(default=1.0, metadata=non_negative("s"))
     """Longest simulated settling after the release, seconds."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG
     """Reject or flag actions the arm cannot follow (when the simulator can tell)."""
     record_frames: bool = False
     """Keep the dense frames in ``PrimitiveResult.frames``."""
 
+    def __post_init__(self) -> None:
+        validate(self)
+
 
 @dataclass
 class FoldStepConfig:
     """One fold move of a folding heuristic: one or two pickers pick, lift, carry, place together."""
 
-    lift_height_m: float = 0.08
+    lift_height_m: float = field(default=0.08, metadata=positive("m"))
     """Lift above the pick points, metres (a fold only needs to clear the cloth; the less cloth
     hangs below the picker, the less piles up under it when it comes down: sleeve folds of the
     long sleeve land 0.7-2.4 cm from their place points at 0.08 m, 0.6-5.6 cm at 0.12 m)."""
-    place_offset_m: float = 0.02
+    place_offset_m: float = field(default=0.02, metadata=non_negative("m"))
     """Picker height above the place points at release, metres."""
-    lift_speed_m_s: float = 0.5
+    lift_speed_m_s: float = field(default=0.5, metadata=positive("m/s"))
     """Picker speed while lifting and lowering, metres per second."""
-    move_speed_m_s: float = 0.5
+    move_speed_m_s: float = field(default=0.5, metadata=positive("m/s"))
     """Picker speed of the carry, metres per second (slow: the fold must not drag the rest)."""
-    approach_m: float = 0.0
+    approach_m: float = field(default=0.0, metadata=non_negative("m"))
     """The last stretch of the lowering, taken at ``approach_speed_m_s``, metres (0: none)."""
-    approach_speed_m_s: float = 0.025
+    approach_speed_m_s: float = field(default=0.025, metadata=positive("m/s"))
     """Picker speed of that approach, metres per second."""
-    settle_time_s: float = 1.0
+    settle_time_s: float = field(default=1.0, metadata=non_negative("s"))
     """Longest simulated settling after the release, seconds."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG
     """Reject or flag actions the arms cannot follow (when the simulator can tell)."""
     record_frames: bool = False
     """Keep the dense frames in ``PrimitiveResult.frames``."""
+
+    def __post_init__(self) -> None:
+        validate(self)

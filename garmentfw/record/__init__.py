@@ -14,12 +14,12 @@ _EXPORTS = {
     "McapSink": "garmentfw.record.sink",
     "McapSinkConfig": "garmentfw.record.config",
     "Recovery": "garmentfw.record.recover",
-    "Scan": "garmentfw.record.reader",
+    "Scan": "garmentfw.record.integrity",
     "episode_files": "garmentfw.record.reader",
     "iter_episodes": "garmentfw.record.reader",
     "read_episode": "garmentfw.record.reader",
     "recover": "garmentfw.record.recover",
-    "scan": "garmentfw.record.reader",
+    "scan": "garmentfw.record.integrity",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -74,7 +74,9 @@ def step_differences(a: StepRecord, b: StepRecord, *, wall_time: bool = True) ->
         "episode_id": (a.episode_id, b.episode_id), "index": (a.index, b.index),
         "metrics": (dict(a.metrics), dict(b.metrics)),
         "reward_terms": (dict(a.reward_terms), dict(b.reward_terms)),
-        "reward": (a.reward, b.reward), "done": (a.done, b.done),
+        "reward": (a.reward, b.reward), "terminated": (a.terminated, b.terminated),
+        "truncated": (a.truncated, b.truncated), "reachable": (a.reachable, b.reachable),
+        "info": (dict(a.info), dict(b.info)),
     })
     if wall_time and not _same(a.wall_time_s, b.wall_time_s):
         out.append("step.wall_time_s")

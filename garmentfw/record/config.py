@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from garmentfw.validation import at_least, between, non_negative, validate
 
 __all__ = ["LeRobotSinkConfig", "McapSinkConfig"]
 
@@ -13,9 +15,9 @@ class McapSinkConfig:
 
     compression: str = "zstd"
     """Chunk compression: ``zstd``, ``lz4`` or ``none``."""
-    chunk_size_bytes: int = 262_144
+    chunk_size_bytes: int = field(default=262_144, metadata=at_least(1, "bytes"))
     """A chunk is closed when it grows past this many bytes, and always at the end of a step."""
-    dense_rate_hz: float = 30.0
+    dense_rate_hz: float = field(default=30.0, metadata=non_negative("Hz"))
     """Most dense frames kept per second of simulated time, hertz (0 keeps every frame)."""
     particles: bool = True
     """Record the cloth particles (``/cloth/particles``) of observations and dense frames."""
@@ -27,6 +29,9 @@ class McapSinkConfig:
     fsync: bool = False
     """Also fsync the file after every step (survives power loss, not only a killed process)."""
 
+    def __post_init__(self) -> None:
+        validate(self)
+
 
 @dataclass
 class LeRobotSinkConfig:
@@ -36,12 +41,15 @@ class LeRobotSinkConfig:
     """Dataset repository id (``user/name``)."""
     root: str = ""
     """Dataset folder; empty means ``<run_dir>/lerobot/<repo_id>`` (beside ``episodes/``)."""
-    fps: int = 1
+    fps: int = field(default=1, metadata=at_least(1, "Hz"))
     """Frames per second written into the dataset (one frame per primitive by default), hertz."""
     use_videos: bool = False
     """Store the top camera as AV1 video instead of PNG images."""
     dense: bool = False
     """One frame per dense sample (with an image) instead of one per primitive."""
-    success_coverage: float = 0.9
+    success_coverage: float = field(default=0.9, metadata=between(0, 1))
     """Coverage (fraction of the flat area) at or above which ``next.success`` is true, when the
     step's metrics have no ``success`` entry."""
+
+    def __post_init__(self) -> None:
+        validate(self)

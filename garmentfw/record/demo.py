@@ -124,7 +124,7 @@ def scripted_episode(sim: Simulator, task: TaskSpec, *, steps: int = 4, seed: in
         step = StepRecord(
             episode_id=episode_id, index=index, before=observation, action=action, after=after,
             metrics={"coverage": coverage, "iou": 0.5 * coverage}, reward_terms={"r_c": delta},
-            reward=delta, done=index == steps - 1, frames=tuple(frames),
+            reward=delta, truncated=index == steps - 1, frames=tuple(frames),
             wall_time_s=time.perf_counter() - started,
         )
         if sink is not None:

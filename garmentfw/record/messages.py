@@ -17,6 +17,7 @@ from foxglove_schemas_protobuf.Color_pb2 import Color
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.ImageAnnotations_pb2 import ImageAnnotations
 from foxglove_schemas_protobuf.JointStates_pb2 import JointStates
+from foxglove_schemas_protobuf.Log_pb2 import Log
 from foxglove_schemas_protobuf.PackedElementField_pb2 import PackedElementField
 from foxglove_schemas_protobuf.PointCloud_pb2 import PointCloud
 from foxglove_schemas_protobuf.PointsAnnotation_pb2 import PointsAnnotation
@@ -32,13 +33,16 @@ __all__ = [
     "WORLD_FRAME",
     "camera_frame_id",
     "decode_image",
+    "decode_log",
     "decode_points",
     "dumps",
     "encode_calibration",
     "encode_image",
+    "encode_action_3d",
     "encode_joint_states",
     "encode_keypoints_2d",
     "encode_keypoints_3d",
+    "encode_log",
     "encode_points",
     "encode_transforms",
     "json_schema",
@@ -57,6 +61,7 @@ PROTOBUF_CLASSES: Mapping[str, Any] = {
     SCHEMA.JOINT_STATES: JointStates,
     SCHEMA.IMAGE_ANNOTATIONS: ImageAnnotations,
     SCHEMA.SCENE_UPDATE: SceneUpdate,
+    SCHEMA.LOG: Log,
 }
 """Foxglove schema name -> generated protobuf class."""
 
@@ -293,3 +298,51 @@ def encode_keypoints_3d(points: Mapping[str, np.ndarray], time_ns: int) -> bytes
         sphere.size.x = sphere.size.y = sphere.size.z = 0.02
         sphere.color.g, sphere.color.a = 0.9, 1.0
     return message.SerializeToString()
+
+
+_REACHABLE_RGBA = (0.1, 0.8, 0.2, 1.0)
+_UNREACHABLE_RGBA = (0.95, 0.1, 0.1, 1.0)
+
+
+def encode_action_3d(picks: np.ndarray, places: np.ndarray | None, time_ns: int, *,
+                     reachable: bool) -> bytes:
+    """SceneUpdate bytes: entity ``action``, a 3 cm sphere per pick and a 3 cm cube per place.
+
+    Green when the arms could follow the action; red with the label ``unreachable`` when not.
+    """
+    message = SceneUpdate()
+    entity = message.entities.add()
+    entity.timestamp.CopyFrom(_stamp(time_ns))
+    entity.frame_id, entity.id = WORLD_FRAME, "action"
+    r, g, b, a = _REACHABLE_RGBA if reachable else _UNREACHABLE_RGBA
+    for points, shapes in ((picks, entity.spheres), (places, entity.cubes)):
+        if points is None:
+            continue
+        for x, y, z in np.asarray(points, np.float64).reshape(-1, 3).tolist():
+            shape = shapes.add()
+            shape.pose.position.x, shape.pose.position.y, shape.pose.position.z = x, y, z
+            shape.pose.orientation.w = 1.0
+            shape.size.x = shape.size.y = shape.size.z = 0.03
+            shape.color.r, shape.color.g, shape.color.b, shape.color.a = r, g, b, a
+    if not reachable:
+        text = entity.texts.add()
+        x, y, z = np.asarray(picks, np.float64).reshape(-1, 3).mean(axis=0).tolist()
+        text.pose.position.x, text.pose.position.y, text.pose.position.z = x, y, z + 0.05
+        text.pose.orientation.w = 1.0
+        text.billboard, text.scale_invariant, text.font_size = True, True, 14.0
+        text.text = "unreachable"
+        text.color.r, text.color.g, text.color.b, text.color.a = r, g, b, a
+    return message.SerializeToString()
+
+
+def encode_log(message: str, time_ns: int, *, warning: bool = False) -> bytes:
+    """foxglove.Log bytes (level WARNING or INFO, name ``garmentfw``)."""
+    level = Log.Level.WARNING if warning else Log.Level.INFO
+    return Log(timestamp=_stamp(time_ns), level=level, message=message,
+               name="garmentfw").SerializeToString()
+
+
+def decode_log(data: bytes) -> tuple[bool, str]:
+    """(is a warning, text) of foxglove.Log bytes."""
+    log = Log.FromString(data)
+    return log.level == Log.Level.WARNING, log.message

@@ -1,32 +1,25 @@
-"""Reading episode files back: a checked scan of the MCAP records, and core records from it.
+"""Reading episode files back: core records from a checked scan of the MCAP records.
 
-:func:`scan` reads a file record by record and says precisely what is wrong with a bad one;
-:func:`read_episode` and :func:`iter_episodes` rebuild :class:`garmentfw.types.StepRecord`s
-(what the export and offline training use).
+:func:`scan` (from :mod:`garmentfw.record.integrity`) reads a file record by record and says
+precisely what is wrong with a bad one; :func:`read_episode` and :func:`iter_episodes` rebuild
+:class:`garmentfw.types.StepRecord`s (what the export and offline training use).
 """
 
 from __future__ import annotations
 
-import io
 import json
 import math
-import struct
-import zlib
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from mcap.data_stream import ReadDataStream
-from mcap.exceptions import McapError
-from mcap.opcode import Opcode
-from mcap.records import Channel, Chunk, Footer, Header, Message, Metadata, Schema
-from mcap.stream_reader import CRCValidationError, StreamReader
 
 from garmentfw.errors import RecordingError
 from garmentfw.keys import METADATA_CONFIG, METADATA_EPISODE, METADATA_VERSIONS, TOPIC
 from garmentfw.record import messages as msg
+from garmentfw.record.integrity import Scan, scan
 from garmentfw.types import (
     CameraModel,
     EpisodeMeta,
@@ -42,145 +35,6 @@ from garmentfw.types import (
 )
 
 __all__ = ["Episode", "Scan", "episode_files", "iter_episodes", "read_episode", "scan"]
-
-_MAGIC = b"\x89MCAP0\r\n"
-_RECOVER_HINT = "keep its complete steps with `garmentfw inspect --recover IN OUT`"
-
-
-@dataclass
-class Scan:
-    """Everything a sequential read of one MCAP file found."""
-
-    path: Path
-    header: Header | None = None
-    schemas: dict[int, Schema] = field(default_factory=dict)
-    channels: dict[int, Channel] = field(default_factory=dict)
-    messages: list[Message] = field(default_factory=list)
-    metadata: list[Metadata] = field(default_factory=list)
-    chunks: int = 0
-    complete: bool = False
-    """True when the file ends with a footer (the writer finished it)."""
-    problem: str = ""
-    """Why the read stopped early (truncated or corrupt), empty for a complete file."""
-
-    def topic(self, message: Message) -> str:
-        """Topic of a message."""
-        return self.channels[message.channel_id].topic
-
-    def metadata_named(self, name: str) -> Mapping[str, str]:
-        """The metadata record ``name`` (empty when missing)."""
-        return next((m.metadata for m in self.metadata if m.name == name), {})
-
-
-def scan(path: Path | str, *, allow_incomplete: bool = False) -> Scan:
-    """Read every record of ``path`` in file order, validating chunk CRCs.
-
-    Args:
-        path: The MCAP file.
-        allow_incomplete: Return what was read before a truncation or corruption (every complete
-            chunk) instead of raising.
-
-    Raises:
-        RecordingError: Not a file, not MCAP, or (unless ``allow_incomplete``) truncated/corrupt.
-
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise RecordingError(f"{path}: no such file; pass an episode .mcap file or a run directory")
-    with path.open("rb") as stream:
-        if stream.read(len(_MAGIC)) != _MAGIC:
-            raise RecordingError(f"{path}: not an MCAP file (bad magic bytes); pass a .mcap episode")
-        stream.seek(0)
-        result = Scan(path=path)
-        offset = 0
-        try:
-            for record in StreamReader(stream, emit_chunks=True, validate_crcs=True).records:
-                offset = stream.tell()
-                if isinstance(record, Chunk):
-                    _add_chunk(result, record)
-                else:
-                    _add_record(result, record)
-                if isinstance(record, Footer):
-                    result.complete = True
-        except CRCValidationError:
-            result.problem = f"corrupt: CRC mismatch in the record at byte {offset}"
-        except (McapError, struct.error, EOFError, ValueError, zlib.error) as error:
-            size = path.stat().st_size
-            if _is_truncation(error):
-                result.problem = f"truncated: the record at byte {offset} of {size} is incomplete"
-            else:
-                result.problem = f"corrupt: the record at byte {offset} is unreadable ({error})"
-        except Exception as error:  # zstd/lz4 raise their own types
-            result.problem = f"corrupt: the record at byte {offset} is unreadable ({error})"
-    if not result.complete and not result.problem:
-        result.problem = "truncated (no footer)"
-    if result.problem and not allow_incomplete:
-        raise RecordingError(f"{path}: {result.problem}, {result.chunks} complete chunks; "
-                             f"{_RECOVER_HINT}")
-    return result
-
-
-def _is_truncation(error: Exception) -> bool:
-    return type(error).__name__ == "EndOfFile" or isinstance(error, EOFError | struct.error)
-
-
-def _add_chunk(result: Scan, chunk: Chunk) -> None:
-    for record in _chunk_records(chunk):  # parsed whole before any is used: all or nothing
-        _add_record(result, record)
-    result.chunks += 1
-
-
-_MESSAGE_HEAD = struct.Struct("<HIQQ")
-_OPCODE_LENGTH = struct.Struct("<BQ")
-
-
-def _chunk_records(chunk: Chunk) -> list[Any]:
-    """The records of a chunk, CRC-checked (a faster equivalent of mcap's ``breakup_chunk``)."""
-    if chunk.compression == "zstd":
-        import zstandard
-
-        data = zstandard.decompress(chunk.data, chunk.uncompressed_size)
-    elif chunk.compression == "lz4":
-        import lz4.frame
-
-        data = lz4.frame.decompress(chunk.data)
-    elif chunk.compression == "":
-        data = chunk.data
-    else:
-        raise ValueError(f"unknown chunk compression {chunk.compression!r}")
-    if chunk.uncompressed_crc and zlib.crc32(data) != chunk.uncompressed_crc:
-        raise CRCValidationError(expected=chunk.uncompressed_crc, actual=zlib.crc32(data),
-                                 record=chunk)
-    records: list[Any] = []
-    position, size = 0, len(data)
-    while position < size:
-        opcode, length = _OPCODE_LENGTH.unpack_from(data, position)
-        start, end = position + 9, position + 9 + length
-        if end > size:
-            raise ValueError("a record overruns its chunk")
-        if opcode == Opcode.MESSAGE:
-            channel_id, sequence, log_time, publish_time = _MESSAGE_HEAD.unpack_from(data, start)
-            records.append(Message(channel_id=channel_id, sequence=sequence, log_time=log_time,
-                                   publish_time=publish_time, data=data[start + 22:end]))
-        elif opcode in (Opcode.SCHEMA, Opcode.CHANNEL):
-            kind = Schema if opcode == Opcode.SCHEMA else Channel
-            records.append(kind.read(ReadDataStream(io.BytesIO(data[start:end]))))
-        position = end
-    return records
-
-
-def _add_record(result: Scan, record: Any) -> None:
-    if isinstance(record, Header):
-        result.header = record
-    elif isinstance(record, Schema):
-        result.schemas[record.id] = record
-    elif isinstance(record, Channel):
-        result.channels[record.id] = record
-    elif isinstance(record, Message):
-        if record.channel_id in result.channels:
-            result.messages.append(record)
-    elif isinstance(record, Metadata) and all(m.name != record.name for m in result.metadata):
-        result.metadata.append(record)
 
 
 @dataclass(frozen=True)
@@ -251,6 +105,9 @@ def iter_episodes(sources: Path | str | Iterable[Path | str], *, allow_incomplet
 
 # ---- rebuilding records -------------------------------------------------------------------
 
+_STEP_VIEWS = frozenset({TOPIC.ACTION_3D, TOPIC.LOG})
+
+
 def _steps(result: Scan, episode_id: str, *, frames: bool) -> Iterator[StepRecord]:
     samples: dict[int, dict[str, Any]] = {}
     actions: dict[int, dict[str, Any]] = {}
@@ -268,7 +125,7 @@ def _steps(result: Scan, episode_id: str, *, frames: bool) -> Iterator[StepRecor
                 before=_observation(samples[record["before"]]), action=_action(action),
                 after=_observation(samples[record["after"]]),
                 metrics=_floats(record["metrics"]), reward_terms=_floats(record["reward_terms"]),
-                reward=_float(record["reward"]), done=bool(record["done"]), frames=dense,
+                reward=_float(record["reward"]), **_ending(record), frames=dense,
                 wall_time_s=_float(record["wall_time_s"]),
             )
             for s in [record["before"], *record["frames"]]:
@@ -282,10 +139,25 @@ def _steps(result: Scan, episode_id: str, *, frames: bool) -> Iterator[StepRecor
         elif topic == TOPIC.ACTION:
             record = json.loads(message.data)
             actions[record["step"]] = {"json": record}
+        elif topic in _STEP_VIEWS:
+            continue  # for Foxglove; their sequence is the step's, not a sample's
         elif topic == TOPIC.VALUE_MAP and message.sequence in actions:
             actions[message.sequence]["value_map"] = msg.decode_image(message.data)
         elif message.sequence in samples:
             samples[message.sequence][topic] = message.data
+
+
+def _ending(record: Mapping[str, Any]) -> dict[str, Any]:
+    """terminated, truncated, reachable and info of a ``/metrics`` record.
+
+    Files recorded before these were written hold only ``done`` (the last step): it reads as
+    truncated, never terminated, every action reachable, no info.
+    """
+    if "terminated" not in record:
+        return {"terminated": False, "truncated": bool(record["done"]), "reachable": True,
+                "info": {}}
+    return {"terminated": bool(record["terminated"]), "truncated": bool(record["truncated"]),
+            "reachable": bool(record["reachable"]), "info": record.get("info") or {}}
 
 
 def _float(value: Any) -> float:

@@ -10,6 +10,7 @@ from mcap.writer import Writer
 
 from garmentfw.errors import RecordingError
 from garmentfw.record.reader import scan
+from garmentfw.validation import check_output_dir
 
 __all__ = ["Recovery", "recover"]
 
@@ -33,12 +34,17 @@ def recover(source: Path | str, output: Path | str) -> Recovery:
     The output is written to a temporary sibling and renamed, so a failed recovery leaves nothing.
 
     Raises:
-        RecordingError: ``source`` is not MCAP, has no complete chunk, or ``output`` is ``source``.
+        RecordingError: ``source`` is not MCAP, has no complete chunk, or ``output`` is ``source``,
+            a folder, or cannot be written.
+        ConfigError: ``output``'s folder cannot be created or written (under a file, ``/proc``).
 
     """
     source, output = Path(source), Path(output)
     if output.exists() and output.resolve() == source.resolve():
         raise RecordingError(f"{output}: recovering into the input file; choose another OUT path")
+    if output.is_dir():
+        raise RecordingError(f"{output} is a folder; give OUT as the path of the .mcap file to write")
+    check_output_dir(output.parent, what="the folder of OUT", hint="choose another OUT path")
     found = scan(source, allow_incomplete=True)
     if not found.messages:
         raise RecordingError(f"{source}: {found.problem or 'empty'}, and no complete chunk with "
@@ -65,6 +71,9 @@ def recover(source: Path | str, output: Path | str) -> Recovery:
                                    sequence=message.sequence)
             writer.finish()
         partial.replace(output)
+    except OSError as error:
+        raise RecordingError(f"{output}: cannot write the recovered file ({error.strerror or error}); "
+                             "choose another OUT path") from None
     finally:
         partial.unlink(missing_ok=True)
     return Recovery(output=output, chunks=found.chunks, messages=len(found.messages),

@@ -50,6 +50,8 @@ _CHANNELS = {
     TOPIC.KEYPOINTS: SCHEMA.IMAGE_ANNOTATIONS,
     TOPIC.KEYPOINTS_3D: SCHEMA.SCENE_UPDATE,
     TOPIC.ACTION: SCHEMA.ACTION,
+    TOPIC.ACTION_3D: SCHEMA.SCENE_UPDATE,
+    TOPIC.LOG: SCHEMA.LOG,
     TOPIC.VALUE_MAP: SCHEMA.RAW_IMAGE,
     TOPIC.METRICS: SCHEMA.METRICS,
 }
@@ -104,8 +106,9 @@ class McapSink:
             self._stream = open(self._path, "wb")  # noqa: SIM115 - closed in close()
         except OSError as error:
             raise RecordingError(f"cannot create {self._path}: {error.strerror}") from error
+        # data CRCs cover what chunk CRCs do not (header, metadata, message indexes)
         writer = Writer(self._stream, chunk_size=self.config.chunk_size_bytes,
-                        compression=_COMPRESSION[self.config.compression])
+                        compression=_COMPRESSION[self.config.compression], enable_data_crcs=True)
         writer.start(profile=RECORDING_PROFILE, library=f"garmentfw {garmentfw.__version__}")
         schema_ids: dict[str, int] = {}
         for topic, schema in _CHANNELS.items():
@@ -136,21 +139,32 @@ class McapSink:
         self._frames.append(frame)
 
     def write(self, step: StepRecord) -> None:
-        """Write the step's observations, action, frames and metrics; then end the chunk."""
+        """Write the step's observations, action, frames and metrics; then end the chunk.
+
+        An unreachable action is drawn red in ``/policy/action_3d`` and logged as a warning on
+        ``/log``; the episode's end (terminated or truncated) is logged there too.
+        """
         if self._writer is None:
             raise RecordingError("McapSink.write() before open(); open an episode first")
         if step.before is not self._last_after:
             before = self._observation(step.before, step.index)
         else:
             before = self._last_sample
-        self._action(step.action, step.index, before, step.before.sim_time_s)
+        self._action(step.action, step.index, before, step.before.sim_time_s,
+                     reachable=step.reachable)
         frames = self._frames or list(_decimate(step.frames, self.config.dense_rate_hz))
         frame_ids = [self._frame(f, step.index) for f in frames]
         after = self._observation(step.after, step.index)
+        if step.done:
+            end = "terminated (success condition)" if step.terminated else "truncated (step limit)"
+            t = self._log_time(step.after.sim_time_s)
+            self._add(TOPIC.LOG, step.index, t, msg.encode_log(f"step {step.index}: episode {end}", t))
         self._json(TOPIC.METRICS, step.index, step.after.sim_time_s, {
             "episode_id": step.episode_id, "step": step.index, "before": before, "after": after,
             "frames": frame_ids, "metrics": dict(step.metrics),
-            "reward_terms": dict(step.reward_terms), "reward": step.reward, "done": step.done,
+            "reward_terms": dict(step.reward_terms), "reward": step.reward,
+            "terminated": step.terminated, "truncated": step.truncated, "done": step.done,
+            "reachable": step.reachable, "info": _plain_info(step.info),
             "wall_time_s": step.wall_time_s,
         })
         self._frames = []
@@ -249,9 +263,10 @@ class McapSink:
                       msg.encode_image(frame.rgb, t, frame_id=msg.camera_frame_id()))
         return sample
 
-    def _action(self, action: PrimitiveAction, step: int, before: int, sim_time_s: float) -> None:
+    def _action(self, action: PrimitiveAction, step: int, before: int, sim_time_s: float, *,
+                reachable: bool) -> None:
         self._json(TOPIC.ACTION, step, sim_time_s, {
-            "step": step, "before": before, "primitive": str(action.kind),
+            "step": step, "before": before, "primitive": str(action.kind), "reachable": reachable,
             "picks_world": action.picks_world, "places_world": action.places_world,
             "picks_pixel": action.picks_pixel, "places_pixel": action.places_pixel,
             "arms": list(action.arms), "grasp_keypoints": list(action.grasp_keypoints),
@@ -259,6 +274,13 @@ class McapSink:
             "transform_index": action.transform_index, "value": action.value,
             "has_value_map": action.value_map is not None, "info": _plain_info(action.info),
         })
+        t = self._log_time(sim_time_s)
+        self._add(TOPIC.ACTION_3D, step, t, msg.encode_action_3d(
+            action.picks_world, action.places_world, t, reachable=reachable))
+        if not reachable:
+            self._add(TOPIC.LOG, step, t, msg.encode_log(
+                f"step {step}: {action.kind} unreachable: the arms could not follow its whole "
+                "trajectory", t, warning=True))
         if action.value_map is not None:
             t = self._log_time(sim_time_s)
             self._add(TOPIC.VALUE_MAP, step, t, msg.encode_image(

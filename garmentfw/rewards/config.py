@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from garmentfw.errors import ConfigError
+from garmentfw.validation import between, non_negative, positive, validate
 
 __all__ = ["CIKRewardConfig", "CoverageRewardConfig", "FunnelsRewardConfig"]
 
@@ -11,18 +14,24 @@ __all__ = ["CIKRewardConfig", "CoverageRewardConfig", "FunnelsRewardConfig"]
 class CIKRewardConfig:
     """APS-Net's factorised reward ``R_CIK = alpha R_C + beta R_I + (1 - alpha - beta) R_K``."""
 
-    alpha: float = 0.2
+    alpha: float = field(default=0.2, metadata=between(0, 1))
     """Weight of the coverage term ``R_C`` (the paper's best: 0.2)."""
-    beta: float = 0.4
+    beta: float = field(default=0.4, metadata=between(0, 1))
     """Weight of the IoU term ``R_I`` (the paper's best: 0.4)."""
     delta: bool = True
     """Return ``R_CIK(after) - R_CIK(before)`` (what the value net regresses), else
     ``R_CIK(after)``."""
-    keypoint_length_m: float = 0.0
+    keypoint_length_m: float = field(default=0.0, metadata=non_negative("m"))
     """Length that normalises the keypoint distance in ``R_K``, metres; 0 uses
     ``sqrt(flat area)`` of the garment."""
     clip_keypoint_term: bool = True
     """Clip ``R_K`` to [-1, 0] so that all three terms share a unit range."""
+
+    def __post_init__(self) -> None:
+        validate(self)
+        if self.alpha + self.beta > 1.0:  # the keypoint weight 1 - alpha - beta must not be negative
+            raise ConfigError(f"{type(self).__name__}: alpha + beta = {self.alpha + self.beta:g} is out "
+                              "of range: must be <= 1 (the keypoint term's weight is 1 - alpha - beta)")
 
 
 @dataclass
@@ -37,7 +46,10 @@ class CoverageRewardConfig:
 class FunnelsRewardConfig:
     """Cloth Funnels' factorised distance reward: the decrease of the weighted distance."""
 
-    deformable_weight: float = 0.65
+    deformable_weight: float = field(default=0.65, metadata=between(0, 1))
     """Weight of the deformable part; the rigid part gets ``1 - deformable_weight``."""
-    inlier_fraction: float = 0.3
+    inlier_fraction: float = field(default=0.3, metadata=positive())
     """Alignment inlier threshold as a fraction of ``sqrt(flat area)`` (dimensionless)."""
+
+    def __post_init__(self) -> None:
+        validate(self)

@@ -6,12 +6,36 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from garmentfw.core import EpisodeSink, Metric, Policy, Primitive, Reward, Simulator
 from garmentfw.errors import ConfigError
-from garmentfw.types import EpisodeMeta, Frame, Observation, PrimitiveKind, StepRecord, TaskSpec
+from garmentfw.types import (
+    Direction,
+    EpisodeMeta,
+    Frame,
+    Observation,
+    PrimitiveKind,
+    StepRecord,
+    TaskSpec,
+)
 
-__all__ = ["EpisodeResult", "measure", "run_episode"]
+__all__ = ["EpisodeResult", "Success", "measure", "plain", "run_episode"]
+
+
+@dataclass(frozen=True)
+class Success:
+    """The task's success condition: ``metric`` at least (or at most) ``threshold``."""
+
+    metric: str
+    threshold: float
+    direction: Direction = Direction.HIGHER
+
+    def __call__(self, values: Mapping[str, float]) -> bool:
+        """The condition holds for the metric ``values`` of a state."""
+        return self.metric in values and self.direction.reached(values[self.metric], self.threshold)
 
 
 @dataclass(frozen=True)
@@ -26,6 +50,23 @@ class EpisodeResult:
     wall_time_s: float
     recording: str | None = None
     extras: Mapping[str, float] = field(default_factory=dict)
+    terminated: bool = False
+    """The success condition ended the episode (before or at the step limit)."""
+    reachable: tuple[bool, ...] = ()
+    """Per step: the arms followed the whole trajectory."""
+
+
+def plain(value: Any) -> Any:
+    """``value`` with NumPy scalars and arrays, tuples and mappings made JSON-ready."""
+    if isinstance(value, Mapping):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
 
 
 def measure(metrics: Sequence[Metric], task: TaskSpec, observation: Observation) -> dict[str, float]:
@@ -48,8 +89,12 @@ def run_episode(
     episode_dir: Path | None = None,
     max_steps: int,
     dense: bool = False,
+    success: Success | None = None,
 ) -> EpisodeResult:
-    """Reset to ``meta.task``, then act, execute, measure and record ``max_steps`` times.
+    """Reset to ``meta.task``, then act, execute, measure and record up to ``max_steps`` times.
+
+    A step after which ``success`` holds is ``terminated`` and ends the episode; the last step
+    of an episode that never succeeds is ``truncated``.
 
     Args:
         sim: The simulator.
@@ -62,13 +107,15 @@ def run_episode(
         episode_dir: Folder the sink writes into (default: the working directory).
         max_steps: Number of decisions.
         dense: Send the frames sampled during each primitive to the sink.
+        success: The task's success condition (None: only the step limit ends an episode).
 
     """
     started = time.perf_counter()
     observation = sim.reset(meta.task)
     policy.reset(seed=meta.seed)
     initial = measure(metrics, meta.task, observation)
-    step_metrics, rewards, kinds = [], [], []
+    step_metrics, rewards, kinds, reachable = [], [], [], []
+    terminated = False
     frames: list[Frame] = []
 
     def on_frame(frame: Frame) -> None:
@@ -83,8 +130,10 @@ def run_episode(
             step_started = time.perf_counter()
             action = policy.act(observation)
             if action.kind not in primitives:
-                known = ", ".join(str(k) for k in primitives)
-                raise ConfigError(f"policy chose '{action.kind}' but the recipe configures only: {known}")
+                known = ", ".join(str(k) for k in primitives) or "none"
+                raise ConfigError(f"policy chose '{action.kind}' but the recipe's primitives are: "
+                                  f"{known}; add one to the recipe's defaults (- primitive@primitives."
+                                  f"{action.kind}: {action.kind})")
             frames.clear()
             result = primitives[action.kind].execute(
                 sim, action, on_frame=on_frame if dense else None
@@ -92,10 +141,12 @@ def run_episode(
             after = result.observation
             values = measure(metrics, meta.task, after)
             value, terms = reward(meta.task, observation, after) if reward else (0.0, {})
+            terminated = success is not None and success(values)
             step = StepRecord(
                 episode_id=meta.episode_id, index=index, before=observation, action=action,
                 after=after, metrics=values, reward_terms=dict(terms), reward=float(value),
-                done=index == max_steps - 1, frames=tuple(frames),
+                terminated=terminated, truncated=not terminated and index == max_steps - 1,
+                reachable=bool(result.reachable), info=plain(result.info), frames=tuple(frames),
                 wall_time_s=time.perf_counter() - step_started,
             )
             if sink is not None:
@@ -103,11 +154,15 @@ def run_episode(
             step_metrics.append(values)
             rewards.append(float(value))
             kinds.append(str(action.kind))
+            reachable.append(step.reachable)
             observation = after
+            if terminated:
+                break
     finally:
         recording = sink.close() if sink is not None else None
     return EpisodeResult(
         meta=meta, initial_metrics=initial, step_metrics=tuple(step_metrics), rewards=tuple(rewards),
         primitives=tuple(kinds), wall_time_s=time.perf_counter() - started,
-        recording=str(recording) if recording else None,
+        recording=str(recording) if recording else None, terminated=terminated,
+        reachable=tuple(reachable),
     )

@@ -7,18 +7,22 @@ import importlib.metadata
 import subprocess
 from pathlib import Path
 
-__all__ = ["git_revision", "versions"]
+__all__ = ["LIBRARIES", "git_revision", "versions"]
 
 
-@functools.cache
+LIBRARIES = ("numpy", "hydra-core", "mcap", "sapien", "torch", "lerobot", "numba")
+"""Key libraries whose versions a run records beside the plugins'."""
+
+
 def versions() -> dict[str, str]:
-    """Distribution -> version for the core, every loaded plugin and the key libraries."""
-    from garmentfw.hooks.manager import plugin_manager
+    """Distribution -> version for the core, every loaded plugin and the key libraries.
 
-    found = {"garmentfw": importlib.metadata.version("garmentfw")}
-    for _, dist in plugin_manager().list_plugin_distinfo():
-        found[dist.metadata["name"]] = dist.version
-    for name in ("numpy", "hydra-core", "mcap", "sapien", "torch", "lerobot", "numba"):
+    Not cached: the loaded plugins can change within a process (``hooks.manager.reset``).
+    """
+    from garmentfw.hooks.manager import plugin_distributions
+
+    found = {"garmentfw": importlib.metadata.version("garmentfw"), **plugin_distributions()}
+    for name in LIBRARIES:
         try:
             found[name] = importlib.metadata.version(name)
         except importlib.metadata.PackageNotFoundError:

@@ -1,31 +1,37 @@
-"""Runs a composed recipe: builds the components, runs the episodes, writes the run directory.
+"""Runs a composed recipe: plans the episodes, runs them (here or on workers), writes the run.
 
-A run directory holds ``config.yaml`` (resolved), ``run.json`` (seed, versions, git revision),
-``metrics.json`` (final-step results, per-step curves, best-of-episode labelled apart), the
+A run directory holds ``config.yaml`` (resolved), ``run.json`` (seed, versions, git revision,
+the task ids run, and the status), ``metrics.json`` (:mod:`garmentfw.rollout.summary`), the
 recorded episodes under ``episodes/`` and before/after pictures under ``snapshots/``.
+
+An ordered task set (a :class:`garmentfw.core.TaskSet`, e.g. ``task=stored``) is evaluated
+task by task in its order, each task once: ``episodes`` runs a prefix (None: all of them).
+A sampled task source draws the task of episode ``i`` from the stream ``(seed, i)``. Either
+way episode ``i`` is the same wherever it runs, so ``num_workers`` changes no number.
 """
 
 from __future__ import annotations
 
 import json
-import statistics
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from garmentfw.config import build
-from garmentfw.core import Policy, Primitive, Simulator, TaskSampler, seeded_rng
+from garmentfw.core import Policy, Primitive, Simulator, TaskSampler, TaskSet, seeded_rng
+from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
-from garmentfw.rollout.episode import EpisodeResult, run_episode
+from garmentfw.rollout.episode import EpisodeResult, Success, run_episode
 from garmentfw.rollout.provenance import git_revision, versions
+from garmentfw.rollout.rundir import mark_failed, mark_finished, prepare_run_dir, write_status
 from garmentfw.rollout.snapshots import SnapshotSink
-from garmentfw.types import EpisodeMeta, PrimitiveKind
+from garmentfw.rollout.summary import directions_of, summarize
+from garmentfw.types import Direction, EpisodeMeta, PrimitiveKind, TaskSpec
 
-__all__ = ["run_recipe", "summarize"]
+__all__ = ["EpisodeRunner", "plan_tasks", "run_recipe"]
 
 NONE = "none"
 
@@ -44,75 +50,117 @@ def _primitives(nodes: Mapping[str, Any]) -> dict[PrimitiveKind, Primitive]:
     return built
 
 
-def run_recipe(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
-    """Run every episode of a composed recipe into ``run_dir``; returns the metrics summary."""
-    run_dir.mkdir(parents=True, exist_ok=True)
-    resolved = {str(k): v for k, v in dict(OmegaConf.to_container(cfg, resolve=True)).items()}  # type: ignore[arg-type]
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    library_versions, revision = versions(), git_revision()
-    provenance = {"seed": int(cfg.seed), "versions": library_versions, "git_revision": revision}
-    (run_dir / "run.json").write_text(json.dumps(provenance, indent=2))
+def plan_tasks(sampler: TaskSampler, seed: int, episodes: int | None) -> list[TaskSpec]:
+    """The task of every episode: a task set's first ``episodes`` in order, else sampled.
 
-    sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, cfg.task)
-    sim: Simulator = build(ComponentKind.SIMULATOR, cfg.sim)
-    policy: Policy = build(ComponentKind.POLICY, cfg.policy)
-    primitives = _primitives(cfg.primitives)
-    metrics = [build(ComponentKind.METRIC, {"name": name}) for name in cfg.metrics]
-    reward = _optional(ComponentKind.REWARD, cfg.reward)
-    recorder = _optional(ComponentKind.SINK, cfg.recorder)
-    sink = SnapshotSink(recorder, run_dir / "snapshots") if cfg.snapshots else recorder
+    Raises:
+        ConfigError: More episodes than an ordered set holds.
 
-    results: list[EpisodeResult] = []
-    try:
-        for index in tqdm(range(int(cfg.episodes)), desc="episodes", unit="ep", disable=None):
-            task = sampler.sample(seeded_rng(int(cfg.seed), index))
-            meta = EpisodeMeta(
-                episode_id=f"episode_{index:04d}", task=task,
-                seed=int(seeded_rng(int(cfg.seed), index, 1).integers(2**31)),
-                config=resolved, versions=library_versions, git_revision=revision,
-            )
-            results.append(run_episode(
-                sim=sim, policy=policy, primitives=primitives, meta=meta, metrics=metrics,
-                reward=reward, sink=sink, episode_dir=run_dir / "episodes",
-                max_steps=int(cfg.max_steps), dense=bool(cfg.dense),
-            ))
-    finally:
-        sim.close()
-        finish = getattr(recorder, "finish", None)  # run-level sinks (a dataset) close here
+    """
+    if isinstance(sampler, TaskSet) and len(sampler) > 0:
+        size = len(sampler)
+        count = size if episodes is None else episodes
+        if count > size:
+            raise ConfigError(f"episodes = {count} exceeds the task set's {size} tasks; an "
+                              f"evaluation runs each task once: use episodes <= {size} "
+                              "(or episodes=null for all)")
+        return [sampler[i] for i in range(count)]
+    return [sampler.sample(seeded_rng(seed, i)) for i in range(1 if episodes is None else episodes)]
+
+
+class EpisodeRunner:
+    """The components of a recipe, built once, running episodes by index into ``run_dir``."""
+
+    def __init__(self, resolved: Mapping[str, Any], run_dir: Path) -> None:
+        """Build the simulator, policy, primitives, metrics, reward and sinks of ``resolved``."""
+        cfg = OmegaConf.create(dict(resolved))
+        self.run_dir = run_dir
+        self.resolved = dict(resolved)
+        self.max_steps, self.dense = int(cfg.max_steps), bool(cfg.dense)
+        self.sim: Simulator = build(ComponentKind.SIMULATOR, cfg.sim)
+        self.policy: Policy = build(ComponentKind.POLICY, cfg.policy)
+        self.primitives = _primitives(cfg.primitives)
+        self.metrics = [build(ComponentKind.METRIC, {"name": name}) for name in cfg.metrics]
+        self.directions = directions_of(self.metrics)
+        self.success = _success(cfg.success, self.directions)
+        self.reward = _optional(ComponentKind.REWARD, cfg.reward)
+        self.recorder = _optional(ComponentKind.SINK, cfg.recorder)
+        self.sink = (SnapshotSink(self.recorder, run_dir / "snapshots") if cfg.snapshots
+                     else self.recorder)
+        self.versions, self.revision = versions(), git_revision()
+
+    def run(self, index: int, task: TaskSpec, seed: int) -> EpisodeResult:
+        """Episode ``index`` of the run on ``task``, seeded from the run ``seed``."""
+        meta = EpisodeMeta(
+            episode_id=f"episode_{index:04d}", task=task,
+            seed=int(seeded_rng(seed, index, 1).integers(2**31)),
+            config=self.resolved, versions=self.versions, git_revision=self.revision,
+        )
+        return run_episode(
+            sim=self.sim, policy=self.policy, primitives=self.primitives, meta=meta,
+            metrics=self.metrics, reward=self.reward, sink=self.sink,
+            episode_dir=self.run_dir / "episodes", max_steps=self.max_steps, dense=self.dense,
+            success=self.success,
+        )
+
+    def close(self) -> None:
+        """Close the simulator and finish run-level sinks (a dataset)."""
+        self.sim.close()
+        finish = getattr(self.recorder, "finish", None)
         if callable(finish):
             finish()
-    summary = summarize(results)
-    (run_dir / "metrics.json").write_text(json.dumps(summary, indent=2))
+
+
+def _success(node: Any, directions: Mapping[str, Direction]) -> Success | None:
+    if node is None or not node.metric:
+        return None
+    if node.metric not in directions:
+        known = ", ".join(sorted(directions)) or "none"
+        raise ConfigError(f"success.metric = '{node.metric}' is not measured by the recipe's "
+                          f"metrics (they give: {known}); name one of them or set success.metric=''")
+    return Success(str(node.metric), float(node.threshold), directions[node.metric])
+
+
+def run_recipe(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Run every episode of a composed recipe into ``run_dir``; returns the metrics summary.
+
+    The run's ``run.json`` says ``running`` while it runs, then ``finished`` or ``failed``
+    (with the one-line error); nothing recorded before a failure is removed.
+    """
+    prepare_run_dir(run_dir)
+    resolved = {str(k): v for k, v in dict(OmegaConf.to_container(cfg, resolve=True)).items()}  # type: ignore[arg-type]
+    seed, workers = int(cfg.seed), int(cfg.num_workers)
+    provenance: dict[str, Any] = {"seed": seed, "versions": versions(),
+                                  "git_revision": git_revision(), "num_workers": workers}
+    write_status(run_dir, provenance, "running")
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    try:
+        sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, cfg.task)
+        tasks = plan_tasks(sampler, seed, None if cfg.episodes is None else int(cfg.episodes))
+        provenance["task_ids"] = [t.task_id for t in tasks]
+        write_status(run_dir, provenance, "running")
+        if workers > 1:
+            from garmentfw.rollout.workers import run_on_workers
+
+            results, directions = run_on_workers(resolved, run_dir, tasks, seed, workers,
+                                                 address=str(cfg.ray_address))
+        else:
+            results, directions = _run_here(resolved, run_dir, tasks, seed)
+        summary = summarize(results, directions, seed=seed)
+        (run_dir / "metrics.json").write_text(json.dumps(summary, indent=2))
+    except BaseException as error:
+        mark_failed(run_dir, provenance, error)
+        raise
+    mark_finished(run_dir, provenance)
     return summary
 
 
-def summarize(results: Sequence[EpisodeResult]) -> dict[str, Any]:
-    """Per-episode records plus the mean and standard deviation of each final metric.
-
-    Final-step values are the result; ``best_of_episode`` (the best state reached within an
-    episode, as Cloth Funnels reports) is a separate, labelled column.
-    """
-    episodes: list[dict[str, Any]] = []
-    for r in results:
-        final = dict(r.step_metrics[-1]) if r.step_metrics else dict(r.initial_metrics)
-        best = {k: max([r.initial_metrics.get(k, -np.inf)] + [m[k] for m in r.step_metrics])
-                for k in final}
-        episodes.append({
-            "episode_id": r.meta.episode_id, "task_id": r.meta.task.task_id, "seed": r.meta.seed,
-            "initial": dict(r.initial_metrics), "final": final, "best_of_episode": best,
-            "per_step": [dict(m) for m in r.step_metrics], "rewards": list(r.rewards),
-            "primitives": list(r.primitives), "wall_time_s": r.wall_time_s,
-            "recording": r.recording,
-        })
-    keys = sorted({k for e in episodes for k in e["final"]})
-
-    def stats(column: str, key: str) -> dict[str, float]:
-        values = [e[column][key] for e in episodes if key in e[column]]
-        std = statistics.pstdev(values) if len(values) > 1 else 0.0
-        return {"mean": float(np.mean(values)), "std": float(std), "n": len(values)}
-
-    return {
-        "episodes": episodes,
-        "final": {k: stats("final", k) for k in keys},
-        "best_of_episode": {k: stats("best_of_episode", k) for k in keys},
-    }
+def _run_here(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskSpec],
+              seed: int) -> tuple[list[EpisodeResult], dict[str, Direction]]:
+    runner = EpisodeRunner(resolved, run_dir)
+    try:
+        results = [runner.run(i, task, seed)
+                   for i, task in enumerate(tqdm(tasks, desc="episodes", unit="ep", disable=None))]
+    finally:
+        runner.close()
+    return results, dict(runner.directions)

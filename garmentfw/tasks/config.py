@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from garmentfw.validation import at_least, positive, validate
 
 __all__ = ["EasyTasksConfig", "GeneratedTasksConfig", "StoredTasksConfig"]
 
@@ -17,10 +19,13 @@ class GeneratedTasksConfig:
     """Shape region: ``train`` or ``test``."""
     difficulty: str = "hard"
     """``hard`` (dropped and crumpled) or ``easy`` (small perturbation of the flat pose)."""
-    num_tasks: int = 2000
-    """Number of distinct tasks drawn from (0: unbounded)."""
-    resolution_m: float = 0.02
+    num_tasks: int | None = field(default=None, metadata=at_least(0))
+    """Number of distinct tasks (None: the split's size, 2000 train or 50 test; 0: unbounded)."""
+    resolution_m: float = field(default=0.02, metadata=positive("m"))
     """Mesh resolution (target edge length), metres."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 @dataclass

@@ -22,6 +22,7 @@ __all__ = [
     "STIFFNESS",
     "TRAIN_SHAPES",
     "TRANSLATE_M",
+    "TRAIN_TASKS",
     "make_task",
     "task_seed",
 ]
@@ -42,6 +43,8 @@ EASY_ROTATION_RAD = math.radians(30.0)
 """Largest rotation of an easy task, radians (hard tasks: any rotation)."""
 TRAIN_SHAPES = 4000
 """Distinct training shapes a training task draws from."""
+TRAIN_TASKS = 2000
+"""Training tasks per category and difficulty (the paper's 2000)."""
 DIFFICULTIES = ("hard", "easy")
 """Known difficulties."""
 

@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
+from garmentfw.errors import ConfigError
 from garmentfw.tasks.config import GeneratedTasksConfig, StoredTasksConfig
-from garmentfw.tasks.generate import make_task
+from garmentfw.tasks.generate import TEST_SHAPES, TRAIN_TASKS, make_task
 from garmentfw.tasks.store import dataset_dir, load_task_set, set_name
 from garmentfw.types import TaskSpec
 
@@ -28,20 +29,26 @@ class GeneratedTaskSampler:
         self.config = config or GeneratedTasksConfig()
         make_task(self.config.category, self.config.split, 0, difficulty=self.config.difficulty,
                   resolution_m=self.config.resolution_m)
+        if self.config.split == "test" and len(self) > TEST_SHAPES:
+            raise ConfigError(f"task.num_tasks = {self.config.num_tasks} exceeds the test split's "
+                              f"{TEST_SHAPES} tasks; use at most {TEST_SHAPES} (or null for all)")
 
     def sample(self, rng: np.random.Generator) -> TaskSpec:
         """Draw one task; the same generator state gives the same task."""
-        return self.task(int(rng.integers(0, len(self) or _UNBOUNDED)))
+        return self[int(rng.integers(0, len(self) or _UNBOUNDED))]
 
-    def task(self, index: int) -> TaskSpec:
-        """The ``index``-th task."""
+    def __getitem__(self, index: int) -> TaskSpec:
+        """The ``index``-th task (evaluation order)."""
         c = self.config
         return make_task(c.category, c.split, index, difficulty=c.difficulty,
                          resolution_m=c.resolution_m)
 
     def __len__(self) -> int:
-        """Number of distinct tasks, 0 when unbounded."""
-        return max(0, int(self.config.num_tasks))
+        """Number of distinct tasks (the split's size when ``num_tasks`` is None), 0 when unbounded."""
+        c = self.config
+        if c.num_tasks is None:
+            return TEST_SHAPES if c.split == "test" else TRAIN_TASKS
+        return max(0, int(c.num_tasks))
 
 
 class StoredTaskSampler:

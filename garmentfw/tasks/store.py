@@ -10,8 +10,11 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import zipfile
+import zlib
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -79,31 +82,25 @@ def save_task_set(path: Path, tasks: Sequence[TaskSpec], positions: Sequence[np.
     return digest
 
 
+_REGENERATE = "regenerate it with `python -m garmentfw_sapien_cloth.solver.testsets`"
+
+
 def load_task_set(path: Path, *, verify: bool = True) -> list[TaskSpec]:
     """Load a stored task set as TaskSpecs with ``initial_positions`` set.
 
     Raises:
-        ConfigError: Missing file, checksum mismatch (a corrupt or edited file; restore it from
-            version control or regenerate it with ``python -m garmentfw_sapien_cloth.solver.testsets``),
-            or a file whose meshes no longer match the garment templates.
+        ConfigError: Missing file, missing checksum file or entry, checksum mismatch (a corrupt
+            or edited file; restore it from version control or regenerate it with
+            ``python -m garmentfw_sapien_cloth.solver.testsets``), an archive that cannot be
+            read, or a file whose meshes no longer match the garment templates.
 
     """
     path = Path(path)
-    if not path.exists():
-        raise ConfigError(f"task set {path.name} not found in {path.parent.name}/; "
-                          "regenerate it with `python -m garmentfw_sapien_cloth.solver.testsets`")
+    if not path.is_file():
+        raise ConfigError(f"task set {path.resolve()} not found; {_REGENERATE}")
     if verify:
-        sums_path = path.parent / CHECKSUMS
-        sums = json.loads(sums_path.read_text()) if sums_path.exists() else {}
-        expected, actual = sums.get(path.name), sha256(path)
-        if expected != actual:
-            raise ConfigError(
-                f"checksum mismatch for task set {path.name}: expected {expected}, got "
-                f"{actual[:16]}...; the file is corrupt or was edited: restore it from version "
-                "control or regenerate it with `python -m garmentfw_sapien_cloth.solver.testsets`")
-    with np.load(path) as data:
-        meta = json.loads(bytes(data["meta"]).decode())
-        counts, quantised = data["counts"], data["positions"]
+        _verify(path)
+    meta, counts, quantised = _read(path)
     offsets = np.concatenate([[0], np.cumsum(counts)])
     tasks = []
     for k, index in enumerate(meta["indices"]):
@@ -114,8 +111,53 @@ def load_task_set(path: Path, *, verify: bool = True) -> list[TaskSpec]:
         from garmentfw.garments import build_mesh
 
         if build_mesh(task.garment).particle_count != len(pos):
-            raise ConfigError(f"task set {path.name}: task {task.task_id} has {len(pos)} "
-                              "particles but its template builds a different mesh; regenerate "
-                              "the set with `python -m garmentfw_sapien_cloth.solver.testsets`")
+            raise ConfigError(f"task set {path}: task {task.task_id} has {len(pos)} particles "
+                              f"but its template builds a different mesh; {_REGENERATE}")
         tasks.append(dataclasses.replace(task, initial_positions=pos))
     return tasks
+
+
+def _verify(path: Path) -> None:
+    """Compare the file's SHA-256 with its entry in ``checksums.json`` beside it."""
+    sums_path = path.parent / CHECKSUMS
+    if not sums_path.is_file():
+        raise ConfigError(f"task set {path}: the checksum file {sums_path} is missing; restore it "
+                          f"from version control or {_REGENERATE}")
+    try:
+        sums = json.loads(sums_path.read_text())
+    except (ValueError, UnicodeDecodeError) as error:
+        raise ConfigError(f"checksum file {sums_path} is not valid JSON ({error}); restore it "
+                          f"from version control or {_REGENERATE}") from error
+    expected, actual = sums.get(path.name) if isinstance(sums, dict) else None, sha256(path)
+    if expected is None:
+        raise ConfigError(f"task set {path}: no checksum for {path.name} in {sums_path}; "
+                          f"restore the file from version control or {_REGENERATE}")
+    if expected != actual:
+        raise ConfigError(
+            f"checksum mismatch for task set {path}: expected {str(expected)[:16]}..., got "
+            f"{actual[:16]}...; the file is corrupt or was edited: restore it from version "
+            f"control or {_REGENERATE}")
+
+
+_META_FIELDS = frozenset({"category", "split", "difficulty", "resolution_m", "indices", "quantum_m"})
+
+
+def _read(path: Path) -> tuple[dict[str, Any], np.ndarray, np.ndarray]:
+    """The metadata, per-task particle counts and quantised positions of a task set file."""
+    try:
+        with np.load(path) as data:
+            meta = json.loads(bytes(data["meta"]).decode())
+            counts, quantised = data["counts"], data["positions"]
+        if not isinstance(meta, dict) or meta.get("format") != _FORMAT:
+            raise ValueError(f"format {meta.get('format') if isinstance(meta, dict) else meta!r}"
+                             f" is not {_FORMAT}")
+        missing = sorted(_META_FIELDS - set(meta))
+        if missing:
+            raise ValueError(f"no {', '.join(missing)} in its metadata")
+        if int(np.sum(counts)) != len(quantised) or len(counts) != len(meta["indices"]):
+            raise ValueError("the particle counts do not match the positions")
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, zlib.error) as error:
+        raise ConfigError(f"task set {path} is corrupt, its archive cannot be read "
+                          f"({type(error).__name__}: {error}); restore it from version control or "
+                          f"{_REGENERATE}") from error
+    return meta, counts, quantised

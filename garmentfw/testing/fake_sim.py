@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
@@ -28,6 +28,7 @@ from garmentfw.types import (
     PrivilegedState,
     TaskSpec,
 )
+from garmentfw.validation import at_least, positive, validate
 
 __all__ = ["FakeSimulator", "FakeSimulatorConfig", "FakeTaskSampler", "FakeTaskSamplerConfig"]
 
@@ -39,22 +40,25 @@ _TABLE_RGB = (90, 90, 90)
 class FakeSimulatorConfig:
     """Settings of the fake simulator."""
 
-    width_m: float = 0.5
+    width_m: float = field(default=0.5, metadata=positive("m"))
     """Cloth width along x, metres."""
-    length_m: float = 0.4
+    length_m: float = field(default=0.4, metadata=positive("m"))
     """Cloth length along y, metres."""
-    spacing_m: float = 0.025
+    spacing_m: float = field(default=0.025, metadata=positive("m"))
     """Particle spacing, metres."""
-    image_size: int = 128
+    image_size: int = field(default=128, metadata=at_least(1, "pixels"))
     """Observation width and height, pixels."""
-    camera_height_m: float = 2.0
+    camera_height_m: float = field(default=2.0, metadata=positive("m"))
     """Camera height above the table, metres."""
-    grasp_radius_m: float = 0.03
+    grasp_radius_m: float = field(default=0.03, metadata=positive("m"))
     """Particles within this horizontal distance of a grasp point are attached, metres."""
-    falloff_m: float = 0.08
+    falloff_m: float = field(default=0.08, metadata=positive("m"))
     """Rest distance over which free particles follow a gripper, metres."""
-    frame_interval_s: float = 0.1
+    frame_interval_s: float = field(default=0.1, metadata=positive("s"))
     """Simulated time between dense frames, seconds."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 class FakeSimulator:
@@ -226,10 +230,13 @@ class FakeSimulator:
 class FakeTaskSamplerConfig:
     """Settings of the fake task sampler."""
 
-    count: int = 10
+    count: int = field(default=10, metadata=at_least(1))
     """Number of distinct tasks; task i has seed ``base_seed + i``."""
-    base_seed: int = 0
+    base_seed: int = field(default=0, metadata=at_least(0))
     """Seed of the first task."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 class FakeTaskSampler:
@@ -243,7 +250,10 @@ class FakeTaskSampler:
 
     def sample(self, rng: np.random.Generator) -> TaskSpec:
         """One of the ``count`` tasks, chosen by ``rng``."""
-        index = int(rng.integers(self.config.count))
+        return self[int(rng.integers(self.config.count))]
+
+    def __getitem__(self, index: int) -> TaskSpec:
+        """Task ``index`` (evaluation order)."""
         seed = self.config.base_seed + index
         garment = GarmentSpec(category=GarmentCategory.TOWEL, shape_id=f"fake/towel/{index:04d}")
         return TaskSpec(task_id=f"fake/{index:04d}", seed=seed, garment=garment)

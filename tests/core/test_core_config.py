@@ -122,7 +122,8 @@ def test_component_fields_are_overridable_and_validated(recipes):
     [
         ("policy=no_such_policy", "unknown policy 'no_such_policy'; known policies: "),
         ("primitives.pick_place.pul_m=3", "'pul_m' is not a field of primitives.pick_place"),
-        ("primitives.pick_place.pull_m=abc", "cannot apply override 'primitives.pick_place.pull_m'"),
+        ("primitives.pick_place.pull_m=abc",
+         "primitives.pick_place.pull_m = 'abc' is not a number (in the override primitives.pick_place.pull_m=abc)"),
         ("seeed=3", "'seeed' is not a key of recipe 'config'"),
         ("policy=", "'policy=' names no policy; known policies: "),
         ("=3", "malformed override"),
@@ -138,7 +139,7 @@ def test_bad_overrides_give_one_line(recipes, override, expected):
 
 def test_broken_recipe_file_gives_one_line(recipes):
     (recipes / "recipes" / "broken.yaml").write_text("defaults: [sim: {\n")
-    with pytest.raises(ConfigError, match="recipe 'broken' is not valid YAML") as caught:
+    with pytest.raises(ConfigError, match=r"recipes/broken.yaml, line 2 is not valid YAML") as caught:
         compose_recipe("broken", [])
     assert "\n" not in str(caught.value)
 

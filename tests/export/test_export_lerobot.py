@@ -17,8 +17,11 @@ from garmentfw.keys import (
     ACTION,
     ACTION_NAMES,
     NEXT_DONE,
+    NEXT_REACHABLE,
     NEXT_REWARD,
     NEXT_SUCCESS,
+    NEXT_TERMINATED,
+    NEXT_TRUNCATED,
     OBS_DEPTH,
     OBS_IMAGE_TOP,
     OBS_STATE,
@@ -45,19 +48,33 @@ def _record(episode, directory):
     return sink.close()
 
 
+def _with_endings(episode, *, unreachable, terminated):
+    """``episode`` with the step ``unreachable`` (None: none) and a success at its last step."""
+    steps = [dataclasses.replace(s, reachable=s.index != unreachable) for s in episode.steps]
+    if terminated:
+        steps[-1] = dataclasses.replace(steps[-1], terminated=True, truncated=False)
+    return dataclasses.replace(episode, steps=tuple(steps))
+
+
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
+    """Two episodes: ep-0 truncated by the step limit with step 1 unreachable; ep-1 terminated."""
     run = tmp_path_factory.mktemp("run")
     for k in range(2):
-        _record(demo_episode(steps=3 + k, seed=k, dense=False, episode_id=f"ep-{k}"),
+        episode = demo_episode(steps=3 + k, seed=k, dense=False, episode_id=f"ep-{k}")
+        _record(_with_endings(episode, unreachable=1 if k == 0 else None, terminated=k == 1),
                 run / "episodes")
     return run
 
 
-def _load(root):
+def _load(root, **kwargs):
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    return LeRobotDataset(REPO, root=root, video_backend="pyav")
+    return LeRobotDataset(REPO, root=root, video_backend="pyav", **kwargs)
+
+
+def _flag(item, key):
+    return bool(item[key].item())
 
 
 def _image(item):
@@ -72,8 +89,11 @@ def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, c
     assert (info["codebase_version"], info["fps"], info["total_episodes"],
             info["total_frames"]) == ("v3.0", 1, 2, 7)
     assert info["features"][ACTION]["names"] == ACTION_NAMES
+    assert info["features"][OBS_DEPTH]["dtype"] == "image"
+    assert info["features"][OBS_DEPTH]["info"] == {"is_depth_map": True, "depth_unit": "m"}
     assert [p.name for p in tmp_path.glob(".*")] == []  # no partial folder left
-    dataset = _load(root)
+    dataset = _load(root, depth_output_unit="m")
+    millimetres = _load(root)  # lerobot's default unit for depth
     assert len(dataset) == 7
     index = 0
     for path in sorted((run_dir / "episodes").glob("*.mcap")):
@@ -83,14 +103,29 @@ def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, c
             assert int(item["episode_index"]) == int(path.stem[-1])
             assert item["task"] == "unfold the towel"
             assert np.array_equal(_image(item), step.before.rgb)
-            assert np.array_equal(item[OBS_DEPTH].numpy()[..., 0], step.before.depth)
+            depth = item[OBS_DEPTH].numpy()
+            assert depth.shape == (1, 128, 128) and depth.dtype == np.float32
+            assert np.array_equal(depth[0], step.before.depth)  # metres, bit for bit
+            depth_mm = millimetres[index][OBS_DEPTH].numpy()[0]
+            assert np.abs(depth_mm - 1000.0 * step.before.depth).max() < 1e-3
             assert np.array_equal(item[OBS_STATE].numpy(), np.zeros(12, np.float32))
             assert np.array_equal(item[ACTION].numpy(), action_vector(step.action))
             assert float(item[NEXT_REWARD]) == np.float32(step.reward)
-            assert bool(item[NEXT_DONE]) == step.done
-            assert bool(item[NEXT_SUCCESS]) == (step.metrics["coverage"] >= 0.9)
+            assert _flag(item, NEXT_DONE) == step.done
+            assert _flag(item, NEXT_TERMINATED) == step.terminated
+            assert _flag(item, NEXT_TRUNCATED) == step.truncated
+            assert _flag(item, NEXT_REACHABLE) == step.reachable
+            assert _flag(item, NEXT_SUCCESS) == (step.metrics["coverage"] >= 0.9)
             index += 1
     assert index == 7
+    flags = {key: [_flag(dataset[i], key) for i in range(7)]
+             for key in (NEXT_DONE, NEXT_TERMINATED, NEXT_TRUNCATED, NEXT_REACHABLE)}
+    assert flags == {  # ep-0: 3 steps, truncated, step 1 unreachable; ep-1: 4 steps, terminated
+        NEXT_DONE: [False, False, True, False, False, False, True],
+        NEXT_TERMINATED: [False] * 6 + [True],
+        NEXT_TRUNCATED: [False, False, True] + [False] * 4,
+        NEXT_REACHABLE: [True, False] + [True] * 5,
+    }
 
 
 def test_action_vector_layout():
@@ -132,7 +167,7 @@ def test_failed_export_leaves_nothing(run_dir, tmp_path, capsys):
 
 
 def test_dense_frames_and_videos(tmp_path):
-    episode = demo_episode(steps=2, seed=1)
+    episode = _with_endings(demo_episode(steps=2, seed=1), unreachable=0, terminated=False)
     rng = np.random.default_rng(0)
     steps = tuple(dataclasses.replace(s, frames=tuple(
         dataclasses.replace(f, rgb=rng.integers(0, 255, (128, 128, 3), dtype=np.uint8))
@@ -148,7 +183,14 @@ def test_dense_frames_and_videos(tmp_path):
     rewards = [float(dataset[i][NEXT_REWARD]) for i in range(8)]
     assert rewards[:3] == [0.0, 0.0, 0.0]
     assert rewards[3] == pytest.approx(steps[0].reward)
-    assert [bool(dataset[i][NEXT_DONE]) for i in range(8)] == [False] * 7 + [True]
+    assert [_flag(dataset[i], NEXT_DONE) for i in range(8)] == [False] * 7 + [True]
+    assert [_flag(dataset[i], NEXT_TRUNCATED) for i in range(8)] == [False] * 7 + [True]
+    # the unreachable first primitive: every one of its frames says so
+    assert [_flag(dataset[i], NEXT_REACHABLE) for i in range(8)] == [False] * 4 + [True] * 4
+    info_depth = info["features"][OBS_DEPTH]
+    assert (info_depth["dtype"], info_depth["info"]["is_depth_map"]) == ("image", True)
+    assert np.array_equal(_load(tmp_path / REPO, depth_output_unit="m")[5][OBS_DEPTH].numpy()[0],
+                          steps[1].before.depth)  # dense frames carry the decision's depth
     decision = _image(dataset[4])
     assert np.abs(decision - steps[1].before.rgb).mean() < 6.0  # AV1 is lossy
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+import json
 import math
 import shutil
 from pathlib import Path
@@ -27,6 +29,7 @@ from garmentfw.tasks import (
     make_task,
     set_name,
 )
+from garmentfw.tasks.store import sha256
 
 CATEGORIES = ("long_sleeve", "pants", "skirt", "tshirt", "towel")
 
@@ -86,8 +89,66 @@ def test_garments_stored_set_checksum_mismatch(tmp_path: Path) -> None:
     (tmp_path / src.name).write_bytes(bytes(data))
     with pytest.raises(ConfigError, match="checksum mismatch"):
         load_task_set(tmp_path / src.name)
-    with pytest.raises(ConfigError, match="not found"):
-        load_task_set(tmp_path / "nope.npz")
+
+
+def _stored_copy(tmp_path: Path, data: bytes) -> Path:
+    """A towel task set holding ``data``, with a checksum file that matches it."""
+    path = tmp_path / set_name("towel")
+    path.write_bytes(data)
+    (tmp_path / "checksums.json").write_text(json.dumps({path.name: sha256(path)}))
+    return path
+
+
+def _one_line(error: pytest.ExceptionInfo[ConfigError]) -> str:
+    message = str(error.value)
+    assert "\n" not in message and "python -m garmentfw_sapien_cloth.solver.testsets" in message
+    return message
+
+
+@pytest.mark.parametrize("damage", ["truncated", "flipped", "not_zip", "no_positions"])
+def test_garments_stored_set_corrupt_archive_with_matching_checksum(tmp_path: Path,
+                                                                    damage: str) -> None:
+    good = (dataset_dir() / set_name("towel")).read_bytes()
+    if damage == "truncated":
+        data = good[: len(good) // 2]
+    elif damage == "flipped":  # inside the compressed positions: zlib's own check fails
+        data = bytearray(good)
+        data[len(data) // 2] ^= 0xFF
+        data = bytes(data)
+    elif damage == "not_zip":
+        data = b"not a zip archive at all\n" * 10
+    else:
+        buffer = io.BytesIO()
+        with np.load(io.BytesIO(good)) as arrays:
+            np.savez_compressed(buffer, meta=arrays["meta"], counts=arrays["counts"])
+        data = buffer.getvalue()
+    path = _stored_copy(tmp_path, data)
+    with pytest.raises(ConfigError) as caught:
+        load_task_set(path)
+    message = _one_line(caught)
+    assert message.startswith(f"task set {path} is corrupt, its archive cannot be read")
+
+
+def test_garments_stored_set_missing_file_or_checksums(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError) as caught:
+        load_task_set(tmp_path / "sets" / "nope.npz")
+    assert _one_line(caught).startswith(f"task set {(tmp_path / 'sets' / 'nope.npz').resolve()} "
+                                        "not found;")
+    path = tmp_path / set_name("towel")
+    shutil.copy(dataset_dir() / path.name, path)
+    with pytest.raises(ConfigError) as caught:
+        load_task_set(path)
+    message = _one_line(caught)
+    assert f"the checksum file {tmp_path / 'checksums.json'} is missing" in message
+    assert "None" not in message
+    (tmp_path / "checksums.json").write_text(json.dumps({"other.npz": "0" * 64}))
+    with pytest.raises(ConfigError) as caught:
+        load_task_set(path)
+    assert f"no checksum for {path.name} in {tmp_path / 'checksums.json'}" in _one_line(caught)
+    (tmp_path / "checksums.json").write_text("{not json")
+    with pytest.raises(ConfigError, match="is not valid JSON"):
+        load_task_set(path)
+    assert len(load_task_set(path, verify=False)) == 50
 
 
 def test_garments_initial_state_cache(tmp_path: Path) -> None:

@@ -4,16 +4,20 @@ from __future__ import annotations
 
 import os
 import signal
+import struct
 import subprocess
 import sys
 import textwrap
 
+import numpy as np
 import pytest
+from mcap.reader import make_reader
 from mcap.writer import Writer
 
 from garmentfw.cli.main import main
 from garmentfw.errors import RecordingError
 from garmentfw.record.compare import step_differences
+from garmentfw.record.config import McapSinkConfig
 from garmentfw.record.demo import demo_episode
 from garmentfw.record.reader import read_episode, scan
 from garmentfw.record.recover import recover
@@ -163,3 +167,84 @@ def test_inspect_prints_topics_counts_duration_and_metadata(tmp_path, capsys, ep
     line = next(x for x in out.splitlines() if "/camera/top/rgb" in x)
     assert line.split()[1] == "3"
     assert f"garmentfw.episode.task_id: {episode.meta.task.task_id}" in out
+
+
+def _finished(episode, directory, config=None):
+    sink = McapSink(config)
+    sink.open(episode.meta, directory)
+    for step in episode.steps[:3]:
+        sink.write(step)
+    return sink.close()
+
+
+def _flipped(path, offset, name, mask=0xFF):
+    data = bytearray(path.read_bytes())
+    data[offset] ^= mask
+    out = path.with_name(name)
+    out.write_bytes(bytes(data))
+    return out
+
+
+def _layout(path):
+    """The summary and the footer's summary start offset."""
+    with path.open("rb") as stream:
+        summary = make_reader(stream).get_summary()
+    data = path.read_bytes()
+    (summary_start,) = struct.unpack_from("<Q", data, len(data) - 37 + 9)
+    return summary, summary_start
+
+
+def test_a_clean_file_passes_every_check(tmp_path, episode):
+    found = scan(_finished(episode, tmp_path))
+    assert found.complete and found.problem == ""
+    assert found.checks == [f"{found.chunks} chunk CRCs", "data section CRC", "summary CRC"]
+
+
+def test_a_flipped_byte_in_the_summary_is_reported_as_the_summary(tmp_path, episode, capsys):
+    path = _finished(episode, tmp_path)
+    summary_start = _layout(path)[1]
+    footer_start = path.stat().st_size - 37
+    assert 0 < summary_start < footer_start
+    # every byte of the summary is covered, whichever record it hits (lengths, ids, counts)
+    offsets = np.linspace(summary_start, footer_start - 1, 25).astype(int)
+    for k, offset in enumerate(offsets):
+        damaged = _flipped(path, int(offset), f"summary-{k}.mcap")
+        found = scan(damaged, allow_incomplete=True)
+        assert "summary section" in found.problem, (offset, found.problem)
+        assert not found.complete
+    for k, offset in enumerate(range(footer_start, footer_start + 29, 4)):  # the footer record
+        found = scan(_flipped(path, offset, f"footer-{k}.mcap"), allow_incomplete=True)
+        assert "summary section" in found.problem or "footer" in found.problem, found.problem
+        assert found.problem.startswith("corrupt: ")
+    error = _error_line(capsys, ["inspect", str(damaged)])
+    assert f"the summary section (bytes {summary_start}-{footer_start})" in error
+    assert "data section is intact" in error and "--recover" in error
+    # the data is intact: recovery rebuilds the summary and keeps every step
+    assert main(["inspect", "--recover", str(damaged), str(tmp_path / "fixed.mcap")]) == 0
+    fixed = read_episode(tmp_path / "fixed.mcap")
+    assert fixed.complete and len(fixed.steps) == 3
+    for original, back in zip(episode.steps, fixed.steps, strict=False):
+        assert step_differences(original, back) == []
+
+
+def test_a_crc_error_gives_the_offset_of_the_damaged_chunk(tmp_path, episode, capsys):
+    path = _finished(episode, tmp_path, McapSinkConfig(compression="none"))
+    summary, _ = _layout(path)
+    chunk = sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset)[1]
+    middle = chunk.chunk_start_offset + chunk.chunk_length // 2
+    damaged = _flipped(path, middle, "chunk.mcap")
+    error = _error_line(capsys, ["inspect", str(damaged)])
+    assert f"CRC mismatch in the chunk at byte {chunk.chunk_start_offset} (chunk 2 " in error
+    found = scan(damaged, allow_incomplete=True)
+    assert found.chunks == 1  # the chunk before the damaged one is kept
+    assert len(read_episode(damaged, allow_incomplete=True).steps) == 0  # step 0 spans chunk 2
+
+
+def test_a_flipped_byte_outside_the_chunks_fails_the_data_section_crc(tmp_path, episode):
+    path = _finished(episode, tmp_path)
+    data = path.read_bytes()
+    offset = data.index(b'"task_id"')  # in the metadata record; a valid UTF-8 change
+    found = scan(_flipped(path, offset + 2, "metadata.mcap", mask=0x01), allow_incomplete=True)
+    assert found.problem.startswith("corrupt: the data section fails its CRC")
+    with pytest.raises(RecordingError, match="data section fails its CRC"):
+        read_episode(tmp_path / "metadata.mcap")

@@ -14,6 +14,7 @@ from mcap_protobuf.decoder import DecoderFactory
 
 from garmentfw import registry
 from garmentfw.keys import SCHEMA, TOPIC
+from garmentfw.record import messages as msg
 from garmentfw.record.compare import step_differences
 from garmentfw.record.config import McapSinkConfig
 from garmentfw.record.demo import demo_episode
@@ -84,6 +85,7 @@ def test_schema_names_are_foxglove_and_decode_from_the_embedded_schemas(episode,
         TOPIC.CALIBRATION: "foxglove.CameraCalibration", TOPIC.PARTICLES: "foxglove.PointCloud",
         TOPIC.TF: "foxglove.FrameTransforms", TOPIC.JOINT_STATES: "foxglove.JointStates",
         TOPIC.KEYPOINTS: "foxglove.ImageAnnotations", TOPIC.KEYPOINTS_3D: "foxglove.SceneUpdate",
+        TOPIC.ACTION_3D: "foxglove.SceneUpdate", TOPIC.LOG: "foxglove.Log",
     }
     for topic, name in expected.items():
         assert schema_of[topic].name == name
@@ -180,3 +182,81 @@ def test_schema_constants_match_the_protobuf_classes():
     for name, cls in PROTOBUF_CLASSES.items():
         assert cls.DESCRIPTOR.full_name == name
     assert SCHEMA.RAW_IMAGE == "foxglove.RawImage"
+
+
+def _ended_with_an_unreachable_step(episode):
+    """The demo with step 1 unreachable (with the primitive's info) and success at the last."""
+    steps = list(episode.steps)
+    steps[1] = dataclasses.replace(steps[1], reachable=False, truncated=False,
+                                   info={"grasped": 12, "wall_s": 0.25, "arm": "left",
+                                         "limits": [1, 2]})
+    steps[-1] = dataclasses.replace(steps[-1], terminated=True, truncated=False)
+    return dataclasses.replace(episode, steps=tuple(steps))
+
+
+def test_terminated_truncated_reachable_and_info_survive(episode, tmp_path):
+    ended = _ended_with_an_unreachable_step(episode)
+    loaded = read_episode(record(ended, tmp_path))
+    assert [s.reachable for s in loaded.steps] == [True, False, True, True]
+    assert [(s.terminated, s.truncated, s.done) for s in loaded.steps] == [
+        (False, False, False)] * 3 + [(True, False, True)]
+    assert dict(loaded.steps[1].info) == {"grasped": 12, "wall_s": 0.25, "arm": "left",
+                                          "limits": [1, 2]}
+    assert dict(loaded.steps[0].info) == {}
+    for original, back in zip(ended.steps, loaded.steps, strict=True):
+        assert step_differences(original, back) == []
+    # each new field is compared: flipping one is reported by name
+    flipped = dataclasses.replace(loaded.steps[1], reachable=True, terminated=True,
+                                  info={"grasped": 13})
+    assert step_differences(ended.steps[1], flipped) == [
+        "step.terminated", "step.reachable", "step.info"]
+    truncated = read_episode(record(episode, tmp_path / "plain"))
+    assert [(s.terminated, s.truncated) for s in truncated.steps][-1] == (False, True)
+
+
+def test_an_unreachable_action_shows_in_foxglove(episode, tmp_path):
+    found = scan(record(_ended_with_an_unreachable_step(episode), tmp_path))
+    logs = [(m.sequence, *msg.decode_log(m.data)) for m in found.messages
+            if found.topic(m) == TOPIC.LOG]
+    assert logs == [
+        (1, True, "step 1: pick_place unreachable: the arms could not follow its whole trajectory"),
+        (3, False, "step 3: episode terminated (success condition)"),
+    ]
+    from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+
+    markers = {m.sequence: SceneUpdate.FromString(m.data).entities[0] for m in found.messages
+               if found.topic(m) == TOPIC.ACTION_3D}
+    assert sorted(markers) == [0, 1, 2, 3]
+    reachable, unreachable = markers[0], markers[1]
+    assert (len(reachable.spheres), len(reachable.cubes), len(reachable.texts)) == (2, 0, 0)
+    assert (len(unreachable.spheres), len(unreachable.cubes)) == (1, 1)
+    assert [t.text for t in unreachable.texts] == ["unreachable"]
+    assert unreachable.spheres[0].color.r > 0.9 > 0.2 > unreachable.spheres[0].color.g
+    assert reachable.spheres[0].color.g > 0.7 > 0.2 > reachable.spheres[0].color.r
+    pick = episode.steps[1].action.picks_world[0]
+    position = unreachable.spheres[0].pose.position
+    assert np.allclose([position.x, position.y, position.z], pick)
+    metrics = [json.loads(m.data) for m in found.messages if found.topic(m) == TOPIC.METRICS]
+    assert [m["reachable"] for m in metrics] == [True, False, True, True]
+    actions = [json.loads(m.data) for m in found.messages if found.topic(m) == TOPIC.ACTION]
+    assert [a["reachable"] for a in actions] == [True, False, True, True]
+
+
+class _OldSink(McapSink):
+    """Writes ``/metrics`` as files recorded before terminated/truncated/reachable/info did."""
+
+    def _json(self, topic, sequence, sim_time_s, value):
+        if topic == TOPIC.METRICS:
+            value = {k: v for k, v in value.items()
+                     if k not in ("terminated", "truncated", "reachable", "info")}
+        super()._json(topic, sequence, sim_time_s, value)
+
+
+def test_files_recorded_with_done_only_still_read(episode, tmp_path):
+    sink = _OldSink()
+    sink.open(episode.meta, tmp_path)
+    for step in _ended_with_an_unreachable_step(episode).steps:
+        sink.write(step)
+    steps = read_episode(sink.close()).steps
+    assert [(s.terminated, s.truncated, s.reachable, dict(s.info)) for s in steps] == [
+        (False, False, True, {})] * 3 + [(False, True, True, {})]

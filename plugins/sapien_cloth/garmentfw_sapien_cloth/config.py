@@ -6,6 +6,8 @@ import enum
 import math
 from dataclasses import dataclass, field
 
+from garmentfw.validation import at_least, between, non_negative, positive, validate
+
 __all__ = ["ArmsConfig", "CameraConfig", "ClothLookConfig", "SapienClothConfig", "UnreachableMode"]
 
 
@@ -22,49 +24,60 @@ class UnreachableMode(enum.StrEnum):
 class CameraConfig:
     """A top-down pinhole camera above the table."""
 
-    width: int = 128
+    width: int = field(default=128, metadata=at_least(1, "pixels"))
     """Image width, pixels."""
-    height: int = 128
+    height: int = field(default=128, metadata=at_least(1, "pixels"))
     """Image height, pixels."""
-    height_m: float = 2.0
+    height_m: float = field(default=2.0, metadata=positive("m"))
     """Height of the optical centre above the table top, metres (Cloth Funnels: 2 m)."""
-    fovy_rad: float = math.radians(39.6)
+    fovy_rad: float = field(
+        default=math.radians(39.6), metadata=between(0, math.pi, "rad", low_open=True, high_open=True)
+    )
     """Vertical field of view, radians (Cloth Funnels: 39.6 deg)."""
     offset_xy_m: tuple[float, float] = (0.0, 0.0)
     """Horizontal position of the optical centre, metres."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 @dataclass
 class ArmsConfig:
     """The two UR5 arms facing each other across the table."""
 
-    base_x_m: float = 0.765
+    base_x_m: float = field(default=0.765, metadata=non_negative("m"))
     """Distance of each arm base from the table centre along x, metres (left at -x, right at +x)."""
     base_z_m: float = 0.0
     """Height of the arm bases, metres (mounted on the table top)."""
-    tool_length_m: float = 0.16
+    tool_length_m: float = field(default=0.16, metadata=non_negative("m"))
     """Distance from the UR5 flange (``tool0``) to the picker tip along the tool axis, metres
     (about a Robotiq 2F-85 gripper)."""
-    ik_tolerance_m: float = 0.005
+    ik_tolerance_m: float = field(default=0.005, metadata=positive("m"))
     """Position error below which an IK solution counts as reaching its target, metres."""
-    ik_orientation_tolerance_rad: float = 0.1
+    ik_orientation_tolerance_rad: float = field(default=0.1, metadata=positive("rad"))
     """Tool-axis error below which the picker counts as pointing down, radians."""
-    path_step_m: float = 0.02
+    path_step_m: float = field(default=0.02, metadata=positive("m"))
     """Spacing of the IK samples along a gripper path when checking reachability, metres."""
     unreachable: UnreachableMode = UnreachableMode.ERROR
     """Reject (``error``) or move and flag (``flag``) a path an arm cannot follow."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 @dataclass
 class ClothLookConfig:
     """How the cloth is drawn: its colour is drawn uniformly from HSV ranges at every reset."""
 
-    hue: tuple[float, float] = (0.0, 1.0)
+    hue: tuple[float, float] = field(default=(0.0, 1.0), metadata=between(0, 1))
     """Hue range in [0, 1]."""
-    saturation: tuple[float, float] = (0.4, 0.9)
+    saturation: tuple[float, float] = field(default=(0.4, 0.9), metadata=between(0, 1))
     """Saturation range in [0, 1]."""
-    value: tuple[float, float] = (0.5, 0.9)
+    value: tuple[float, float] = field(default=(0.5, 0.9), metadata=between(0, 1))
     """Value (brightness) range in [0, 1]."""
+
+    def __post_init__(self) -> None:
+        validate(self)
 
 
 @dataclass
@@ -87,28 +100,31 @@ class SapienClothConfig:
     """The arms."""
     cloth_look: ClothLookConfig = field(default_factory=ClothLookConfig)
     """Cloth colour ranges."""
-    table_width_m: float = 1.53
+    table_width_m: float = field(default=1.53, metadata=positive("m"))
     """Table size along x (between the arms), metres (the paper: 1.53 m)."""
-    table_depth_m: float = 1.53
+    table_depth_m: float = field(default=1.53, metadata=positive("m"))
     """Table size along y, metres."""
-    grasp_radius_m: float = 0.025
+    grasp_radius_m: float = field(default=0.025, metadata=positive("m"))
     """A grasp point off the cloth's outline (no triangle under it) still grasps the highest
     particle within this horizontal distance, metres; farther, the grasp misses."""
-    pad_radius_m: float = 0.025
+    pad_radius_m: float = field(default=0.025, metadata=positive("m"))
     """Reach of the gripper pads from the contact particle, metres: the pinch holds the
     contact's mesh neighbours within it (at 2 cm spacing: the contact and its four edge
     neighbours, also where the cloth is stretched a little; not the diagonal ones)."""
-    reach_map_heights_m: tuple[float, ...] = (0.03, 0.13, 0.25)
+    reach_map_heights_m: tuple[float, ...] = field(default=(0.03, 0.13, 0.25), metadata=positive("m"))
     """Picker heights at which the per-arm reachability maps sent with every observation must
     hold, metres: a pixel is reachable when it is at every height (grasp, rise, pick-and-place
     lift), so a masked action can follow its whole vertical path."""
-    frame_interval_s: float = 1.0 / 30.0
+    frame_interval_s: float = field(default=1.0 / 30.0, metadata=positive("s"))
     """Simulated time between dense frames reported while moving, seconds."""
-    settle_speed_m_s: float = 0.05
+    settle_speed_m_s: float = field(default=0.05, metadata=positive("m/s"))
     """The cloth is at rest when its fastest particle moves slower than this, metres per second."""
-    max_speed_m_s: float = 3.0
+    max_speed_m_s: float = field(default=3.0, metadata=positive("m/s"))
     """Highest gripper speed accepted by ``move``, metres per second."""
     crumple: bool = True
     """Crumple the garment at reset (when the task has no cached initial positions)."""
-    solver_dt_s: float | None = None
+    solver_dt_s: float | None = field(default=None, metadata=positive("s"))
     """Cloth solver substep, seconds; None keeps the solver's default (1/600 s)."""
+
+    def __post_init__(self) -> None:
+        validate(self)

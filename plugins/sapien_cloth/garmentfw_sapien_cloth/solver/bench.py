@@ -117,8 +117,16 @@ def main(argv: list[str]) -> int:
                         help="run the reference scenarios against Newton's VBD instead")
     parser.add_argument("--substeps", type=int, default=600, help="our substeps to time")
     parser.add_argument("--peer-substeps", type=int, default=600, help="peer substeps to time")
-    parser.add_argument("--no-peer", action="store_true", help="skip the Newton peer")
+    parser.add_argument("--no-peer", action="store_true",
+                        help="skip the Newton peer (runs without the plugin's bench extra)")
     args = parser.parse_args(argv)
+    if args.fidelity or not args.no_peer:  # before any work: fail in one line, not after minutes
+        from garmentfw_sapien_cloth.solver.peer import require_newton
+
+        if args.fidelity:
+            require_newton(purpose="--fidelity (against Newton's VBD)", alternative="")
+        else:
+            require_newton()
     if args.json:  # Warp prints its start-up banner on stdout: keep stdout for the JSON
         with contextlib.redirect_stdout(sys.stderr):
             result = _compute(args)

@@ -2,13 +2,58 @@
 
 Builds the same mesh, mass and timestep in Newton's XPBD or VBD solver, with kinematic grasps
 (inverse mass 0, positions written each substep) mirroring :class:`ClothControl`.
+
+Newton is the plugin's optional ``bench`` extra: :func:`require_newton` says in one line how to
+install it when it is missing.
 """
 
 from __future__ import annotations
 
+import importlib.metadata
+import importlib.util
+import re
+import sys
+
 import numpy as np
 
-__all__ = ["NewtonCloth"]
+from garmentfw.errors import GarmentfwError
+
+__all__ = ["NewtonCloth", "require_newton"]
+
+_DISTRIBUTION = "garmentfw-sapien-cloth"
+
+
+def _bench_requirements() -> list[str]:
+    """The ``bench`` extra's requirements as installed metadata declares them (``newton==1.8.0``)."""
+    try:
+        declared = importlib.metadata.requires(_DISTRIBUTION) or []
+    except importlib.metadata.PackageNotFoundError:
+        declared = []
+    extra = re.compile(r"""extra\s*==\s*['"]bench['"]""")
+    return [r.split(";")[0].strip() for r in declared if extra.search(r)] or ["newton"]
+
+
+def require_newton(*, purpose: str = "the Newton peer",
+                   alternative: str = "pass --no-peer to time our solver alone") -> None:
+    """Raise a one-line error naming the pip command when Newton or Warp is not installed.
+
+    Args:
+        purpose: What needs Newton, as the message starts.
+        alternative: What else the user can do (empty: nothing).
+
+    Raises:
+        GarmentfwError: ``newton`` or ``warp`` cannot be imported.
+
+    """
+    missing = [name for name in ("newton", "warp") if importlib.util.find_spec(name) is None]
+    if not missing:
+        return
+    needs = " ".join(f"'{r}'" for r in _bench_requirements())
+    other = f", or {alternative}" if alternative else ""
+    raise GarmentfwError(
+        f"{purpose} needs {' and '.join(missing)} (the bench extra of {_DISTRIBUTION}), not "
+        f"installed: run `{sys.executable} -m pip install {needs}` (`make bench` installs it)"
+        f"{other}")
 
 
 class NewtonCloth:
@@ -31,6 +76,7 @@ class NewtonCloth:
             self_contact: Particle self-contact (XPBD: particle-particle; VBD: its self-contact).
 
         """
+        require_newton()
         import warp as wp
 
         wp.config.quiet = True

@@ -1,0 +1,50 @@
+"""Checks of a composed recipe's values, run before anything is built.
+
+The top-level keys are checked against :class:`~garmentfw.config.schema.RunConfig`'s declared
+ranges, each selected component's fields against its config dataclass
+(:mod:`garmentfw.validation`), and each metric name against the registry.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from omegaconf import Container, DictConfig, OmegaConf
+
+from garmentfw import registry
+from garmentfw.config.schema import RunConfig
+from garmentfw.config.store import component_config
+from garmentfw.registry import ComponentKind
+from garmentfw.validation import validate_values
+
+__all__ = ["check_recipe"]
+
+NONE = "none"
+"""Component name that selects no component (``reward=none``, ``recorder=none``)."""
+_SINGLE = {kind.group: kind for kind in ComponentKind}
+"""Top-level keys that hold one component node (``sim``, ``policy``, ...)."""
+
+
+def check_recipe(cfg: DictConfig) -> None:
+    """Check every value of a composed recipe that has a declared range or names a component.
+
+    Raises:
+        ConfigError: A value is out of range (``seed = -5 is out of range: must be >= 0``).
+        UnknownComponentError: A metric names no registered metric.
+
+    """
+    names = [f.name for f in dataclasses.fields(RunConfig) if f.name in cfg]
+    validate_values(RunConfig, {name: _plain(cfg[name]) for name in names})
+    for key in names:
+        node = cfg[key]
+        if key in _SINGLE and isinstance(node, DictConfig) and node.get("name") not in (None, NONE):
+            component_config(_SINGLE[key], node, path=key)
+    for slot, node in (cfg.get("primitives") or {}).items():
+        component_config(ComponentKind.PRIMITIVE, node, path=f"primitives.{slot}")
+    for name in cfg.get("metrics") or ():
+        registry.get(ComponentKind.METRIC, str(name))
+
+
+def _plain(value: Any) -> Any:
+    return OmegaConf.to_container(value, resolve=True) if isinstance(value, Container) else value

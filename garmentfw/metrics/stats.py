@@ -1,0 +1,50 @@
+"""Summary statistics over episodes: the mean with a seeded bootstrap confidence interval."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+__all__ = ["Interval", "mean_interval"]
+
+
+@dataclass(frozen=True)
+class Interval:
+    """The mean of ``n`` values, their (population) standard deviation and an interval."""
+
+    mean: float
+    std: float
+    low: float
+    """Lower bound of the interval of the mean (same unit as the values)."""
+    high: float
+    """Upper bound of the interval of the mean."""
+    n: int
+    level: float
+    """Confidence level of [low, high], e.g. 0.95."""
+
+    def as_dict(self) -> dict[str, float | int]:
+        """The fields as a JSON-ready mapping."""
+        return asdict(self)
+
+
+def mean_interval(values: Sequence[float], *, seed: int = 0, level: float = 0.95,
+                  resamples: int = 10_000) -> Interval:
+    """The mean of ``values`` with its percentile-bootstrap interval.
+
+    ``resamples`` resamplings of the values with replacement, drawn from
+    ``numpy.random.default_rng(seed)``: the same values and seed give the same interval. With
+    one value the interval is that value.
+    """
+    v = np.asarray(values, dtype=np.float64)
+    if v.size == 0:
+        raise ValueError("mean_interval needs at least one value")
+    mean, std = float(v.mean()), float(v.std())
+    if v.size == 1:
+        return Interval(mean, 0.0, mean, mean, 1, level)
+    rng = np.random.default_rng(seed)
+    means = v[rng.integers(0, v.size, size=(resamples, v.size))].mean(axis=1)
+    tail = 0.5 * (1.0 - level)
+    low, high = np.quantile(means, [tail, 1.0 - tail])
+    return Interval(mean, std, float(low), float(high), int(v.size), level)

@@ -1,0 +1,102 @@
+"""Rollout workers: Ray actors, each with its own simulator, running episodes by index.
+
+Each worker builds every component of the recipe itself (:class:`EpisodeRunner`) and runs
+the episodes it is handed; an episode's task and seed depend only on its index, so the
+results equal a sequential run's. Ray starts a local cluster with ``num_workers`` CPUs unless
+``address`` names one (``auto``, ``ray://head:10001``); there the workers need this project
+installed in the same environment as here.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from garmentfw.errors import ConfigError
+from garmentfw.rollout.episode import EpisodeResult
+from garmentfw.types import Direction, TaskSpec
+
+__all__ = ["run_on_workers"]
+
+
+class _Worker:
+    """One rollout worker (wrapped as a Ray actor by :func:`run_on_workers`)."""
+
+    def __init__(self, resolved: Mapping[str, Any], run_dir: str) -> None:
+        from garmentfw.rollout.runner import EpisodeRunner
+
+        self.runner = EpisodeRunner(resolved, Path(run_dir))
+
+    def directions(self) -> dict[str, Direction]:
+        return dict(self.runner.directions)
+
+    def run(self, index: int, task: TaskSpec, seed: int) -> tuple[int, EpisodeResult]:
+        return index, self.runner.run(index, task, seed)
+
+    def close(self) -> None:
+        self.runner.close()
+
+
+def _check_sinks(resolved: Mapping[str, Any]) -> None:
+    recorder = resolved.get("recorder") or {}
+    name = recorder.get("name") if isinstance(recorder, Mapping) else None
+    if name not in (None, "none", "mcap"):
+        raise ConfigError(f"recorder={name} writes one file for the whole run and cannot be shared "
+                          "by workers; use num_workers=1, or recorder=mcap and export the episodes "
+                          "afterwards (garmentfw export)")
+
+
+def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskSpec], seed: int,
+                   num_workers: int, *, address: str = "") -> tuple[list[EpisodeResult],
+                                                                   dict[str, Direction]]:
+    """Run episode ``i`` on ``tasks[i]`` for every i on ``num_workers`` Ray actors.
+
+    Returns the results in episode order and the metrics' directions.
+
+    Raises:
+        ConfigError: Ray is missing, or the recorder cannot be shared between workers.
+
+    """
+    _check_sinks(resolved)
+    try:
+        import ray
+    except ModuleNotFoundError:
+        raise ConfigError("num_workers > 1 needs Ray: pip install 'ray==2.60.0' (or use "
+                          "num_workers=1)") from None
+    started_here = not ray.is_initialized()
+    if started_here:
+        options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
+                                   "configure_logging": False}
+        if address:
+            ray.init(address=address, **options)
+        else:
+            ray.init(num_cpus=num_workers, runtime_env={"env_vars": _thread_env()}, **options)
+    remote: Any = ray.remote(num_cpus=1)(_Worker)
+    count = min(num_workers, len(tasks))
+    actors: list[Any] = [remote.remote(dict(resolved), str(run_dir)) for _ in range(count)]
+    try:
+        directions: dict[str, Direction] = ray.get(actors[0].directions.remote()) if actors else {}
+        pool: Any = ray.util.ActorPool(actors)
+        jobs = list(enumerate(tasks))
+        results: dict[int, EpisodeResult] = {}
+        stream = pool.map_unordered(lambda actor, job: actor.run.remote(job[0], job[1], seed), jobs)
+        for index, result in tqdm(stream, total=len(tasks), desc="episodes", unit="ep",
+                                  disable=None):
+            results[index] = result
+        ray.get([a.close.remote() for a in actors])
+    finally:
+        for actor in actors:
+            ray.kill(actor)
+        if started_here:
+            ray.shutdown()
+    return [results[i] for i in range(len(tasks))], directions
+
+
+def _thread_env() -> dict[str, str]:
+    """One compute thread per worker (numba, BLAS), as a worker has one CPU."""
+    keep = {k: os.environ[k] for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS") if k in os.environ}
+    return {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", **keep}
