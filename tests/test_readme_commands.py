@@ -39,6 +39,7 @@ QUICK = [  # run in this order, exactly as written (later ones read what earlier
 SAPIEN_RUNS = [  # tens of seconds each on the SAPIEN simulator: composed, then run with sim=fake
     ".venv/bin/garmentfw run policy=stretch_corner",
     ".venv/bin/garmentfw run -m seed=0,1,2 hydra/launcher=joblib",
+    ".venv/bin/garmentfw run --recipe eval num_workers=2",
 ]
 SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw bench unfold --json",
@@ -85,18 +86,24 @@ def test_quick_readme_commands_run_as_written(cli, tmp_path):
     assert (tmp_path / "spatial.png").stat().st_size > 10_000
 
 
-def _overrides(command: str) -> tuple[bool, list[str]]:
+def _overrides(command: str) -> tuple[bool, str, list[str]]:
     words = shlex.split(command)[2:]  # after `garmentfw run`
-    return "-m" in words, [w for w in words if w != "-m"]
+    recipe = "config"
+    if "--recipe" in words:
+        at = words.index("--recipe")
+        recipe = words[at + 1]
+        del words[at:at + 2]
+    return "-m" in words, recipe, [w for w in words if w != "-m"]
 
 
 @pytest.mark.parametrize("command", SAPIEN_RUNS)
 def test_sapien_runs_compose_as_written_and_run_on_the_fake_simulator(cli, tmp_path, command):
-    multirun, overrides = _overrides(command)
+    multirun, recipe, overrides = _overrides(command)
     for variant in sweep_variants(overrides) if multirun else [overrides]:
-        cfg = compose_recipe("config", variant, return_hydra_config=True)
+        cfg = compose_recipe(recipe, variant, return_hydra_config=True)
         assert cfg.sim.name == "sapien_cloth"
-    done = _shell(f"{command} sim=fake", tmp_path)
+    fast = " sim=fake episodes=3 max_steps=2" if recipe == "eval" else " sim=fake"
+    done = _shell(command + fast, tmp_path)
     assert done.returncode == 0, f"{command}\n{done.stderr[-2000:]}"
     assert done.stdout.count("run directory:") == (3 if multirun else 1)
 

@@ -183,10 +183,13 @@ def test_run_writes_the_run_directory(recipes, capsys):
 def test_same_seed_same_run(recipes):
     results = []
     for _ in range(2):
-        assert main(["run", "seed=7"]) == 0
+        assert main(["run", "seed=7", "metrics=[unfold]"]) == 0
         summary = json.loads((recipes / "out" / "run" / "metrics.json").read_text())
-        results.append([e["per_step"] for e in summary["episodes"]] + [e["task_id"] for e in summary["episodes"]])
+        for episode in summary["episodes"]:
+            episode.pop("wall_time_s")
+        results.append(summary)
     assert results[0] == results[1]
+    assert results[0]["final"]["coverage"]["n"] == 2
 
 
 def test_multirun_sweeps_seeds_with_joblib(recipes):

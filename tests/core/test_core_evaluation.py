@@ -117,3 +117,17 @@ def test_three_workers_give_the_sequential_numbers(tmp_path):
     assert code == 0
     assert _numbers(out) == sequential
     assert json.loads((out / "run.json").read_text())["num_workers"] == 3
+
+
+def test_a_corrupt_stored_set_is_one_line_and_exit_2(tmp_path, capsys):
+    from garmentfw.tasks.store import dataset_dir, set_name, sha256
+
+    good = (dataset_dir() / set_name("towel")).read_bytes()
+    path = tmp_path / set_name("towel")
+    path.write_bytes(good[: len(good) // 2])
+    (tmp_path / "checksums.json").write_text(json.dumps({path.name: sha256(path)}))
+    code, out = _run(tmp_path, "task=stored", f"task.path={path}")
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is corrupt" in err[0], err
+    assert not (out / "metrics.json").exists()
