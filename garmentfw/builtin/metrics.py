@@ -70,4 +70,7 @@ def garmentfw_register_rewards() -> dict[str, ComponentFactory]:
             config=FunnelsRewardConfig,
             summary="Cloth Funnels: decrease of 0.65 deformable + 0.35 rigid distance",
         ),
+        "none": ComponentFactory(
+            target=f"{_R}:NoReward", summary="no reward: runs measured by their metrics only"
+        ),
     }

@@ -55,7 +55,7 @@ class RecipeSource:
 
     @property
     def overrides(self) -> list[str]:
-        """Overrides that keep the shipped groups (``reward/none.yaml``) reachable from elsewhere."""
+        """Overrides that keep the shipped groups (a recipe folder of its own may hold group options) reachable from elsewhere."""
         shipped = recipes_dir()
         return [] if self.folder == shipped else [f"hydra.searchpath=['file://{shipped}']"]
 

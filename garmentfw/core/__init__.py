@@ -6,7 +6,7 @@ from garmentfw.core.policy import Policy, seeded_rng
 from garmentfw.core.primitive import Primitive
 from garmentfw.core.reward import Metric, Reward
 from garmentfw.core.simulator import FrameCallback, Simulator
-from garmentfw.core.sink import EpisodeSink
+from garmentfw.core.sink import EpisodeSink, RunSink
 from garmentfw.core.task import TaskSampler, TaskSet
 
 __all__ = [
@@ -18,6 +18,7 @@ __all__ = [
     "Policy",
     "Primitive",
     "Reward",
+    "RunSink",
     "Simulator",
     "TaskSampler",
     "TaskSet",

@@ -27,3 +27,16 @@ class EpisodeSink(Protocol):
     def close(self) -> Path | None:
         """Finish the episode; returns the file written, if any."""
         ...
+
+
+@runtime_checkable
+class RunSink(EpisodeSink, Protocol):
+    """An EpisodeSink whose output belongs to the whole run (a dataset), finished once at the end.
+
+    A run calls :meth:`finish` after its last episode, also when it fails; such a sink cannot be
+    shared by several rollout workers.
+    """
+
+    def finish(self) -> Path | None:
+        """Complete the run's output; returns where it is, if anywhere."""
+        ...

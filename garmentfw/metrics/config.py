@@ -41,8 +41,8 @@ class UnfoldMetricsConfig:
 
     particles: bool = True
     """Also report particle-grid coverage and mean particle distance when a state is present."""
-    particle_radius_m: float = field(default=0.01, metadata=positive("m"))
-    """Particle radius of the particle-grid coverage, metres."""
+    particle_coverage: ParticleCoverageConfig = field(default_factory=ParticleCoverageConfig)
+    """Settings of the particle-grid coverage."""
 
     def __post_init__(self) -> None:
         validate(self)

@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from types import MappingProxyType
-from typing import ClassVar
 
 from garmentfw.camera import world_to_pixel
+from garmentfw.core.reward import Metric
 from garmentfw.errors import GarmentfwError
 from garmentfw.metrics.config import (
     DeformableDistanceConfig,
@@ -94,7 +94,7 @@ def keypoint_metrics(observation: Observation) -> dict[str, float]:
 class CoverageMetric:
     """``coverage``: garment mask area on the table / the garment's flat area."""
 
-    directions: ClassVar = _directions(coverage=_UP)
+    directions: Mapping[str, Direction] = _directions(coverage=_UP)
 
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Coverage of the observation."""
@@ -105,7 +105,7 @@ class CoverageMetric:
 class IoUMetric:
     """``iou``: intersection over union with the canonical target mask."""
 
-    directions: ClassVar = _directions(iou=_UP)
+    directions: Mapping[str, Direction] = _directions(iou=_UP)
 
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """IoU of the observation's mask with the target mask."""
@@ -115,7 +115,7 @@ class IoUMetric:
 class KeypointDistanceMetric:
     """``kd`` (m), ``kd_px`` (px), ``kd_norm``: privileged keypoints against their targets."""
 
-    directions: ClassVar = _directions(**_KD)
+    directions: Mapping[str, Direction] = _directions(**_KD)
 
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Keypoint distances of the observation."""
@@ -125,7 +125,7 @@ class KeypointDistanceMetric:
 class ParticleCoverageMetric:
     """``coverage_particles``: FlingBot's camera-independent grid coverage."""
 
-    directions: ClassVar = _directions(coverage_particles=_UP)
+    directions: Mapping[str, Direction] = _directions(coverage_particles=_UP)
 
     def __init__(self, config: ParticleCoverageConfig | None = None) -> None:
         self.config = config or ParticleCoverageConfig()
@@ -145,7 +145,7 @@ class ParticleCoverageMetric:
 class ParticleDistanceMetric:
     """``particle_distance``: mean particle distance to the target state, metres."""
 
-    directions: ClassVar = _directions(particle_distance=_DOWN)
+    directions: Mapping[str, Direction] = _directions(particle_distance=_DOWN)
 
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Mean particle distance of the observation's state."""
@@ -160,7 +160,7 @@ class ParticleDistanceMetric:
 class DeformableDistanceMetric:
     """``deformable_distance`` and ``rigid_distance`` (Cloth Funnels), dimensionless."""
 
-    directions: ClassVar = _directions(deformable_distance=_DOWN, rigid_distance=_DOWN)
+    directions: Mapping[str, Direction] = _directions(deformable_distance=_DOWN, rigid_distance=_DOWN)
 
     def __init__(self, config: DeformableDistanceConfig | None = None) -> None:
         self.config = config or DeformableDistanceConfig()
@@ -179,40 +179,34 @@ class DeformableDistanceMetric:
 
 
 class UnfoldMetrics:
-    """APS-Net's table metrics in one call.
+    """APS-Net's table metrics in one call, made of the single metrics above.
 
     Always ``coverage`` and ``iou``; with a privileged state also ``kd``, ``kd_px``, ``kd_norm``,
     ``coverage_particles`` and ``particle_distance`` (skipped on a real robot).
     """
 
-    directions: ClassVar = _directions(coverage=_UP, iou=_UP, **_KD, coverage_particles=_UP,
-                                       particle_distance=_DOWN)
+    directions: Mapping[str, Direction] = _directions(
+        coverage=_UP, iou=_UP, **_KD, coverage_particles=_UP, particle_distance=_DOWN)
 
     def __init__(self, config: UnfoldMetricsConfig | None = None) -> None:
         self.config = config or UnfoldMetricsConfig()
+        self.image: tuple[Metric, ...] = (CoverageMetric(), IoUMetric())
+        self.keypoints = KeypointDistanceMetric()
+        self.particles: tuple[Metric, ...] = (
+            ParticleCoverageMetric(self.config.particle_coverage), ParticleDistanceMetric())
 
     def __call__(self, task: TaskSpec, observation: Observation) -> Mapping[str, float]:
         """Every unfolding metric the observation allows."""
-        target = require_target(observation)
-        values = {
-            "coverage": coverage(observation.mask, observation.camera, target.flat_area_m2),
-            "iou": iou(observation.mask, target.mask),
-        }
-        state = observation.state
-        if state is None:
+        require_target(observation)
+        values: dict[str, float] = {}
+        for metric in self.image:
+            values.update(metric(task, observation))
+        state, target = observation.state, observation.target
+        if state is None or target is None:
             return values
         if state.keypoints and target.keypoints_world:
-            values.update(keypoint_metrics(observation))
-        if (
-            self.config.particles
-            and state.particle_positions.shape == target.particle_positions.shape
-        ):
-            values["coverage_particles"] = particle_coverage(
-                state.particle_positions,
-                target.particle_positions,
-                particle_radius_m=self.config.particle_radius_m,
-            )
-            values["particle_distance"] = particle_distance(
-                state.particle_positions, target.particle_positions
-            )
+            values.update(self.keypoints(task, observation))
+        if self.config.particles and state.particle_positions.shape == target.particle_positions.shape:
+            for metric in self.particles:
+                values.update(metric(task, observation))
         return values

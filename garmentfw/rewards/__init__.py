@@ -5,7 +5,7 @@ Every reward returns its weighted value and every raw term beside it (logged in
 """
 
 from garmentfw.rewards.config import CIKRewardConfig, CoverageRewardConfig, FunnelsRewardConfig
-from garmentfw.rewards.rewards import CIKReward, CoverageReward, FunnelsReward
+from garmentfw.rewards.rewards import CIKReward, CoverageReward, FunnelsReward, NoReward
 from garmentfw.rewards.terms import cik_terms, keypoint_term
 
 __all__ = [
@@ -15,6 +15,7 @@ __all__ = [
     "CoverageRewardConfig",
     "FunnelsReward",
     "FunnelsRewardConfig",
+    "NoReward",
     "cik_terms",
     "keypoint_term",
 ]

@@ -5,7 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from garmentfw.errors import ConfigError
-from garmentfw.validation import between, non_negative, positive, validate
+from garmentfw.metrics.config import DeformableDistanceConfig
+from garmentfw.validation import between, non_negative, validate
 
 __all__ = ["CIKRewardConfig", "CoverageRewardConfig", "FunnelsRewardConfig"]
 
@@ -48,8 +49,8 @@ class FunnelsRewardConfig:
 
     deformable_weight: float = field(default=0.65, metadata=between(0, 1))
     """Weight of the deformable part; the rigid part gets ``1 - deformable_weight``."""
-    inlier_fraction: float = field(default=0.3, metadata=positive())
-    """Alignment inlier threshold as a fraction of ``sqrt(flat area)`` (dimensionless)."""
+    distance: DeformableDistanceConfig = field(default_factory=DeformableDistanceConfig)
+    """Settings of the deformable distance metric the reward is made of."""
 
     def __post_init__(self) -> None:
         validate(self)

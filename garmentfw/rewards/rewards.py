@@ -7,19 +7,16 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from garmentfw.errors import ConfigError
-from garmentfw.metrics.image import coverage
-from garmentfw.metrics.observation import require_state, require_target
-from garmentfw.metrics.particles import deformable_distance
+from garmentfw.metrics.observation import CoverageMetric, DeformableDistanceMetric
 from garmentfw.rewards.config import CIKRewardConfig, CoverageRewardConfig, FunnelsRewardConfig
 from garmentfw.rewards.terms import cik_terms
 from garmentfw.types import Observation, TaskSpec
 
-__all__ = ["CIKReward", "CoverageReward", "FunnelsReward"]
+__all__ = ["CIKReward", "CoverageReward", "FunnelsReward", "NoReward"]
 
 
 class CIKReward:
-    """APS-Net's ``R_CIK`` (or its change ``delta R_CIK``).
+    """APS-Net's ``R_CIK`` (or its change ``delta R_CIK``), made of the coverage, IoU and keypoint metrics.
 
     Terms: ``r_c``, ``r_i``, ``r_k``, ``r_k_raw``, ``r_cik`` of the state after the action, the
     same with the suffix ``_before``, and ``delta_r_c``, ``delta_r_i``, ``delta_r_k``,
@@ -27,30 +24,20 @@ class CIKReward:
     """
 
     def __init__(self, config: CIKRewardConfig | None = None) -> None:
-        self.config = config or CIKRewardConfig()
-        c = self.config
-        if not (0.0 <= c.alpha <= 1.0 and 0.0 <= c.beta <= 1.0 and c.alpha + c.beta <= 1.0):
-            raise ConfigError(
-                f"reward weights alpha={c.alpha}, beta={c.beta} must lie in [0, 1] with "
-                "alpha + beta <= 1 (the keypoint weight is 1 - alpha - beta)"
-            )
+        self.config = config or CIKRewardConfig()  # the weights are checked by the config
 
-    def terms(self, observation: Observation) -> dict[str, float]:
+    def terms(self, task: TaskSpec, observation: Observation) -> dict[str, float]:
         """Raw terms of one state."""
         c = self.config
-        return cik_terms(
-            observation,
-            alpha=c.alpha,
-            beta=c.beta,
-            keypoint_length_m=c.keypoint_length_m,
-            clip_keypoint_term=c.clip_keypoint_term,
-        )
+        return cik_terms(task, observation, alpha=c.alpha, beta=c.beta,
+                         keypoint_length_m=c.keypoint_length_m,
+                         clip_keypoint_term=c.clip_keypoint_term)
 
     def __call__(
         self, task: TaskSpec, before: Observation, after: Observation
     ) -> tuple[float, Mapping[str, float]]:
         """Return the reward of ``before -> after`` and its raw terms."""
-        now, then = self.terms(after), self.terms(before)
+        now, then = self.terms(task, after), self.terms(task, before)
         terms = dict(now)
         terms.update({f"{k}_before": v for k, v in then.items()})
         terms.update({f"delta_{k}": now[k] - then[k] for k in ("r_c", "r_i", "r_k", "r_cik")})
@@ -59,20 +46,21 @@ class CIKReward:
 
 
 class CoverageReward:
-    """FlingBot's reward: the change of coverage ``C / C_max``.
+    """FlingBot's reward: the change of the ``coverage`` metric (``C / C_max``).
 
     Terms: ``coverage``, ``coverage_before``, ``delta_coverage``.
     """
 
     def __init__(self, config: CoverageRewardConfig | None = None) -> None:
         self.config = config or CoverageRewardConfig()
+        self.metric = CoverageMetric()
 
     def __call__(
         self, task: TaskSpec, before: Observation, after: Observation
     ) -> tuple[float, Mapping[str, float]]:
         """Return the reward of ``before -> after`` and its raw terms."""
-        now = coverage(after.mask, after.camera, require_target(after).flat_area_m2)
-        then = coverage(before.mask, before.camera, require_target(before).flat_area_m2)
+        now = self.metric(task, after)["coverage"]
+        then = self.metric(task, before)["coverage"]
         terms = {"coverage": now, "coverage_before": then, "delta_coverage": now - then}
         return (now - then if self.config.delta else now), terms
 
@@ -80,29 +68,26 @@ class CoverageReward:
 class FunnelsReward:
     """Cloth Funnels' reward: the decrease of ``w d_deformable + (1 - w) d_rigid``.
 
+    The distances are the ``deformable_distance`` metric's (configured by ``config.distance``).
     Terms: ``deformable``, ``rigid``, ``weighted`` after the action, ``weighted_before``.
     """
 
     def __init__(self, config: FunnelsRewardConfig | None = None) -> None:
         self.config = config or FunnelsRewardConfig()
+        self.metric = DeformableDistanceMetric(self.config.distance)
 
-    def _weighted(self, observation: Observation) -> tuple[float, float, float]:
-        state, target = require_state(observation), require_target(observation)
-        result = deformable_distance(
-            state.particle_positions,
-            target.particle_positions,
-            target.flat_area_m2,
-            inlier_fraction=self.config.inlier_fraction,
-        )
+    def _weighted(self, task: TaskSpec, observation: Observation) -> tuple[float, float, float]:
+        values = self.metric(task, observation)
+        deform, rigid = values["deformable_distance"], values["rigid_distance"]
         w = self.config.deformable_weight
-        return result.deformable, result.rigid, w * result.deformable + (1 - w) * result.rigid
+        return deform, rigid, w * deform + (1 - w) * rigid
 
     def __call__(
         self, task: TaskSpec, before: Observation, after: Observation
     ) -> tuple[float, Mapping[str, float]]:
         """Return the reward of ``before -> after`` and its raw terms."""
-        deform, rigid, weighted = self._weighted(after)
-        weighted_before = self._weighted(before)[2]
+        deform, rigid, weighted = self._weighted(task, after)
+        weighted_before = self._weighted(task, before)[2]
         terms = {
             "deformable": deform,
             "rigid": rigid,
@@ -110,3 +95,13 @@ class FunnelsReward:
             "weighted_before": weighted_before,
         }
         return weighted_before - weighted, terms
+
+
+class NoReward:
+    """``reward=none``: every transition scores 0, with no terms (runs measured by metrics only)."""
+
+    def __call__(
+        self, task: TaskSpec, before: Observation, after: Observation
+    ) -> tuple[float, Mapping[str, float]]:
+        """Return ``(0.0, {})``."""
+        return 0.0, {}

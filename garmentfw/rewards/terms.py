@@ -14,27 +14,39 @@ from __future__ import annotations
 
 import math
 
-from garmentfw.metrics.image import coverage, iou
-from garmentfw.metrics.keypoints import keypoint_distance, keypoint_distance_sum
-from garmentfw.metrics.observation import require_state, require_target
-from garmentfw.types import Observation
+from garmentfw.metrics.keypoints import keypoint_distance_sum
+from garmentfw.metrics.observation import (
+    CoverageMetric,
+    IoUMetric,
+    keypoint_metrics,
+    require_state,
+    require_target,
+)
+from garmentfw.types import Observation, TaskSpec
 
 __all__ = ["cik_terms", "keypoint_term"]
+
+_COVERAGE, _IOU = CoverageMetric(), IoUMetric()
 
 
 def keypoint_term(
     observation: Observation, *, length_m: float = 0.0, clip: bool = True
 ) -> tuple[float, float]:
-    """Return ``(r_k, r_k_raw)`` of an observation (see the module docstring)."""
+    """Return ``(r_k, r_k_raw)`` of an observation (see the module docstring).
+
+    ``r_k`` is the ``kd`` of the keypoint metric (:func:`garmentfw.metrics.keypoint_metrics`)
+    over the garment length.
+    """
     target, state = require_target(observation), require_state(observation)
     length = length_m if length_m > 0 else math.sqrt(target.flat_area_m2)
-    r_k = 0.0 - keypoint_distance(state.keypoints, target.keypoints_world) / length
+    r_k = 0.0 - keypoint_metrics(observation)["kd"] / length
     if clip:
         r_k = max(r_k, -1.0)
     return r_k, -keypoint_distance_sum(state.keypoints, target.keypoints_world)
 
 
 def cik_terms(
+    task: TaskSpec,
     observation: Observation,
     *,
     alpha: float,
@@ -44,13 +56,13 @@ def cik_terms(
 ) -> dict[str, float]:
     """``r_c``, ``r_i``, ``r_k``, ``r_k_raw`` and ``r_cik`` of one state.
 
-    The keypoint term is skipped (reported as 0) when its weight ``1 - alpha - beta`` is 0, so
+    ``r_c`` and ``r_i`` are the values of the ``coverage`` and ``iou`` metrics. The keypoint
+    term is skipped (reported as 0) when its weight ``1 - alpha - beta`` is 0, so
     coverage/IoU-only ablations run without privileged keypoints.
     """
-    target = require_target(observation)
     terms = {
-        "r_c": coverage(observation.mask, observation.camera, target.flat_area_m2),
-        "r_i": iou(observation.mask, target.mask),
+        "r_c": _COVERAGE(task, observation)["coverage"],
+        "r_i": _IOU(task, observation)["iou"],
         "r_k": 0.0,
         "r_k_raw": 0.0,
     }

@@ -21,7 +21,17 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from garmentfw.config import build
-from garmentfw.core import Policy, Primitive, Simulator, TaskSampler, TaskSet, seeded_rng
+from garmentfw.core import (
+    EpisodeSink,
+    Policy,
+    Primitive,
+    Reward,
+    RunSink,
+    Simulator,
+    TaskSampler,
+    TaskSet,
+    seeded_rng,
+)
 from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
 from garmentfw.rollout.episode import EpisodeResult, Success, run_episode
@@ -34,12 +44,12 @@ from garmentfw.types import Direction, EpisodeMeta, PrimitiveKind, TaskSpec
 __all__ = ["EpisodeRunner", "plan_tasks", "run_recipe"]
 
 NONE = "none"
+"""The registered component of a kind that does nothing (``reward=none``, ``recorder=none``)."""
 
 
-def _optional(kind: ComponentKind, node: Any) -> Any:
-    if node is None or (isinstance(node, Mapping) and node.get("name") in (None, NONE)):
-        return None
-    return build(kind, node)
+def _or_none(node: Any) -> Any:
+    """A component node, or the ``none`` component's when the recipe leaves the group empty."""
+    return {"name": NONE} if node is None else node
 
 
 def _primitives(nodes: Mapping[str, Any]) -> dict[PrimitiveKind, Primitive]:
@@ -83,8 +93,8 @@ class EpisodeRunner:
         self.metrics = [build(ComponentKind.METRIC, {"name": name}) for name in cfg.metrics]
         self.directions = directions_of(self.metrics)
         self.success = _success(cfg.success, self.directions)
-        self.reward = _optional(ComponentKind.REWARD, cfg.reward)
-        self.recorder = _optional(ComponentKind.SINK, cfg.recorder)
+        self.reward: Reward = build(ComponentKind.REWARD, _or_none(cfg.reward))
+        self.recorder: EpisodeSink = build(ComponentKind.SINK, _or_none(cfg.recorder))
         self.sink = (SnapshotSink(self.recorder, run_dir / "snapshots") if cfg.snapshots
                      else self.recorder)
         self.versions, self.revision = versions(), git_revision()
@@ -104,11 +114,10 @@ class EpisodeRunner:
         )
 
     def close(self) -> None:
-        """Close the simulator and finish run-level sinks (a dataset)."""
+        """Close the simulator and finish a run-level sink (:class:`garmentfw.core.RunSink`)."""
         self.sim.close()
-        finish = getattr(self.recorder, "finish", None)
-        if callable(finish):
-            finish()
+        if isinstance(self.recorder, RunSink):
+            self.recorder.finish()
 
 
 def _success(node: Any, directions: Mapping[str, Direction]) -> Success | None:

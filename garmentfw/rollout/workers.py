@@ -42,12 +42,18 @@ class _Worker:
 
 
 def _check_sinks(resolved: Mapping[str, Any]) -> None:
-    recorder = resolved.get("recorder") or {}
-    name = recorder.get("name") if isinstance(recorder, Mapping) else None
-    if name not in (None, "none", "mcap"):
-        raise ConfigError(f"recorder={name} writes one file for the whole run and cannot be shared "
-                          "by workers; use num_workers=1, or recorder=mcap and export the episodes "
-                          "afterwards (garmentfw export)")
+    """Refuse a run-level recorder (:class:`garmentfw.core.RunSink`): workers cannot share it."""
+    from garmentfw.config import component_config
+    from garmentfw.core import RunSink
+    from garmentfw.registry import ComponentKind
+
+    node = resolved.get("recorder") or {"name": "none"}
+    entry, _ = component_config(ComponentKind.SINK, node)
+    target = entry.factory.load()  # a class, or a function that builds one
+    if isinstance(target, type) and issubclass(target, RunSink):
+        raise ConfigError(f"recorder={entry.name} writes one output for the whole run and cannot be "
+                          "shared by workers; use num_workers=1, or recorder=mcap and export the "
+                          "episodes afterwards (garmentfw export)")
 
 
 def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskSpec], seed: int,

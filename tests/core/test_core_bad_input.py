@@ -253,7 +253,7 @@ def test_recipe_given_as_a_yaml_path_runs(cli, tmp_path):
     code, err = cli("run", "--recipe", str(recipe), f"hydra.run.dir={tmp_path}/run")
     assert code == 0, err
     summary = json.loads((tmp_path / "run" / "metrics.json").read_text())
-    assert len(summary["episodes"]) == 2  # the file's value, with the shipped reward/none.yaml
+    assert len(summary["episodes"]) == 2  # the file's value
     assert read_status(tmp_path / "run") == "finished"
 
 
@@ -276,6 +276,7 @@ def test_group_yaml_syntax_error_names_that_file_and_line(cli, tmp_path, monkeyp
     recipes = tmp_path / "recipes"
     shutil.copytree(REPO / "recipes", recipes)
     broken = recipes / "reward" / "broken.yaml"
+    broken.parent.mkdir(exist_ok=True)
     broken.write_text("name: none\nweights: [1, 2\n")
     monkeypatch.setenv("GARMENTFW_RECIPES", str(recipes))
     code, err = cli("run", *FAKE, f"hydra.run.dir={tmp_path}/run")

@@ -131,3 +131,25 @@ def test_a_corrupt_stored_set_is_one_line_and_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "is corrupt" in err[0], err
     assert not (out / "metrics.json").exists()
+
+
+def test_none_components_are_built_through_the_registry(tmp_path):
+    from garmentfw.core import RunSink
+    from garmentfw.export.sink import LeRobotSink
+    from garmentfw.record.null import NullSink
+    from garmentfw.rewards import NoReward
+    from garmentfw.rollout.runner import EpisodeRunner
+
+    cfg = {"seed": 0, "max_steps": 1, "dense": False, "snapshots": False, "metrics": ["coverage"],
+           "success": {"metric": "", "threshold": 0.0}, "sim": {"name": "fake"},
+           "policy": {"name": "random"}, "primitives": {}, "reward": None,
+           "recorder": {"name": "none"}}
+    runner = EpisodeRunner(cfg, tmp_path)
+    assert isinstance(runner.reward, NoReward) and isinstance(runner.recorder, NullSink)
+    assert not isinstance(runner.recorder, RunSink) and issubclass(LeRobotSink, RunSink)
+
+
+def test_workers_refuse_a_run_level_recorder(tmp_path, capsys):
+    code, _ = _run(tmp_path, "task.count=2", "num_workers=2", "recorder=lerobot")
+    assert code == 2
+    assert "recorder=lerobot writes one output for the whole run" in capsys.readouterr().err

@@ -88,3 +88,22 @@ def test_coverage_reward_and_registry():
     assert built.config.alpha == 0.2 and built.config.beta == 0.4
     metrics = set(registry.components(ComponentKind.METRIC))
     assert {"coverage", "iou", "keypoint_distance", "deformable_distance", "unfold"} <= metrics
+
+
+def test_rewards_are_made_of_the_metric_components():
+    from garmentfw.metrics.config import DeformableDistanceConfig, UnfoldMetricsConfig
+    from garmentfw.metrics.observation import (
+        CoverageMetric,
+        DeformableDistanceMetric,
+        ParticleCoverageMetric,
+        UnfoldMetrics,
+    )
+    from garmentfw.rewards import FunnelsReward, FunnelsRewardConfig
+
+    funnels = FunnelsReward(FunnelsRewardConfig(distance=DeformableDistanceConfig(inlier_fraction=0.2)))
+    assert isinstance(funnels.metric, DeformableDistanceMetric)
+    assert funnels.metric.config.inlier_fraction == 0.2
+    assert isinstance(CoverageReward().metric, CoverageMetric)
+    unfold = UnfoldMetrics(UnfoldMetricsConfig())
+    particle = next(m for m in unfold.particles if isinstance(m, ParticleCoverageMetric))
+    assert particle.config is unfold.config.particle_coverage

@@ -1,2 +1,0 @@
-# No reward: episodes are measured by their metrics only.
-name: none
