@@ -6,8 +6,7 @@ on first access.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from garmentfw.lazy import lazy_exports
 
 __version__ = "0.1.0"
 
@@ -32,11 +31,5 @@ _EXPORTS = {
     "run_episode": "garmentfw.rollout",
 }
 
-__all__ = [*sorted(_EXPORTS), "__version__"]
-
-
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'garmentfw' has no attribute {name!r}")
-    return getattr(importlib.import_module(module), name)
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__all__ = [*__all__, "__version__"]

@@ -8,11 +8,13 @@ from __future__ import annotations
 __all__ = [
     "ConfigError",
     "GarmentfwError",
+    "MalformedActionError",
     "PluginConflictError",
     "PluginLoadError",
     "RecordingError",
     "SimulationError",
     "UnknownComponentError",
+    "UnreachableError",
 ]
 
 
@@ -45,3 +47,20 @@ class SimulationError(GarmentfwError):
 
 class RecordingError(GarmentfwError):
     """A recording that cannot be written or read (corrupt, truncated, not MCAP)."""
+
+
+class MalformedActionError(GarmentfwError, ValueError):
+    """An action a primitive cannot run as given, however far the arms reach.
+
+    The wrong number of grasps for the primitive, no place points where it needs them, arms the
+    simulator does not have, or one arm for two grasps: fix the policy that made it.
+    """
+
+
+class UnreachableError(GarmentfwError):
+    """An arm cannot follow a gripper path (or reach a grasp point) within its joint limits.
+
+    Raised before anything moves: by a primitive whose ``on_unreachable`` is ``error``, and by
+    a simulator asked to grasp or move along a path its arm cannot follow. Choose points inside
+    the arms' reach (``Observation.reach_maps``, ``Observation.arms``).
+    """

@@ -78,6 +78,9 @@ class TOPIC:
     SAMPLE: Final = "/garmentfw/sample"
     """JSON: one per observation or dense frame; its MCAP ``sequence`` ties the images,
     point cloud and value map of the same sample together (*reader*)."""
+    STATIC: Final = "/garmentfw/static"
+    """JSON: what observations share (the garment target, the reach maps, the mesh triangles),
+    written when it first appears or changes; observations name it by ``static`` (*reader*)."""
 
 
 class SCHEMA:
@@ -94,6 +97,7 @@ class SCHEMA:
     ACTION: Final = "garmentfw.PrimitiveAction"
     METRICS: Final = "garmentfw.StepMetrics"
     SAMPLE: Final = "garmentfw.Sample"
+    STATIC: Final = "garmentfw.Static"
 
 
 METADATA_EPISODE: Final = "garmentfw.episode"

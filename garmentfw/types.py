@@ -2,13 +2,15 @@
 
 Units are SI throughout: metres, seconds, kilograms, radians. Arrays are NumPy arrays; images use
 the (row, col) convention of the top-down observation camera. World frame: z up, table top at
-z = 0, table centre at the origin, arm bases at x = +-0.765 m.
+z = 0, table centre at the origin; each simulator says where its arm bases stand
+(:attr:`Observation.arms`).
 
 Records holding arrays compare by identity (``eq=False``): compare their fields with NumPy.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -18,7 +20,12 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "ArmBase",
     "CameraModel",
+    "Crumple",
+    "CrumpleDrag",
+    "CrumpleDrop",
+    "Difficulty",
     "Direction",
     "EpisodeMeta",
     "Frame",
@@ -30,8 +37,11 @@ __all__ = [
     "PrimitiveKind",
     "PrimitiveResult",
     "PrivilegedState",
+    "Split",
     "StepRecord",
     "TaskSpec",
+    "crumple_from_mapping",
+    "crumple_to_mapping",
 ]
 
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
@@ -73,6 +83,38 @@ class PrimitiveKind(enum.StrEnum):
     """One or two simultaneous pick-and-place moves issued by a folding heuristic."""
 
 
+class _ByValue(enum.EnumType):
+    """Finds a member by its value under ``[]`` too.
+
+    OmegaConf converts a recipe's string to an Enum-typed config field by member name
+    (``Split["test"]``), while recipes write the value (``task.split=test``).
+    """
+
+    def __getitem__(cls, name: str) -> Any:
+        try:
+            return super().__getitem__(name)
+        except KeyError:
+            return cls(name)  # an unknown value raises ValueError, OmegaConf lists the names
+
+
+class Split(enum.StrEnum, metaclass=_ByValue):
+    """Which region of a template's parameter space a garment shape comes from."""
+
+    TRAIN = "train"
+    """Training shapes."""
+    TEST = "test"
+    """Held-out shapes, from a disjoint part of the split parameter's range."""
+
+
+class Difficulty(enum.StrEnum, metaclass=_ByValue):
+    """How far a task's initial state is from the flat garment."""
+
+    HARD = "hard"
+    """Dropped from a height and crumpled (:class:`CrumpleDrop`)."""
+    EASY = "easy"
+    """The flat garment perturbed by one small pick-and-drag (:class:`CrumpleDrag`)."""
+
+
 @dataclass(frozen=True)
 class GarmentSpec:
     """Which garment: a category and the template parameters that build its mesh."""
@@ -83,10 +125,102 @@ class GarmentSpec:
     """Stable identifier of the shape, e.g. ``long_sleeve/train/00017``."""
     params: Mapping[str, float] = field(default_factory=dict)
     """Template parameters (lengths in metres), as documented by the garment template."""
-    split: str = "train"
-    """``train`` or ``test`` (test shapes come from a disjoint part of the parameter space)."""
+    split: Split = Split.TRAIN
+    """Shape region (test shapes come from a disjoint part of the parameter space)."""
     resolution_m: float = 0.02
     """Target edge length of the particle mesh, metres."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class CrumpleDrop:
+    """A hard task's initial state: the garment dropped by one particle and crumpled.
+
+    The flat garment is rotated about z, the particles around ``lift_particle`` are lifted until
+    they are ``drop_height_m`` above the table, the garment hangs, is released and settles; the
+    settled garment is centred on the table and translated.
+    """
+
+    lift_particle: int
+    """Index of the particle lifted (taken modulo the particle count)."""
+    drop_height_m: float
+    """Height above the table the lifted particle reaches before the release, metres."""
+    rotation_rad: float = 0.0
+    """Rotation of the flat garment about z before the lift, radians."""
+    translate_x_m: float = 0.0
+    """x translation of the settled, centred garment, metres."""
+    translate_y_m: float = 0.0
+    """y translation of the settled, centred garment, metres."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class CrumpleDrag:
+    """An easy task's initial state: the flat garment perturbed by one small pick-and-drag.
+
+    The flat garment is rotated about z, the particles around ``lift_particle`` are lifted by
+    ``lift_m``, dragged by (``drag_x_m``, ``drag_y_m``), lowered and released; the settled
+    garment is centred on the table and translated.
+    """
+
+    lift_particle: int
+    """Index of the particle picked (taken modulo the particle count)."""
+    lift_m: float
+    """Height the picked particle is lifted by before the drag, metres."""
+    drag_x_m: float = 0.0
+    """x length of the drag, metres."""
+    drag_y_m: float = 0.0
+    """y length of the drag, metres."""
+    rotation_rad: float = 0.0
+    """Rotation of the flat garment about z before the pick, radians."""
+    translate_x_m: float = 0.0
+    """x translation of the settled, centred garment, metres."""
+    translate_y_m: float = 0.0
+    """y translation of the settled, centred garment, metres."""
+
+
+type Crumple = CrumpleDrop | CrumpleDrag
+"""How a task's initial state is made from the flat garment: one record per kind."""
+
+_CRUMPLE_OF: Mapping[Difficulty, type[Crumple]] = MappingProxyType(
+    {Difficulty.HARD: CrumpleDrop, Difficulty.EASY: CrumpleDrag})
+"""The crumpling kind of each difficulty (how a stored mapping is read back)."""
+_STORED_NAMES: Mapping[str, str] = MappingProxyType({"lift_m": "drop_height_m"})
+"""Fields stored under another key (the mapping's keys predate the records)."""
+
+
+def crumple_to_mapping(crumple: Crumple | None) -> dict[str, float]:
+    """The stored form of a crumple record: a flat ``key -> float`` mapping (``{}`` for None).
+
+    Recordings and initial-state cache keys hold this form; it is the same as before the
+    records existed, so old recordings read and cached states keep their keys.
+    """
+    if crumple is None:
+        return {}
+    return {_STORED_NAMES.get(f.name, f.name): float(getattr(crumple, f.name))
+            for f in dataclasses.fields(crumple)}
+
+
+def crumple_from_mapping(difficulty: Difficulty | str,
+                         data: Mapping[str, float]) -> Crumple | None:
+    """The crumple record of a task of ``difficulty`` from its stored mapping (None if empty).
+
+    Missing keys take the record's defaults (0 for a required one); unknown keys are ignored.
+
+    Raises:
+        ValueError: ``difficulty`` is not a :class:`Difficulty`.
+
+    """
+    kind = _CRUMPLE_OF[Difficulty(difficulty)]
+    if not data:
+        return None
+    values: dict[str, Any] = {}
+    for f in dataclasses.fields(kind):
+        key = _STORED_NAMES.get(f.name, f.name)
+        if key in data:
+            values[f.name] = float(data[key])
+        elif f.default is dataclasses.MISSING:
+            values[f.name] = 0.0
+    values["lift_particle"] = int(values["lift_particle"])
+    return kind(**values)
 
 
 @dataclass(frozen=True)
@@ -99,15 +233,15 @@ class TaskSpec:
     """Seed that generated the task; the same seed gives the same task."""
     garment: GarmentSpec
     """The garment."""
-    difficulty: str = "hard"
-    """``hard`` (crumpled by a drop) or ``easy`` (small perturbation of the flat state)."""
+    difficulty: Difficulty = Difficulty.HARD
+    """How far the initial state is from the flat garment (the task set the task belongs to)."""
     mass_kg: float = 0.5
     """Total garment mass, kilograms."""
     stiffness: float = 0.9
     """Dimensionless stiffness in [0, 1] mapped by the solver to its constraint compliance."""
-    crumple: Mapping[str, float] = field(default_factory=dict)
-    """Crumpling parameters: ``rotation_rad``, ``lift_particle``, ``drop_height_m``,
-    ``translate_x_m``, ``translate_y_m``."""
+    crumple: Crumple | None = None
+    """How the initial state is made from the flat garment; None: the task gives no crumpling
+    (a simulator starts from the flat garment, or, like the fake one, draws its own)."""
     initial_positions: np.ndarray | None = field(default=None, compare=False)
     """Cached settled particle positions (N, 3) float32 in metres, or None to simulate them."""
 
@@ -159,6 +293,61 @@ class GarmentTarget:
     """Area the garment covers when laid flat (both layers overlap), square metres."""
 
 
+@dataclass(frozen=True)
+class ArmBase:
+    """One robot arm as its simulator mounts it: where its base stands and how far it reaches.
+
+    The simulator owns its robots and reports them in every :attr:`Observation.arms`; spatial
+    action masks, arm choice and recordings read them from there.
+    """
+
+    name: str
+    """Arm name, one of :attr:`garmentfw.core.Simulator.arms` (e.g. ``left``)."""
+    position_m: tuple[float, float, float]
+    """Origin of the arm's base in the world frame, metres."""
+    yaw_rad: float
+    """Rotation of the base about world z, radians (0: the base's x axis along world +x)."""
+    reach_m: float
+    """Largest horizontal distance from the base at which the picker reaches the table, metres
+    (>= 0): the radius of the reach disc that spatial action masks use where the observation
+    has no reach map for this arm."""
+
+    def __post_init__(self) -> None:
+        position = np.asarray(self.position_m, dtype=np.float64)
+        if position.shape != (3,) or not np.isfinite(position).all():
+            raise ValueError(f"arm {self.name!r}: position_m must be 3 finite metres, got {self.position_m}")
+        if not (np.isfinite(self.yaw_rad) and np.isfinite(self.reach_m) and self.reach_m >= 0):
+            raise ValueError(f"arm {self.name!r}: yaw_rad must be finite and reach_m >= 0 m, got "
+                             f"{self.yaw_rad}, {self.reach_m}")
+        object.__setattr__(self, "position_m", tuple(float(v) for v in position))
+        object.__setattr__(self, "yaw_rad", float(self.yaw_rad))
+        object.__setattr__(self, "reach_m", float(self.reach_m))
+
+    @classmethod
+    def facing_pair(cls, base_x_m: float, *, reach_m: float, base_z_m: float = 0.0
+                    ) -> tuple[ArmBase, ArmBase]:
+        """Two arms facing each other across the table centre along x.
+
+        ``left`` stands at ``(-base_x_m, 0, base_z_m)`` facing +x (yaw 0), ``right`` at
+        ``(+base_x_m, 0, base_z_m)`` facing -x (yaw pi); both reach ``reach_m`` metres.
+        """
+        return (cls("left", (-base_x_m, 0.0, base_z_m), 0.0, reach_m),
+                cls("right", (base_x_m, 0.0, base_z_m), float(np.pi), reach_m))
+
+    def world_from_base(self) -> np.ndarray:
+        """4x4 rigid transform taking base-frame points (metres) to the world frame."""
+        c, s = np.cos(self.yaw_rad), np.sin(self.yaw_rad)
+        pose = np.eye(4)
+        pose[:2, :2] = [[c, -s], [s, c]]
+        pose[:3, 3] = self.position_m
+        return pose
+
+    def distance_xy_m(self, point_world: np.ndarray) -> float:
+        """Horizontal distance from the base to a world point, metres."""
+        offset = np.asarray(point_world, dtype=np.float64).ravel()[:2] - self.position_m[:2]
+        return float(np.hypot(offset[0], offset[1]))
+
+
 @dataclass(frozen=True, eq=False)
 class Observation:
     """What the policy sees after a reset or a primitive."""
@@ -183,7 +372,10 @@ class Observation:
     """The garment's goal state as this camera sees it (set by simulators; None if unknown)."""
     reach_maps: Mapping[str, np.ndarray] = field(default_factory=dict)
     """Arm name -> (H, W) bool map of the pixels whose table point that arm can reach (empty
-    when the simulator does not know; spatial action masks then use a reach radius)."""
+    when the simulator does not know; spatial action masks then use the arm's reach disc)."""
+    arms: tuple[ArmBase, ...] = ()
+    """The simulator's arms in :attr:`garmentfw.core.Simulator.arms` order: base poses and
+    reach (set by every simulator; empty when unknown)."""
 
 
 @dataclass(frozen=True, eq=False)

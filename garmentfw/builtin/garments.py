@@ -43,7 +43,7 @@ def garmentfw_register_task_samplers() -> dict[str, ComponentFactory]:
     return {
         "crumpled": ComponentFactory(
             target="garmentfw.tasks.sampler:GeneratedTaskSampler", config=GeneratedTasksConfig,
-            summary="garments dropped from 0.6-1.6 m and crumpled, generated from seeds"),
+            summary="garments dropped from a height and crumpled (hard), generated from seeds"),
         "easy": ComponentFactory(
             target="garmentfw.tasks.sampler:GeneratedTaskSampler", config=EasyTasksConfig,
             summary="flat garments perturbed by one small pick-and-drag, from seeds"),

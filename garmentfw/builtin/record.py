@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from garmentfw.export.config import LeRobotSinkConfig
 from garmentfw.hooks import hookimpl
-from garmentfw.record.config import LeRobotSinkConfig, McapSinkConfig
+from garmentfw.record.config import McapSinkConfig
 from garmentfw.registry import ComponentFactory
 
 
@@ -27,6 +28,6 @@ def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
     """``garmentfw bench record``."""
     return {
         "record": ComponentFactory(
-            target="garmentfw.record.bench:main",
+            target="garmentfw.bench.record:main",
             summary="MCAP recording overhead per episode; export time vs lerobot's own writer"),
     }

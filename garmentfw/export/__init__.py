@@ -5,10 +5,10 @@ Names load on first access; lerobot (and torch) only when a dataset is written.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from garmentfw.lazy import lazy_exports
 
 _EXPORTS = {
+    "LeRobotSinkConfig": "garmentfw.export.config",
     "DatasetBuilder": "garmentfw.export.lerobot",
     "LeRobotSink": "garmentfw.export.sink",
     "Layout": "garmentfw.export.frames",
@@ -19,11 +19,4 @@ _EXPORTS = {
     "task_string": "garmentfw.export.frames",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'garmentfw.export' has no attribute {name!r}")
-    return getattr(importlib.import_module(module), name)
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

@@ -13,8 +13,8 @@ from __future__ import annotations
 import atexit
 from pathlib import Path
 
+from garmentfw.export.config import LeRobotSinkConfig
 from garmentfw.export.lerobot import DatasetBuilder
-from garmentfw.record.config import LeRobotSinkConfig
 from garmentfw.types import EpisodeMeta, Frame, StepRecord
 
 __all__ = ["LeRobotSink"]

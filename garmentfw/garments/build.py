@@ -14,7 +14,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.garments.mesh import GarmentMesh, layered, sheet_area
 from garmentfw.garments.raster import rasterize_triangles
 from garmentfw.garments.templates import TEMPLATES, Template
-from garmentfw.types import CameraModel, GarmentCategory, GarmentSpec, GarmentTarget
+from garmentfw.types import CameraModel, GarmentCategory, GarmentSpec, GarmentTarget, Split
 
 __all__ = [
     "DEFAULT_LAYER_GAP_M",
@@ -22,6 +22,7 @@ __all__ = [
     "TEST_SHAPES",
     "build_mesh",
     "default_spec",
+    "parse_split",
     "sample_spec",
     "target",
     "template",
@@ -29,7 +30,7 @@ __all__ = [
 
 DEFAULT_LAYER_GAP_M = 0.012
 """Gap between front and back layer in the flat pose, metres (= the solver's contact distance)."""
-SPLITS = {"train": (0.0, 0.80), "test": (0.85, 1.0)}
+SPLITS = {Split.TRAIN: (0.0, 0.80), Split.TEST: (0.85, 1.0)}
 """Split -> interval of the normalised split parameter (the rest of the range is unused)."""
 TEST_SHAPES = 50
 """Number of held-out ("unseen") shapes per category."""
@@ -51,20 +52,33 @@ def template(category: GarmentCategory | str) -> Template:
         raise ConfigError(f"unknown garment category {category!r}; known: {known}") from None
 
 
+def parse_split(split: Split | str) -> Split:
+    """``split`` as a :class:`Split`.
+
+    Raises:
+        ConfigError: Not a split (the message lists the known ones).
+
+    """
+    try:
+        return Split(split)
+    except ValueError:
+        raise ConfigError(f"unknown split {split!r}; use one of {', '.join(Split)}") from None
+
+
 def default_spec(category: GarmentCategory | str, *, resolution_m: float = 0.02) -> GarmentSpec:
     """The spec at the centre of the training region (the "default" garment of a category)."""
     tpl = template(category)
-    lo, hi = SPLITS["train"]
+    lo, hi = SPLITS[Split.TRAIN]
     params = {}
     for name, rng in tpl.params.items():
         u = 0.5 * (lo + hi) if name == tpl.split_param else 0.5
         params[name] = rng.low + u * (rng.high - rng.low)
     return GarmentSpec(category=tpl.category, shape_id=f"{tpl.category.value}/default",
-                       params=params, split="train", resolution_m=resolution_m)
+                       params=params, split=Split.TRAIN, resolution_m=resolution_m)
 
 
 def sample_spec(
-    category: GarmentCategory | str, split: str, index: int, *, resolution_m: float = 0.02
+    category: GarmentCategory | str, split: Split | str, index: int, *, resolution_m: float = 0.02
 ) -> GarmentSpec:
     """The ``index``-th shape of a split, deterministic from (category, split, index).
 
@@ -76,9 +90,8 @@ def sample_spec(
 
     """
     tpl = template(category)
-    if split not in SPLITS:
-        raise ConfigError(f"unknown split {split!r}; use 'train' or 'test'")
-    if index < 0 or (split == "test" and index >= TEST_SHAPES):
+    split = parse_split(split)
+    if index < 0 or (split is Split.TEST and index >= TEST_SHAPES):
         raise ConfigError(f"{split} shape index {index} out of range (test has {TEST_SHAPES})")
     key = zlib.crc32(f"{tpl.category.value}/{split}".encode())
     rng = np.random.default_rng([key, index])

@@ -7,7 +7,7 @@ import dataclasses
 from garmentfw.garments.build import build_mesh, default_spec, sample_spec, template
 from garmentfw.garments.config import GarmentTemplateConfig
 from garmentfw.garments.mesh import GarmentMesh
-from garmentfw.types import GarmentSpec
+from garmentfw.types import GarmentSpec, Split
 
 __all__ = ["GarmentTemplate"]
 
@@ -24,7 +24,7 @@ class GarmentTemplate:
         """The spec at the centre of the training region."""
         return default_spec(self.template.category, resolution_m=self.config.resolution_m)
 
-    def sample(self, split: str, index: int) -> GarmentSpec:
+    def sample(self, split: Split | str, index: int) -> GarmentSpec:
         """The ``index``-th shape of ``split`` (``train`` or ``test``)."""
         return sample_spec(self.template.category, split, index,
                            resolution_m=self.config.resolution_m)

@@ -4,21 +4,23 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from garmentfw.validation import at_least, between, non_negative, positive, validate
+from garmentfw.validation import at_least, between, non_negative, validate
 
 __all__ = ["RandomPolicyConfig", "ScriptedPolicyConfig"]
 
 
 @dataclass
 class RandomPolicyConfig:
-    """Uniformly random valid actions over a spatial action map's transform set."""
+    """Uniformly random valid actions over a spatial action map's transform set.
+
+    The arms and their reach come from the observation (:attr:`Observation.arms`,
+    :attr:`Observation.reach_maps`).
+    """
 
     fling_probability: float = field(default=0.5, metadata=between(0, 1))
     """Probability of choosing a fling (else pick-and-place) when both have valid actions."""
     transforms: str = "apsnet"
     """Transform set preset: ``apsnet``, ``cloth_funnels`` or ``flingbot``."""
-    reach_m: float = field(default=0.85, metadata=positive("m"))
-    """Reach radius of each arm on the table plane, metres (UR5: about 0.85 m)."""
     fling_assignments: str = "ordered"
     """``both`` (the paper's mask: either arm may take either grasp) or ``ordered``."""
 

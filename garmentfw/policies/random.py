@@ -7,7 +7,7 @@ import numpy as np
 from garmentfw.core.policy import seeded_rng
 from garmentfw.policies.config import RandomPolicyConfig
 from garmentfw.spatial.actions import decode_action, pixels_to_world
-from garmentfw.spatial.masks import ActionMasks, action_masks
+from garmentfw.spatial.masks import ActionMasks, observation_masks
 from garmentfw.spatial.select import NoValidActionError, arms_for
 from garmentfw.spatial.transforms import transform_set
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
@@ -44,13 +44,8 @@ class RandomPolicy:
         """Spatial action masks of ``observation`` (the last one is cached)."""
         if self._cache is not None and self._cache[0] is observation:
             return self._cache[1]
-        masks = action_masks(
-            self.transforms,
-            observation.mask,
-            observation.camera,
-            reach_m=self.config.reach_m,
-            reach_maps=observation.reach_maps or None,
-            fling_assignments=self.config.fling_assignments,
+        masks = observation_masks(
+            self.transforms, observation, fling_assignments=self.config.fling_assignments
         )
         self._cache = (observation, masks)
         return masks
@@ -81,6 +76,6 @@ class RandomPolicy:
             k,
             row,
             col,
-            arms=arms_for(kind, masks, k, row, col, pick_world),
+            arms=arms_for(kind, masks, k, row, col, pick_world, observation.arms),
             info={"policy": "random", "wanted_fling": bool(wants_fling)},
         )

@@ -21,7 +21,7 @@ from garmentfw.errors import GarmentfwError
 from garmentfw.metrics.image import coverage
 from garmentfw.metrics.keypoints import common_keypoints
 from garmentfw.policies.config import ScriptedPolicyConfig
-from garmentfw.spatial.actions import nearest_arm
+from garmentfw.spatial.actions import fling_arms, nearest_arm
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = ["PolicyInputError", "ScriptedPolicy", "fling_pair"]
@@ -56,6 +56,7 @@ class ScriptedPolicy:
     def __init__(self, config: ScriptedPolicyConfig | None = None) -> None:
         self.config = config or ScriptedPolicyConfig()
         self._flings = 0
+        self._recentres = 0
 
     def reset(self, *, seed: int) -> None:
         """Start an episode (the policy is deterministic; ``seed`` is unused)."""
@@ -92,7 +93,8 @@ class ScriptedPolicy:
         return PrimitiveAction(
             kind=PrimitiveKind.PICK_PLACE, picks_world=pick, places_world=place,
             picks_pixel=world_to_pixel(camera, pick), places_pixel=world_to_pixel(camera, place),
-            arms=(nearest_arm(pick[0]),), info={"policy": "scripted", "recentre": True},
+            arms=(nearest_arm(pick[0], observation.arms),),
+            info={"policy": "scripted", "recentre": True},
         )
 
     def _wants_fling(self, observation: Observation) -> bool:
@@ -140,9 +142,9 @@ class ScriptedPolicy:
         """
         a, b = fling_pair(keypoints, self.config.fling_keypoints)
         picks = np.stack([keypoints[a], keypoints[b]])
-        if picks[0, 0] > picks[1, 0]:  # the left arm (base at -x) takes the smaller x
+        if picks[0, 0] > picks[1, 0]:  # the arm whose base has the smaller x takes the smaller x
             picks, (a, b) = picks[::-1].copy(), (b, a)
-        unreachable = self._out_of_reach(observation, picks, ("left", "right"))
+        unreachable = self._out_of_reach(observation, picks, fling_arms(observation.arms))
         if unreachable and self._recentres < self.config.max_recentres:
             self._recentres += 1  # fling once the grasp points are nearer the centre
             return self._recentre(observation, particles, picks.mean(axis=0))
@@ -155,7 +157,7 @@ class ScriptedPolicy:
             kind=PrimitiveKind.FLING,
             picks_world=picks,
             picks_pixel=world_to_pixel(observation.camera, picks),
-            arms=("left", "right"),
+            arms=fling_arms(observation.arms),
             grasp_keypoints=names,
             info={"policy": "scripted", "keypoints": list(names)},
         )
@@ -189,7 +191,8 @@ class ScriptedPolicy:
         errors = self._errors(observation, keypoints)
         name = max(errors, key=lambda n: errors[n])
         pick, place = self._pick_place_points(observation, keypoints, name)
-        return self._pick_place(observation, name, pick, place, nearest_arm(pick[0]), errors[name])
+        arm = nearest_arm(pick[0], observation.arms)
+        return self._pick_place(observation, name, pick, place, arm, errors[name])
 
     @staticmethod
     def _errors(observation: Observation, keypoints: Mapping[str, np.ndarray]) -> dict[str, float]:
@@ -222,10 +225,10 @@ class ScriptedPolicy:
 
     def _arm_for(self, observation: Observation, pick: np.ndarray, place: np.ndarray) -> str | None:
         """The arm (nearest first) that reaches both points, per the reach maps (if any)."""
-        first = nearest_arm(pick[0])
-        for arm in (first, "right" if first == "left" else "left"):
-            if not self._out_of_reach(observation, np.concatenate([pick, place]), (arm, arm)):
-                return arm
+        points = np.concatenate([pick, place])
+        for arm in sorted(observation.arms, key=lambda arm: arm.distance_xy_m(pick[0])):
+            if not self._out_of_reach(observation, points, (arm.name, arm.name)):
+                return arm.name
         return None
 
 

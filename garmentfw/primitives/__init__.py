@@ -2,21 +2,24 @@
 
 Written against :class:`garmentfw.core.Simulator` only, so they drive any simulator; optional
 capabilities (:class:`ReachabilityAware`, :class:`TautnessSensor`, :class:`PrivilegedGrasp`)
-are used when present.
+are used when present. Unreachable and malformed actions raise
+:class:`garmentfw.errors.UnreachableError` and :class:`garmentfw.errors.MalformedActionError`.
 Importing this package imports only NumPy.
 """
 
-from garmentfw.primitives.config import FlingConfig, FoldStepConfig, OnUnreachable, PickPlaceConfig
+from garmentfw.primitives.config import (
+    CarryConfig,
+    FlingConfig,
+    FoldStepConfig,
+    OnUnreachable,
+    PickPlaceConfig,
+)
 from garmentfw.primitives.fling import Fling, fling_waypoints
 from garmentfw.primitives.pick_place import FoldStep, PickPlace
-from garmentfw.primitives.protocols import (
-    PrivilegedGrasp,
-    ReachabilityAware,
-    TautnessSensor,
-    UnreachableActionError,
-)
+from garmentfw.primitives.protocols import PrivilegedGrasp, ReachabilityAware, TautnessSensor
 
 __all__ = [
+    "CarryConfig",
     "Fling",
     "FlingConfig",
     "FoldStep",
@@ -27,6 +30,5 @@ __all__ = [
     "PrivilegedGrasp",
     "ReachabilityAware",
     "TautnessSensor",
-    "UnreachableActionError",
     "fling_waypoints",
 ]

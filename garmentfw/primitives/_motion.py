@@ -1,4 +1,7 @@
-"""Shared pieces of the primitives: arm assignment, reachability, frames, privileged sag."""
+"""Shared pieces of the primitives: arm assignment, reachability, frames, privileged sag.
+
+The arms' geometry comes from the simulator's observation (:attr:`Observation.arms`).
+"""
 
 from __future__ import annotations
 
@@ -8,17 +11,14 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.errors import MalformedActionError, UnreachableError
 from garmentfw.primitives.config import OnUnreachable
-from garmentfw.primitives.protocols import (
-    PrivilegedGrasp,
-    ReachabilityAware,
-    TautnessSensor,
-    UnreachableActionError,
-)
-from garmentfw.types import Frame, PrimitiveAction, PrimitiveResult
+from garmentfw.primitives.protocols import PrivilegedGrasp, ReachabilityAware, TautnessSensor
+from garmentfw.types import ArmBase, Frame, PrimitiveAction, PrimitiveResult
 
 __all__ = [
     "FrameLog",
+    "arm_bases",
     "assign_arms",
     "check_reach",
     "cloth_tension_n",
@@ -49,24 +49,43 @@ class FrameLog:
         return time.perf_counter() - self.started
 
 
-def assign_arms(sim: Simulator, action: PrimitiveAction) -> tuple[str, ...]:
-    """The arm of each grasp: the action's own, else by side of the table (left arm at -x).
+def arm_bases(sim: Simulator) -> tuple[ArmBase, ...]:
+    """The simulator's arms as its observation reports them (:attr:`Observation.arms`)."""
+    return tuple(arm for arm in sim.observe().arms if arm.name in sim.arms)
 
-    Two grasps: the one with the smaller x goes to the left arm. One grasp: the arm on its side.
-    Arms named ``left`` and ``right`` are used by name; otherwise the first two arms are.
+
+def assign_arms(sim: Simulator, action: PrimitiveAction, *,
+                bases: Sequence[ArmBase] | None = None) -> tuple[str, ...]:
+    """The arm of each grasp: the action's own, else chosen by the arms' bases.
+
+    Two grasps: the one with the smaller x goes to the arm whose base has the smaller x
+    (``left``). One grasp: the arm whose base is nearest. ``bases`` default to those the
+    simulator's observation reports (:func:`arm_bases`).
+
+    Raises:
+        MalformedActionError: Arms the simulator does not have, one arm for two grasps, or not
+            one or two grasps.
+
     """
+    from garmentfw.spatial.actions import fling_arms, nearest_arm  # spatial loads OpenCV: on use
+
+    picks = action.picks_world
     if action.arms:
         unknown = [a for a in action.arms if a not in sim.arms]
         if unknown:
-            raise UnreachableActionError(f"unknown arms {unknown}; this simulator has {sim.arms}")
+            raise MalformedActionError(f"unknown arms {unknown}; this simulator has {sim.arms}")
+        if len(set(action.arms)) != len(action.arms):
+            raise MalformedActionError(f"one arm assigned to two grasps: {action.arms}")
         return tuple(action.arms)
-    picks = action.picks_world
-    left, right = ("left", "right") if {"left", "right"} <= set(sim.arms) else sim.arms[:2]
-    if len(picks) == 2:
-        return (left, right) if picks[0, 0] <= picks[1, 0] else (right, left)
+    if len(picks) not in (1, 2):
+        raise MalformedActionError(
+            f"{len(picks)} grasps; a primitive takes one or two (this simulator has "
+            f"{len(sim.arms)} arms)")
+    bases = arm_bases(sim) if bases is None else bases
     if len(picks) == 1:
-        return (left,) if picks[0, 0] < 0.0 else (right,)
-    raise UnreachableActionError(f"{len(picks)} grasps; this simulator has {len(sim.arms)} arms")
+        return (nearest_arm(picks[0], bases),)
+    low, high = fling_arms(bases)
+    return (low, high) if picks[0, 0] <= picks[1, 0] else (high, low)
 
 
 def check_reach(sim: Simulator, paths: Mapping[str, np.ndarray], mode: OnUnreachable,
@@ -74,7 +93,7 @@ def check_reach(sim: Simulator, paths: Mapping[str, np.ndarray], mode: OnUnreach
     """True when every arm can follow its path, or when the simulator cannot tell.
 
     Raises:
-        UnreachableActionError: In ``error`` mode, naming the arms that cannot.
+        UnreachableError: In ``error`` mode, naming the arms that cannot.
 
     """
     if not isinstance(sim, ReachabilityAware):
@@ -84,7 +103,7 @@ def check_reach(sim: Simulator, paths: Mapping[str, np.ndarray], mode: OnUnreach
     if not failing:
         return True
     if mode == OnUnreachable.ERROR:
-        raise UnreachableActionError(
+        raise UnreachableError(
             f"{what}: the {' and '.join(failing)} arm(s) cannot follow the path within their "
             f"joint limits; pick points inside the reachability map or set on_unreachable=flag"
         )
@@ -127,15 +146,14 @@ def privileged_sag_m(positions: np.ndarray, a: np.ndarray, b: np.ndarray, *, bin
     return float(0.5 * (a[2] + b[2]) - tops.min())
 
 
-def grasp(sim: Simulator, action: PrimitiveAction, points: Mapping[str, np.ndarray]
-          ) -> Mapping[str, int]:
+def grasp(sim: Simulator, action: PrimitiveAction, arms: Sequence[str],
+          points: Mapping[str, np.ndarray]) -> Mapping[str, int]:
     """Close the grippers on ``points`` (arm -> world point, metres).
 
-    An action that names ``grasp_keypoints``, on a simulator that can, grasps those keypoints'
-    own particles instead.
+    ``arms[i]`` holds grasp ``i`` of the action (:func:`assign_arms`). An action that names
+    ``grasp_keypoints``, on a simulator that can, grasps those keypoints' own particles instead.
     """
     if action.grasp_keypoints and isinstance(sim, PrivilegedGrasp):
-        arms = assign_arms(sim, action)
         return sim.grasp_keypoints(dict(zip(arms, action.grasp_keypoints, strict=True)))
     return sim.grasp(points)
 

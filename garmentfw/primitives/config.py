@@ -8,19 +8,28 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from typing import Any
 
 from garmentfw.validation import non_negative, positive, validate
 
-__all__ = ["FlingConfig", "FoldStepConfig", "OnUnreachable", "PickPlaceConfig"]
+__all__ = ["CarryConfig", "FlingConfig", "FoldStepConfig", "OnUnreachable", "PickPlaceConfig"]
 
 
 class OnUnreachable(enum.StrEnum):
-    """What a primitive does with an action its arms cannot follow."""
+    """What a primitive does with an action whose gripper paths its arms cannot follow.
+
+    The primitive asks the simulator before anything moves, when the simulator can tell
+    (:class:`garmentfw.primitives.ReachabilityAware`). Whatever the mode, a simulator refuses a
+    single grasp or move that its arm cannot follow with :class:`garmentfw.errors.UnreachableError`.
+    """
 
     ERROR = "error"
-    """Raise :class:`garmentfw.primitives.UnreachableActionError` before moving."""
+    """Raise :class:`garmentfw.errors.UnreachableError` naming the arms, before anything moves."""
     FLAG = "flag"
-    """Do not move; return the unchanged observation with ``PrimitiveResult.reachable=False``."""
+    """Leave out what the arms cannot follow and report it with ``PrimitiveResult.reachable =
+    False``: a pick-and-place or fold step does not move at all (the observation is unchanged);
+    a fling whose path is out of reach does not move either, and one whose swing turns out to be
+    out of reach after the stretch lays the cloth down where it hangs."""
 
 
 @dataclass
@@ -78,63 +87,67 @@ class FlingConfig:
 
 
 @dataclass
-class PickPlaceConfig:
-    """Single-arm pick-and-place: pick, lift, move, lower, release."""
+class CarryConfig:
+    """Fields of the carrying primitives (pick-and-place, fold steps).
+
+    Each picker picks, lifts, carries, lowers and releases; then the cloth settles. The
+    defaults are Cloth Funnels' pick-and-place.
+    """
 
     lift_height_m: float = field(default=0.25, metadata=positive("m"))
-    """Lift above the pick point, metres (Cloth Funnels: 0.25 m)."""
+    """Lift above the highest pick or place point before the carry, metres (Cloth Funnels:
+    0.25 m)."""
     place_offset_m: float = field(default=0.005, metadata=non_negative("m"))
-    """Picker height above the place point at release, metres: the picked point is set down
-    (the SAPIEN cloth rests 6 mm above what it lies on). Cloth Funnels releases 0.05 m above
-    the grasp height: ``place_offset_m=0.05, approach_m=0`` reproduces that. Dropped from
-    there, the point lands where the cloth that piled up under the picker throws it: over 32
-    towel corner moves (folds of 15 and 20 cm, pulls of 10 cm, four stiffnesses) 34 % end
-    within 2 cm of the place point (median 3.0 cm, max 9.1 cm); set down with the slow
-    approach, 91 % (median 0.8 cm, max 3.6 cm)."""
+    """Picker height above the place point at release, metres: 0.005 m sets the picked point
+    down (the SAPIEN cloth rests 6 mm above what it lies on); Cloth Funnels releases 0.05 m
+    above the grasp height (``place_offset_m=0.05, approach_m=0``)."""
     lift_speed_m_s: float = field(default=1.0, metadata=positive("m/s"))
     """Picker speed while lifting and lowering, metres per second."""
     move_speed_m_s: float = field(default=1.0, metadata=positive("m/s"))
-    """Picker speed of the horizontal move, metres per second."""
+    """Picker speed of the horizontal carry, metres per second."""
     approach_m: float = field(default=0.005, metadata=non_negative("m"))
     """The last stretch of the lowering, taken at ``approach_speed_m_s``, metres (0: none)."""
     approach_speed_m_s: float = field(default=0.025, metadata=positive("m/s"))
-    """Picker speed of that approach, metres per second: 0.2 s for the default 5 mm, so the
-    cloth around the held point comes to rest before the release."""
+    """Picker speed of that approach, metres per second (0.2 s for 5 mm: the cloth around the
+    held point comes to rest before the release)."""
     settle_time_s: float = field(default=1.0, metadata=non_negative("s"))
     """Longest simulated settling after the release, seconds."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG
-    """Reject or flag actions the arm cannot follow (when the simulator can tell)."""
+    """Reject (``error``) or skip and flag (``flag``) actions the arms cannot follow, when the
+    simulator can tell (:class:`OnUnreachable`)."""
     record_frames: bool = False
     """Keep the dense frames in ``PrimitiveResult.frames``."""
 
     def __post_init__(self) -> None:
         validate(self)
+
+
+def _default(name: str, value: Any) -> Any:
+    """A :class:`CarryConfig` field with another default (the same unit and range)."""
+    return field(default=value, metadata=CarryConfig.__dataclass_fields__[name].metadata)
 
 
 @dataclass
-class FoldStepConfig:
-    """One fold move of a folding heuristic: one or two pickers pick, lift, carry, place together."""
+class PickPlaceConfig(CarryConfig):
+    """Single-arm pick-and-place: pick, lift, move, lower, release (:class:`CarryConfig`)."""
 
-    lift_height_m: float = field(default=0.08, metadata=positive("m"))
-    """Lift above the pick points, metres (a fold only needs to clear the cloth; the less cloth
-    hangs below the picker, the less piles up under it when it comes down: sleeve folds of the
-    long sleeve land 0.7-2.4 cm from their place points at 0.08 m, 0.6-5.6 cm at 0.12 m)."""
-    place_offset_m: float = field(default=0.02, metadata=non_negative("m"))
+
+@dataclass
+class FoldStepConfig(CarryConfig):
+    """One fold move of a folding heuristic: one or two pickers pick, lift, carry, place together.
+
+    The :class:`CarryConfig` fields; the defaults below differ (a fold only needs to clear the
+    cloth, and moves slowly so as not to drag the rest).
+    """
+
+    lift_height_m: float = _default("lift_height_m", 0.08)
+    """Lift above the highest pick or place point, metres: 0.08 m clears the cloth, and the less
+    cloth hangs below the picker the less piles up under it when it comes down."""
+    place_offset_m: float = _default("place_offset_m", 0.02)
     """Picker height above the place points at release, metres."""
-    lift_speed_m_s: float = field(default=0.5, metadata=positive("m/s"))
+    lift_speed_m_s: float = _default("lift_speed_m_s", 0.5)
     """Picker speed while lifting and lowering, metres per second."""
-    move_speed_m_s: float = field(default=0.5, metadata=positive("m/s"))
+    move_speed_m_s: float = _default("move_speed_m_s", 0.5)
     """Picker speed of the carry, metres per second (slow: the fold must not drag the rest)."""
-    approach_m: float = field(default=0.0, metadata=non_negative("m"))
-    """The last stretch of the lowering, taken at ``approach_speed_m_s``, metres (0: none)."""
-    approach_speed_m_s: float = field(default=0.025, metadata=positive("m/s"))
-    """Picker speed of that approach, metres per second."""
-    settle_time_s: float = field(default=1.0, metadata=non_negative("s"))
-    """Longest simulated settling after the release, seconds."""
-    on_unreachable: OnUnreachable = OnUnreachable.FLAG
-    """Reject or flag actions the arms cannot follow (when the simulator can tell)."""
-    record_frames: bool = False
-    """Keep the dense frames in ``PrimitiveResult.frames``."""
-
-    def __post_init__(self) -> None:
-        validate(self)
+    approach_m: float = _default("approach_m", 0.0)
+    """The last stretch of the lowering taken slowly, metres (0: none)."""

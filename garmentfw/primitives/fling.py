@@ -11,8 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.errors import MalformedActionError
 from garmentfw.primitives._motion import (
     FrameLog,
+    arm_bases,
     assign_arms,
     check_reach,
     cloth_tension_n,
@@ -21,7 +23,6 @@ from garmentfw.primitives._motion import (
     unreachable_result,
 )
 from garmentfw.primitives.config import FlingConfig
-from garmentfw.primitives.protocols import UnreachableActionError
 from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
 
 __all__ = ["Fling", "fling_waypoints"]
@@ -52,15 +53,24 @@ class Fling:
 
     def execute(self, sim: Simulator, action: PrimitiveAction, *,
                 on_frame: FrameCallback | None = None) -> PrimitiveResult:
-        """Run the fling to completion (including settling) and observe the result."""
+        """Run the fling to completion (including settling) and observe the result.
+
+        Raises:
+            MalformedActionError: Not two grasp points, or arms the simulator does not have.
+            UnreachableError: In ``error`` mode, for a path the arms cannot follow.
+
+        """
         c = self.config
         picks = action.picks_world
         if len(picks) != 2:
-            raise UnreachableActionError(f"a fling needs 2 grasp points, got {len(picks)}")
-        arms = assign_arms(sim, action)
+            raise MalformedActionError(f"a fling needs 2 grasp points, got {len(picks)}")
+        from garmentfw.spatial.actions import fling_arms  # spatial loads OpenCV: on use
+
+        bases = arm_bases(sim)
+        arms = assign_arms(sim, action, bases=bases)
         log = FrameLog(on_frame, keep=c.record_frames)
-        # the arm named "left" (else the first) holds the -x end of the grasp line
-        first = arms.index("left") if "left" in arms else 0
+        # the arm whose base has the smaller x holds the -x end of the grasp line
+        first = 0 if arms[0] == fling_arms(bases)[0] else 1
         left, right = arms[first], arms[1 - first]
         p_left, p_right = picks[first], picks[1 - first]
         width = min(float(np.linalg.norm(p_right[:2] - p_left[:2])), c.max_width_m)
@@ -73,7 +83,7 @@ class Fling:
                 right: np.stack([p_right, p_right + rise, lift[1], *(w[1] for w in worst)])}
         if not check_reach(sim, plan, c.on_unreachable, "fling"):
             return unreachable_result(sim, log, "fling path")
-        counts = grasp(sim, action, {left: p_left, right: p_right})
+        counts = grasp(sim, action, arms, {left: p_left, right: p_right})
         sim.move({left: p_left + rise, right: p_right + rise}, speed_m_s=c.lift_speed_m_s,
                  on_frame=log)
         sim.move({left: lift[0], right: lift[1]}, speed_m_s=c.lift_speed_m_s, on_frame=log)

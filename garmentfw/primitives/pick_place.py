@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.errors import MalformedActionError
 from garmentfw.primitives._motion import (
     FrameLog,
     assign_arms,
@@ -17,15 +18,13 @@ from garmentfw.primitives._motion import (
     grasp,
     unreachable_result,
 )
-from garmentfw.primitives.config import FoldStepConfig, PickPlaceConfig
-from garmentfw.primitives.protocols import UnreachableActionError
+from garmentfw.primitives.config import CarryConfig, FoldStepConfig, PickPlaceConfig
 from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
 
 __all__ = ["FoldStep", "PickPlace", "carry", "carry_paths"]
 
 
-def carry_paths(picks: np.ndarray, places: np.ndarray,
-                config: PickPlaceConfig | FoldStepConfig) -> list[np.ndarray]:
+def carry_paths(picks: np.ndarray, places: np.ndarray, config: CarryConfig) -> list[np.ndarray]:
     """Each picker's path, metres: pick, over the pick, over the place, [approach,] release.
 
     The pickers carry at one height, ``lift_height_m`` above the highest pick or place point;
@@ -44,24 +43,28 @@ def carry_paths(picks: np.ndarray, places: np.ndarray,
     return paths
 
 
-def carry(sim: Simulator, action: PrimitiveAction, config: PickPlaceConfig | FoldStepConfig,
-          *, max_grasps: int, on_frame: FrameCallback | None) -> PrimitiveResult:
-    """Pick every grasp point, lift, carry, lower and release it at its place point."""
+def carry(sim: Simulator, action: PrimitiveAction, config: CarryConfig, *, max_grasps: int,
+          on_frame: FrameCallback | None) -> PrimitiveResult:
+    """Pick every grasp point, lift, carry, lower and release it at its place point.
+
+    Raises:
+        MalformedActionError: No place points, or not 1 to ``max_grasps`` grasps.
+        UnreachableError: In ``error`` mode, for a path the arms cannot follow.
+
+    """
     if action.places_world is None:
-        raise UnreachableActionError(f"a {action.kind.value} action needs places_world")
+        raise MalformedActionError(f"a {action.kind.value} action needs places_world")
     picks = action.picks_world
     places = np.asarray(action.places_world, dtype=np.float64)
     if not 1 <= len(picks) <= max_grasps:
-        raise UnreachableActionError(
+        raise MalformedActionError(
             f"{action.kind.value} takes 1 to {max_grasps} grasps, got {len(picks)}")
     arms = assign_arms(sim, action)
-    if len(set(arms)) != len(arms):
-        raise UnreachableActionError(f"one arm assigned to two grasps: {arms}")
     log = FrameLog(on_frame, keep=config.record_frames)
     waypoints = dict(zip(arms, carry_paths(picks, places, config), strict=True))
     if not check_reach(sim, waypoints, config.on_unreachable, action.kind.value):
         return unreachable_result(sim, log, f"{action.kind.value} path")
-    counts = grasp(sim, action, {arm: w[0] for arm, w in waypoints.items()})
+    counts = grasp(sim, action, arms, {arm: w[0] for arm, w in waypoints.items()})
     speeds = [config.lift_speed_m_s, config.move_speed_m_s, config.lift_speed_m_s]
     if config.approach_m > 0:
         speeds.append(config.approach_speed_m_s)

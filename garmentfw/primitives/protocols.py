@@ -7,13 +7,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from garmentfw.errors import GarmentfwError
-
-__all__ = ["PrivilegedGrasp", "ReachabilityAware", "TautnessSensor", "UnreachableActionError"]
-
-
-class UnreachableActionError(GarmentfwError):
-    """An action whose gripper paths the assigned arms cannot follow."""
+__all__ = ["PrivilegedGrasp", "ReachabilityAware", "TautnessSensor"]
 
 
 @runtime_checkable

@@ -5,12 +5,10 @@ Names load on first access (the sink pulls in mcap and protobuf).
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from garmentfw.lazy import lazy_exports
 
 _EXPORTS = {
     "Episode": "garmentfw.record.reader",
-    "LeRobotSinkConfig": "garmentfw.record.config",
     "McapSink": "garmentfw.record.sink",
     "McapSinkConfig": "garmentfw.record.config",
     "Recovery": "garmentfw.record.recover",
@@ -22,11 +20,4 @@ _EXPORTS = {
     "scan": "garmentfw.record.integrity",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'garmentfw.record' has no attribute {name!r}")
-    return getattr(importlib.import_module(module), name)
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

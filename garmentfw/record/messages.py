@@ -6,9 +6,10 @@ value maps and particles are stored raw, never rescaled).
 
 from __future__ import annotations
 
+import base64
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,7 @@ from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from google.protobuf.timestamp_pb2 import Timestamp
 
 from garmentfw.keys import SCHEMA
-from garmentfw.types import CameraModel
+from garmentfw.types import ArmBase, CameraModel
 
 __all__ = [
     "PROTOBUF_CLASSES",
@@ -50,8 +51,6 @@ __all__ = [
 
 WORLD_FRAME = "world"
 """Foxglove frame id of the world (z up, table centre at the origin)."""
-ARM_BASES_M = {"left": (-0.765, 0.0, 0.0), "right": (0.765, 0.0, 0.0)}
-"""Arm base positions in the world, metres (see docs/architecture.md)."""
 
 PROTOBUF_CLASSES: Mapping[str, Any] = {
     SCHEMA.RAW_IMAGE: RawImage,
@@ -109,6 +108,19 @@ def dumps(value: Any) -> bytes:
     except ValueError:  # a NaN or infinity somewhere: take the slow, sanitising path
         plain = json.loads(json.dumps(value, default=_default))
         return json.dumps(_finite(plain), separators=(",", ":"), allow_nan=False).encode()
+
+
+def encode_array(array: np.ndarray) -> dict[str, Any]:
+    """A JSON-ready, bit-exact form of an array: dtype, shape and base64 of its bytes."""
+    a = np.ascontiguousarray(array)
+    return {"dtype": a.dtype.str, "shape": list(a.shape),
+            "data": base64.b64encode(a.tobytes()).decode("ascii")}
+
+
+def decode_array(value: Mapping[str, Any]) -> np.ndarray:
+    """The array of :func:`encode_array`'s form."""
+    data = base64.b64decode(value["data"])
+    return np.frombuffer(data, dtype=np.dtype(value["dtype"])).reshape(value["shape"]).copy()
 
 
 def json_schema(title: str) -> bytes:
@@ -203,10 +215,12 @@ def encode_mesh(positions: np.ndarray, triangles: np.ndarray, time_ns: int) -> b
 def encode_transforms(
     time_ns: int, *, camera: CameraModel | None, grippers: Mapping[str, np.ndarray],
     static: bool = True, links: Mapping[str, np.ndarray] | None = None,
+    arms: Sequence[ArmBase] = (),
 ) -> bytes:
     """FrameTransforms bytes: world -> pickers and robot links (4x4 world poses).
 
-    With ``static`` also the table, the arm bases and the camera.
+    With ``static`` also the table and the arm bases (``<arm>_base``, from the observation's
+    :attr:`~garmentfw.types.Observation.arms`); the camera when given.
     """
     message = FrameTransforms()
 
@@ -223,8 +237,9 @@ def encode_transforms(
 
     if static:
         add("table", (0.0, 0.0, 0.0))
-        for arm, base in ARM_BASES_M.items():
-            add(f"{arm}_base", base)
+        for base in arms:
+            mount = base.world_from_base()
+            add(f"{base.name}_base", mount[:3, 3], mount[:3, :3])
     if camera is not None:
         pose = np.asarray(camera.world_from_camera, dtype=np.float64)
         add(camera_frame_id(), pose[:3, 3], pose[:3, :3])

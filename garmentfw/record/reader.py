@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,17 +21,22 @@ from garmentfw.keys import METADATA_CONFIG, METADATA_EPISODE, METADATA_VERSIONS,
 from garmentfw.record import messages as msg
 from garmentfw.record.integrity import Scan, scan
 from garmentfw.types import (
+    ArmBase,
     CameraModel,
+    Difficulty,
     EpisodeMeta,
     Frame,
     GarmentCategory,
     GarmentSpec,
+    GarmentTarget,
     Observation,
     PrimitiveAction,
     PrimitiveKind,
     PrivilegedState,
+    Split,
     StepRecord,
     TaskSpec,
+    crumple_from_mapping,
 )
 
 __all__ = ["Episode", "Scan", "episode_files", "iter_episodes", "read_episode", "scan"]
@@ -111,9 +116,13 @@ _STEP_VIEWS = frozenset({TOPIC.ACTION_3D, TOPIC.LOG})
 def _steps(result: Scan, episode_id: str, *, frames: bool) -> Iterator[StepRecord]:
     samples: dict[int, dict[str, Any]] = {}
     actions: dict[int, dict[str, Any]] = {}
+    statics: dict[int, Static] = {}
     for message in result.messages:
         topic = result.topic(message)
-        if topic == TOPIC.METRICS:
+        if topic == TOPIC.STATIC:
+            record = json.loads(message.data)
+            statics[record["static"]] = _static(record)
+        elif topic == TOPIC.METRICS:
             record = json.loads(message.data)
             action = actions.pop(record["step"], None)
             needed = [record["before"], record["after"], *record["frames"]]
@@ -122,8 +131,8 @@ def _steps(result: Scan, episode_id: str, *, frames: bool) -> Iterator[StepRecor
             dense = tuple(_frame(samples[s]) for s in record["frames"]) if frames else ()
             yield StepRecord(
                 episode_id=record.get("episode_id", episode_id), index=record["step"],
-                before=_observation(samples[record["before"]]), action=_action(action),
-                after=_observation(samples[record["after"]]),
+                before=_observation(samples[record["before"]], statics), action=_action(action),
+                after=_observation(samples[record["after"]], statics),
                 metrics=_floats(record["metrics"]), reward_terms=_floats(record["reward_terms"]),
                 reward=_float(record["reward"]), **_ending(record), frames=dense,
                 wall_time_s=_float(record["wall_time_s"]),
@@ -172,8 +181,36 @@ def _vectors(values: Mapping[str, list[float]]) -> dict[str, np.ndarray]:
     return {k: np.asarray(v, np.float64) for k, v in values.items()}
 
 
-def _observation(sample: Mapping[str, Any]) -> Observation:
+@dataclass(frozen=True)
+class Static:
+    """What a recording's observations share: target, reach maps, mesh triangles."""
+
+    target: GarmentTarget | None = None
+    reach_maps: Mapping[str, np.ndarray] = field(default_factory=dict)
+    triangles: np.ndarray | None = None
+
+
+def _static(record: Mapping[str, Any]) -> Static:
+    t = record.get("target")
+    target = None if t is None else GarmentTarget(
+        mask=msg.decode_array(t["mask"]),
+        particle_positions=msg.decode_array(t["particle_positions"]),
+        keypoints_world={k: msg.decode_array(v) for k, v in t["keypoints_world"].items()},
+        keypoints_pixel={k: msg.decode_array(v) for k, v in t["keypoints_pixel"].items()},
+        flat_area_m2=float(t["flat_area_m2"]))
+    triangles = record.get("triangles")
+    return Static(target=target,
+                  reach_maps={k: msg.decode_array(v) for k, v in record.get("reach_maps", {}).items()},
+                  triangles=None if triangles is None else msg.decode_array(triangles))
+
+
+def _poses(info: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    return {k: msg.decode_array(v) for k, v in info.get("link_poses", {}).items()}
+
+
+def _observation(sample: Mapping[str, Any], statics: Mapping[int, Static]) -> Observation:
     info = sample["json"]
+    static = statics.get(info.get("static", -1), Static())  # files before the static record: none
     cam = info["camera"]
     camera = CameraModel(width=int(cam["width"]), height=int(cam["height"]),
                          intrinsics=np.asarray(cam["intrinsics"], np.float64),
@@ -185,13 +222,14 @@ def _observation(sample: Mapping[str, Any]) -> Observation:
         else:
             points, velocities = np.zeros((0, 3), np.float32), None
         state = PrivilegedState(particle_positions=points, keypoints=_vectors(info["keypoints"]),
-                                particle_velocities=velocities)
+                                particle_velocities=velocities, triangles=static.triangles)
     return Observation(
         rgb=msg.decode_image(sample[TOPIC.RGB]),
         depth=msg.decode_image(sample[TOPIC.DEPTH]),
         mask=msg.decode_image(sample[TOPIC.MASK]) > 127,
         camera=camera, state=state, joint_positions=_vectors(info["joint_positions"]),
-        sim_time_s=float(info["sim_time_s"]),
+        link_poses=_poses(info), sim_time_s=float(info["sim_time_s"]), target=static.target,
+        reach_maps=static.reach_maps, arms=tuple(_arm(a) for a in info.get("arms", ())),
     )
 
 
@@ -202,9 +240,15 @@ def _frame(sample: Mapping[str, Any]) -> Frame:
     return Frame(
         sim_time_s=float(info["sim_time_s"]), particle_positions=points,
         gripper_positions=_vectors(info["gripper_positions"]),
-        joint_positions=_vectors(info["joint_positions"]),
+        joint_positions=_vectors(info["joint_positions"]), link_poses=_poses(info),
         rgb=msg.decode_image(sample[TOPIC.RGB]) if TOPIC.RGB in sample else None,
     )
+
+
+def _arm(value: Mapping[str, Any]) -> ArmBase:
+    x, y, z = (float(v) for v in value["position_m"])
+    return ArmBase(name=str(value["name"]), position_m=(x, y, z), yaw_rad=float(value["yaw_rad"]),
+                   reach_m=float(value["reach_m"]))
 
 
 def _optional_array(value: Any) -> np.ndarray | None:
@@ -225,10 +269,18 @@ def _action(entry: Mapping[str, Any]) -> PrimitiveAction:
 
 
 def _task(data: Mapping[str, Any]) -> TaskSpec:
+    """The task of a recording's JSON (:func:`garmentfw.record.sink.task_to_json`).
+
+    Split and difficulty are stored as their values and the crumpling as a flat mapping, read
+    back into :data:`garmentfw.types.Crumple` records by the task's difficulty.
+    """
     garment = dict(data["garment"])
     garment["category"] = GarmentCategory(garment["category"])
+    garment["split"] = Split(garment.get("split", Split.TRAIN))
+    difficulty = Difficulty(data.get("difficulty", Difficulty.HARD))
     return TaskSpec(
         task_id=data["task_id"], seed=int(data["seed"]), garment=GarmentSpec(**garment),
-        difficulty=data.get("difficulty", "hard"), mass_kg=float(data.get("mass_kg", 0.5)),
-        stiffness=float(data.get("stiffness", 0.9)), crumple=dict(data.get("crumple", {})),
+        difficulty=difficulty, mass_kg=float(data.get("mass_kg", 0.5)),
+        stiffness=float(data.get("stiffness", 0.9)),
+        crumple=crumple_from_mapping(difficulty, data.get("crumple") or {}),
     )

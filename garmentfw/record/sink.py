@@ -32,13 +32,22 @@ from garmentfw.keys import (
 )
 from garmentfw.record import messages as msg
 from garmentfw.record.config import McapSinkConfig
-from garmentfw.types import EpisodeMeta, Frame, Observation, PrimitiveAction, StepRecord, TaskSpec
+from garmentfw.types import (
+    EpisodeMeta,
+    Frame,
+    Observation,
+    PrimitiveAction,
+    StepRecord,
+    TaskSpec,
+    crumple_to_mapping,
+)
 
 __all__ = ["McapSink", "episode_filename", "task_to_json"]
 
 # topic -> schema name; protobuf schemas carry their FileDescriptorSet, JSON ones a JSON schema
 _CHANNELS = {
     TOPIC.SAMPLE: SCHEMA.SAMPLE,
+    TOPIC.STATIC: SCHEMA.STATIC,
     TOPIC.RGB: SCHEMA.RAW_IMAGE,
     TOPIC.DEPTH: SCHEMA.RAW_IMAGE,
     TOPIC.MASK: SCHEMA.RAW_IMAGE,
@@ -65,11 +74,19 @@ def episode_filename(episode_id: str) -> str:
 
 
 def task_to_json(task: TaskSpec) -> str:
-    """JSON of a task without its cached particle positions."""
+    """JSON of a task without its cached particle positions.
+
+    Enums are written as their values and the crumple record in its stored form
+    (:func:`garmentfw.types.crumple_to_mapping`): the JSON of recordings made before the typed
+    records, which :mod:`garmentfw.record.reader` reads back into them.
+    """
     fields = {f.name: getattr(task, f.name) for f in dataclasses.fields(task)
               if f.name != "initial_positions"}
     fields["garment"] = dataclasses.asdict(task.garment)
     fields["garment"]["category"] = str(task.garment.category)
+    fields["garment"]["split"] = str(task.garment.split)
+    fields["difficulty"] = str(task.difficulty)
+    fields["crumple"] = crumple_to_mapping(task.crumple)
     return msg.dumps(fields).decode()
 
 
@@ -91,6 +108,8 @@ class McapSink:
         self._samples = 0
         self._time_ns = 0
         self._triangles: np.ndarray | None = None
+        self._static: tuple[Any, ...] = ()  # the target, reach maps and triangles last written
+        self._statics = -1
 
     # ---- EpisodeSink -------------------------------------------------------------------
 
@@ -101,6 +120,7 @@ class McapSink:
         directory = Path(directory)
         directory.mkdir(parents=True, exist_ok=True)
         self._triangles = None
+        self._static, self._statics = (), -1
         self._path = directory / episode_filename(meta.episode_id)
         try:
             self._stream = open(self._path, "wb")  # noqa: SIM115 - closed in close()
@@ -199,7 +219,29 @@ class McapSink:
     def _json(self, topic: str, sequence: int, sim_time_s: float, value: Any) -> None:
         self._add(topic, sequence, self._log_time(sim_time_s), msg.dumps(value))
 
+    def _shared(self, obs: Observation) -> int:
+        """Write the static record when the target, reach maps or triangles changed; its id."""
+        triangles = obs.state.triangles if obs.state is not None else None
+        current = (obs.target, obs.reach_maps, triangles)
+        if len(self._static) == 3 and all(a is b for a, b in zip(current, self._static, strict=True)):
+            return self._statics
+        self._static, self._statics = current, self._statics + 1
+        target = obs.target
+        self._json(TOPIC.STATIC, self._statics, obs.sim_time_s, {
+            "static": self._statics,
+            "target": None if target is None else {
+                "mask": msg.encode_array(target.mask),
+                "particle_positions": msg.encode_array(target.particle_positions),
+                "keypoints_world": {k: msg.encode_array(v) for k, v in target.keypoints_world.items()},
+                "keypoints_pixel": {k: msg.encode_array(v) for k, v in target.keypoints_pixel.items()},
+                "flat_area_m2": target.flat_area_m2},
+            "reach_maps": {k: msg.encode_array(v) for k, v in obs.reach_maps.items()},
+            "triangles": None if triangles is None else msg.encode_array(triangles),
+        })
+        return self._statics
+
     def _observation(self, obs: Observation, step: int) -> int:
+        static = self._shared(obs)
         sample = self._next_sample()
         t = self._log_time(obs.sim_time_s)
         keypoints = dict(obs.state.keypoints) if obs.state is not None else {}
@@ -207,7 +249,9 @@ class McapSink:
         self._json(TOPIC.SAMPLE, sample, obs.sim_time_s, {
             "sample": sample, "kind": "observation", "step": step, "sim_time_s": obs.sim_time_s,
             "joint_positions": _arrays(obs.joint_positions), "keypoints": _arrays(keypoints),
-            "has_state": obs.state is not None,
+            "link_poses": {k: msg.encode_array(v) for k, v in obs.link_poses.items()},
+            "has_state": obs.state is not None, "static": static,
+            "arms": [dataclasses.asdict(arm) for arm in obs.arms],
             "camera": {"width": camera.width, "height": camera.height,
                        "intrinsics": camera.intrinsics, "world_from_camera": camera.world_from_camera},
         })
@@ -219,7 +263,7 @@ class McapSink:
         self._add(TOPIC.MASK, sample, t, msg.encode_image(mask, t, frame_id=frame_id))
         self._add(TOPIC.CALIBRATION, sample, t, msg.encode_calibration(camera, t, frame_id=frame_id))
         self._add(TOPIC.TF, sample, t, msg.encode_transforms(t, camera=camera, grippers={},
-                                                                 links=obs.link_poses))
+                                                                 links=obs.link_poses, arms=obs.arms))
         if obs.joint_positions:
             self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(obs.joint_positions, t))
         if obs.state is not None:
@@ -246,6 +290,7 @@ class McapSink:
             "sample": sample, "kind": "frame", "step": step, "sim_time_s": frame.sim_time_s,
             "joint_positions": _arrays(frame.joint_positions),
             "gripper_positions": _arrays(frame.gripper_positions),
+            "link_poses": {k: msg.encode_array(v) for k, v in frame.link_poses.items()},
             "has_rgb": frame.rgb is not None,
         })
         if self.config.particles:

@@ -6,9 +6,9 @@ NumPy only at import; torch is loaded by the functions that take tensors.
 """
 
 from garmentfw.spatial.actions import (
-    ARM_BASES_XY_M,
     action_offsets_px,
     decode_action,
+    fling_arms,
     nearest_arm,
     pixels_to_world,
 )
@@ -17,6 +17,7 @@ from garmentfw.spatial.masks import (
     ActionMasks,
     action_masks,
     apply_mask,
+    observation_masks,
     paper_reach_radius_px,
     reach_map,
     reach_maps_paper,
@@ -39,7 +40,6 @@ from garmentfw.spatial.warp import (
 
 __all__ = [
     "AOM_THRESHOLD_PX",
-    "ARM_BASES_XY_M",
     "PRESETS",
     "ActionMasks",
     "NoValidActionError",
@@ -51,8 +51,10 @@ __all__ = [
     "apply_mask",
     "arms_for",
     "decode_action",
+    "fling_arms",
     "lookup_nearest",
     "nearest_arm",
+    "observation_masks",
     "optimize_fling_points",
     "paper_reach_radius_px",
     "pixels_to_world",

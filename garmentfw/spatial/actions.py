@@ -9,31 +9,42 @@ In transform ``k`` the action at pixel ``(row, col)`` with half-width ``w`` and 
 
 Mapped back, the fling's grasp axis and the place displacement point along the world angle
 ``theta_k`` (from +x towards +y); for ``|theta_k| <= 90 deg`` the ``-w`` grasp has the smaller
-world x, so the left arm (base at -x) takes it.
+world x, so the arm whose base has the smaller x (``left``, :func:`fling_arms`) takes it.
+
+Arm choice reads the arms from the observation (:attr:`garmentfw.types.Observation.arms`),
+where the simulator reports them.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
 
 from garmentfw.camera import pixel_to_world
+from garmentfw.errors import GarmentfwError
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
-from garmentfw.types import CameraModel, Observation, PrimitiveAction, PrimitiveKind
+from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = [
-    "ARM_BASES_XY_M",
     "action_offsets_px",
     "decode_action",
+    "fling_arms",
     "nearest_arm",
     "pixels_to_world",
 ]
 
-ARM_BASES_XY_M: Mapping[str, tuple[float, float]] = {"left": (-0.765, 0.0), "right": (0.765, 0.0)}
-"""Arm base positions on the table plane, metres (left at -x, right at +x)."""
+
+def _known(arms: Iterable[ArmBase], need: int) -> list[ArmBase]:
+    arms = list(arms)
+    if len(arms) < need:
+        raise GarmentfwError(
+            f"choosing arms needs {need} arm base(s), the observation carries {len(arms)}: its "
+            "simulator must report its arms in Observation.arms (or name the arms in the action)"
+        )
+    return arms
 
 
 def action_offsets_px(transforms: TransformSet, kind: PrimitiveKind) -> np.ndarray:
@@ -76,11 +87,29 @@ def pixels_to_world(
     return points
 
 
-def nearest_arm(point_world: np.ndarray, arms: Sequence[str] = ("left", "right")) -> str:
-    """Return the arm whose base is nearest to a world point (ties go to the first)."""
-    xy = np.asarray(point_world, dtype=np.float64)[:2]
-    distances = [np.hypot(*(xy - np.asarray(ARM_BASES_XY_M[a]))) for a in arms]
-    return arms[int(np.argmin(distances))]
+def nearest_arm(point_world: np.ndarray, arms: Iterable[ArmBase]) -> str:
+    """Name of the arm whose base is horizontally nearest to a world point (ties: the first).
+
+    Raises:
+        GarmentfwError: When ``arms`` is empty (the observation carries no arm bases).
+
+    """
+    known = _known(arms, 1)
+    distances = [arm.distance_xy_m(point_world) for arm in known]
+    return known[int(np.argmin(distances))].name
+
+
+def fling_arms(arms: Iterable[ArmBase]) -> tuple[str, str]:
+    """The fling's arm pair: the base with the smallest x first, the largest x second.
+
+    The first takes the grasp with the smaller world x (the ``-w`` grasp of the action maps).
+
+    Raises:
+        GarmentfwError: When fewer than two arms are given.
+
+    """
+    known = sorted(_known(arms, 2), key=lambda arm: arm.position_m[0])
+    return known[0].name, known[-1].name
 
 
 def decode_action(
@@ -106,8 +135,8 @@ def decode_action(
         k: Transform index.
         row: Row in the transformed image.
         col: Column in the transformed image.
-        arms: Arm of each grasp; default: fling ``(left, right)``, pick-and-place the arm
-            nearest to the pick.
+        arms: Arm of each grasp; default: fling :func:`fling_arms`, pick-and-place the arm
+            nearest to the pick (both from ``observation.arms``).
         pixels_override: (2, 2) observation pixels replacing the decoded fling grasps (AOM).
         value: Value of the action.
         value_map: (H, W) value map in the observation frame.
@@ -127,7 +156,7 @@ def decode_action(
             kind=kind,
             picks_world=picks,
             picks_pixel=original,
-            arms=arms or ("left", "right"),
+            arms=arms or fling_arms(observation.arms),
             rotation_rad=transform.rotation_rad,
             scale=transform.scale,
             transform_index=int(k),
@@ -143,7 +172,7 @@ def decode_action(
         places_world=place,
         picks_pixel=original[:1],
         places_pixel=original[1:],
-        arms=arms or (nearest_arm(pick[0]),),
+        arms=arms or (nearest_arm(pick[0], observation.arms),),
         rotation_rad=transform.rotation_rad,
         scale=transform.scale,
         transform_index=int(k),

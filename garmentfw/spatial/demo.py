@@ -2,17 +2,20 @@
 
 For pictures (``garmentfw spatial show``) and tests: it needs no simulator. The garment comes
 from :mod:`garmentfw.garments` (template mesh, keypoints, canonical target); it is rotated about
-the table centre and shifted, then rasterised.
+the table centre and shifted, then rasterised. Standing in for a simulator, the demo says where
+its arms are (:attr:`Observation.arms`): by default two arms facing each other across the table
+as in the APS-Net rig.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from garmentfw.camera import top_down_camera, world_to_pixel
-from garmentfw.types import CameraModel, GarmentCategory, Observation, PrivilegedState
+from garmentfw.types import ArmBase, CameraModel, GarmentCategory, Observation, PrivilegedState
 
 __all__ = ["garment_observation"]
 
@@ -26,6 +29,7 @@ def garment_observation(
     rotation_rad: float = 0.0,
     shift_m: tuple[float, float] = (0.0, 0.0),
     camera: CameraModel | None = None,
+    arms: Sequence[ArmBase] | None = None,
 ) -> Observation:
     """An observation of a flat garment under a rigid motion, with state and canonical target.
 
@@ -34,6 +38,8 @@ def garment_observation(
         rotation_rad: Rotation about the table centre (z axis), radians.
         shift_m: Translation (x, y) after the rotation, metres.
         camera: Observation camera; default :func:`garmentfw.camera.top_down_camera`.
+        arms: The arms the observation reports; default ``ArmBase.facing_pair(0.765,
+            reach_m=0.85)`` (APS-Net's bases at x = +-0.765 m and UR5 reach).
 
     """
     from garmentfw.garments import build_mesh, default_spec, target
@@ -64,4 +70,5 @@ def garment_observation(
         camera=camera,
         state=PrivilegedState(particle_positions=positions, keypoints=keypoints),
         target=goal,
+        arms=tuple(arms) if arms is not None else ArmBase.facing_pair(0.765, reach_m=0.85),
     )

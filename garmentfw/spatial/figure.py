@@ -8,13 +8,14 @@ matplotlib is imported inside :func:`spatial_figure`.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 
 from garmentfw.camera import world_to_pixel
 from garmentfw.spatial.aom import shoulder_keypoints
-from garmentfw.spatial.masks import ActionMasks, action_masks
+from garmentfw.spatial.masks import ActionMasks, observation_masks
 from garmentfw.spatial.select import select_action
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import transform_observation
@@ -81,7 +82,7 @@ def spatial_figure(
     masks: ActionMasks | None = None,
     values: dict[PrimitiveKind, np.ndarray] | None = None,
     detail_index: int | None = None,
-    reach_m: float = 0.85,
+    reach_m: float | None = None,
 ) -> PrimitiveAction:
     """Write the picture to ``out`` (PNG) and return the action selected on ``values``.
 
@@ -89,10 +90,11 @@ def spatial_figure(
         transforms: The transform set.
         observation: The observation.
         out: Output path.
-        masks: Precomputed masks (else computed with ``reach_m``).
+        masks: Precomputed masks (else those of the observation, :func:`observation_masks`).
         values: Value maps (else :func:`oracle_values`).
         detail_index: Transform shown in detail (else the one holding the selected action).
-        reach_m: Arm reach for the masks, metres.
+        reach_m: Arm reach replacing that of every arm of the observation, metres (None: the
+            observation's own).
 
     """
     import matplotlib
@@ -100,7 +102,10 @@ def spatial_figure(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    masks = masks or action_masks(transforms, observation.mask, observation.camera, reach_m=reach_m)
+    if reach_m is not None:
+        arms = tuple(dataclasses.replace(arm, reach_m=reach_m) for arm in observation.arms)
+        observation = dataclasses.replace(observation, arms=arms)
+    masks = masks or observation_masks(transforms, observation)
     values = values or oracle_values(transforms, observation)
     pixels = {}
     if observation.state is not None:

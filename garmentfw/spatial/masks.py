@@ -11,29 +11,32 @@ the observation (:mod:`garmentfw.spatial.actions`) and tested there:
   union of the two intersections), and ``|theta_k| <= 90 deg``;
 - ``M_t = garment AND workspace``; invalid actions get ``-inf`` (:func:`apply_mask`).
 
-Arm reach is a disc of radius ``reach_m`` around each arm base on the table plane, or an exact
-per-arm reachability map (H, W) bool of the observation image given by a simulator.
+Arm reach is an exact per-arm reachability map (H, W) bool of the observation image where the
+simulator gives one (:attr:`Observation.reach_maps`), else a disc of radius
+:attr:`ArmBase.reach_m` around the arm's base on the table plane. The arms come from the
+observation (:attr:`Observation.arms`): :func:`observation_masks`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from garmentfw.camera import pixel_to_world
-from garmentfw.spatial.actions import ARM_BASES_XY_M, action_offsets_px
+from garmentfw.spatial.actions import action_offsets_px, fling_arms
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
-from garmentfw.types import CameraModel, PrimitiveKind
+from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveKind
 
 __all__ = [
     "ActionMasks",
     "action_masks",
     "apply_mask",
+    "observation_masks",
     "paper_reach_radius_px",
     "reach_map",
     "reach_maps_paper",
@@ -58,9 +61,10 @@ class ActionMasks:
     workspace_pick_place: np.ndarray
     """Pick-and-place workspace mask ``m_w^{p&p}``: union of both arms."""
     fling_ordered: np.ndarray
-    """Left arm reaches the ``-w`` grasp and right arm the ``+w`` grasp."""
+    """The first arm of :func:`fling_arms` (``left``) reaches the ``-w`` grasp and the second
+    (``right``) the ``+w`` grasp."""
     fling_swapped: np.ndarray
-    """Right arm reaches the ``-w`` grasp and left arm the ``+w`` grasp."""
+    """The second arm reaches the ``-w`` grasp and the first the ``+w`` grasp."""
     pick_place_arms: Mapping[str, np.ndarray]
     """Arm name -> that arm reaches both pick and place."""
 
@@ -73,19 +77,27 @@ class ActionMasks:
         raise ValueError(f"no spatial action mask for {kind}")
 
 
-def paper_reach_radius_px(image_size: int, reach_m: float, *, table_width_m: float = 1.53) -> int:
-    """Compute the paper's ``r_pix = floor(D * r_d / w)`` (an image of D pixels spans the table)."""
+def paper_reach_radius_px(image_size: int, reach_m: float, *, table_width_m: float) -> int:
+    """Compute the paper's ``r_pix = floor(D * r_d / w)`` (an image of D pixels spans the table).
+
+    Args:
+        image_size: Image width ``D``, pixels.
+        reach_m: Arm reach ``r_d``, metres.
+        table_width_m: Table width ``w`` that the image spans, metres (the paper: 1.53 m).
+
+    """
     return math.floor(image_size * reach_m / table_width_m)
 
 
 def reach_maps_paper(
-    image_size: tuple[int, int], reach_m: float, *, table_width_m: float = 1.53
+    image_size: tuple[int, int], reach_m: float, *, table_width_m: float
 ) -> dict[str, np.ndarray]:
     """Draw the paper's pixel-space reach discs, for an image spanning exactly the table width.
 
-    The arm bases sit at the middle of the left and right image edges (our arms face each other
-    along x, which runs along the columns); the radius is :func:`paper_reach_radius_px`. Use
-    :func:`reach_map` for the exact discs of a real camera.
+    The paper's approximation: the arm bases (``left``, ``right``) sit at the middle of the left
+    and right image edges (our arms face each other along x, which runs along the columns); the
+    radius is :func:`paper_reach_radius_px`. Use :func:`reach_map` for the discs of a real
+    camera and the simulator's arms.
     """
     height, width = image_size
     radius = paper_reach_radius_px(width, reach_m, table_width_m=table_width_m)
@@ -97,41 +109,43 @@ def reach_maps_paper(
     }
 
 
-def reach_map(
-    camera: CameraModel,
-    reach_m: float,
-    *,
-    arm_bases_xy_m: Mapping[str, tuple[float, float]] = ARM_BASES_XY_M,
-) -> dict[str, np.ndarray]:
-    """Per-arm (H, W) bool maps of the observation pixels whose table point is within reach."""
+def reach_map(camera: CameraModel, arms: Sequence[ArmBase]) -> dict[str, np.ndarray]:
+    """Arm name -> (H, W) bool map of the observation pixels whose table point is within reach.
+
+    Each arm's disc of radius :attr:`ArmBase.reach_m` around its base.
+    """
     rows, cols = np.meshgrid(np.arange(camera.height), np.arange(camera.width), indexing="ij")
     world = pixel_to_world(camera, np.stack([rows, cols], -1).astype(np.float64))
     return {
-        arm: np.hypot(world[..., 0] - bx, world[..., 1] - by) <= reach_m
-        for arm, (bx, by) in arm_bases_xy_m.items()
+        arm.name: np.hypot(world[..., 0] - arm.position_m[0], world[..., 1] - arm.position_m[1])
+        <= arm.reach_m
+        for arm in arms
     }
 
 
 def _reach(
     camera: CameraModel,
     pixels: np.ndarray,
-    reach_m: float,
-    arm_bases_xy_m: Mapping[str, tuple[float, float]],
+    arms: Sequence[ArmBase],
     reach_maps: Mapping[str, np.ndarray] | None,
 ) -> dict[str, np.ndarray]:
-    if reach_maps is not None:
-        return {
-            arm: lookup_nearest(np.asarray(m, bool), pixels, fill=False)
-            for arm, m in reach_maps.items()
-        }
-    h = table_homography(camera)
-    col, row = pixels[..., 1], pixels[..., 0]
-    w = h[2, 0] * col + h[2, 1] * row + h[2, 2]
-    x = (h[0, 0] * col + h[0, 1] * row + h[0, 2]) / w
-    y = (h[1, 0] * col + h[1, 1] * row + h[1, 2]) / w
-    return {
-        arm: (x - bx) ** 2 + (y - by) ** 2 <= reach_m**2 for arm, (bx, by) in arm_bases_xy_m.items()
-    }
+    """Arm name -> whether the arm reaches each pixel: its reach map if given, else its disc."""
+    maps = reach_maps or {}
+    reached: dict[str, np.ndarray] = {}
+    table: tuple[np.ndarray, np.ndarray] | None = None
+    for arm in arms:
+        if arm.name in maps:
+            reached[arm.name] = lookup_nearest(np.asarray(maps[arm.name], bool), pixels, fill=False)
+            continue
+        if table is None:
+            h = table_homography(camera)
+            col, row = pixels[..., 1], pixels[..., 0]
+            w = h[2, 0] * col + h[2, 1] * row + h[2, 2]
+            table = ((h[0, 0] * col + h[0, 1] * row + h[0, 2]) / w,
+                     (h[1, 0] * col + h[1, 1] * row + h[1, 2]) / w)
+        bx, by = arm.position_m[:2]
+        reached[arm.name] = (table[0] - bx) ** 2 + (table[1] - by) ** 2 <= arm.reach_m**2
+    return reached
 
 
 def table_homography(camera: CameraModel, *, plane_z_m: float = 0.0) -> np.ndarray:
@@ -148,13 +162,30 @@ def table_homography(camera: CameraModel, *, plane_z_m: float = 0.0) -> np.ndarr
     return np.stack([origin[0] * m[2] + lift * m[0], origin[1] * m[2] + lift * m[1], m[2]])
 
 
+def observation_masks(
+    transforms: TransformSet, observation: Observation, *, fling_assignments: str = "both"
+) -> ActionMasks:
+    """All spatial action masks of an observation, with the arms and reach maps it carries.
+
+    :func:`action_masks` on the observation's garment mask, camera, :attr:`Observation.arms`
+    and :attr:`Observation.reach_maps`.
+    """
+    return action_masks(
+        transforms,
+        observation.mask,
+        observation.camera,
+        arms=observation.arms,
+        reach_maps=observation.reach_maps or None,
+        fling_assignments=fling_assignments,
+    )
+
+
 def action_masks(
     transforms: TransformSet,
     garment_mask: np.ndarray,
     camera: CameraModel,
     *,
-    reach_m: float = 0.85,
-    arm_bases_xy_m: Mapping[str, tuple[float, float]] = ARM_BASES_XY_M,
+    arms: Sequence[ArmBase],
     reach_maps: Mapping[str, np.ndarray] | None = None,
     fling_assignments: str = "both",
 ) -> ActionMasks:
@@ -164,13 +195,12 @@ def action_masks(
         transforms: The transform set.
         garment_mask: (H, W) bool garment mask of the observation.
         camera: The observation camera (pixels -> table points for the reach discs).
-        reach_m: Reach radius ``r_d`` of each arm on the table plane, metres.
-        arm_bases_xy_m: Arm name -> base (x, y) on the table, metres; must hold ``left`` and
-            ``right``.
+        arms: The arms (:attr:`Observation.arms`); flings need two. An arm reaches the disc of
+            radius ``reach_m`` around its base unless ``reach_maps`` has a map for it.
         reach_maps: Arm name -> exact (H, W) bool reachability of observation pixels (e.g. from
-            the simulator's inverse kinematics); replaces the discs when given.
+            the simulator's inverse kinematics); replaces that arm's disc.
         fling_assignments: ``both`` (the paper: either arm may take either grasp) or ``ordered``
-            (the left arm takes the ``-w`` grasp only).
+            (the first arm of :func:`fling_arms` takes the ``-w`` grasp only).
 
     """
     if fling_assignments not in ("both", "ordered"):
@@ -194,7 +224,7 @@ def action_masks(
         ]
 
     def reach(pixels: np.ndarray) -> dict[str, np.ndarray]:
-        return _reach(camera, pixels, reach_m, arm_bases_xy_m, reach_maps)
+        return _reach(camera, pixels, arms, reach_maps)
 
     def on_garment(pixels: np.ndarray) -> np.ndarray:
         return lookup_nearest(garment_mask, pixels, fill=False)
@@ -207,9 +237,14 @@ def action_masks(
     garment_pp = on_garment(pick)
     garment_fling = garment_pp & on_garment(left) & on_garment(right)
     pp_arms = {arm: reach_pick[arm] & reach_place[arm] for arm in reach_pick}
-    workspace_pp = np.logical_or.reduce(list(pp_arms.values()))
-    ordered = reach_left["left"] & reach_right["right"]
-    swapped = reach_left["right"] & reach_right["left"]
+    nowhere = np.zeros_like(garment_pp)
+    workspace_pp = np.logical_or.reduce([nowhere, *pp_arms.values()])
+    if len(arms) >= 2:
+        first, second = fling_arms(arms)
+        ordered = reach_left[first] & reach_right[second]
+        swapped = reach_left[second] & reach_right[first]
+    else:  # a fling needs two arms
+        ordered, swapped = nowhere, nowhere
     if fling_assignments == "ordered":
         swapped = np.zeros_like(swapped)
     workspace_fling = ordered | swapped

@@ -8,18 +8,18 @@ into a :class:`garmentfw.types.PrimitiveAction` (optionally through the AOM).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
 from garmentfw.errors import GarmentfwError
-from garmentfw.spatial.actions import decode_action, nearest_arm, pixels_to_world
+from garmentfw.spatial.actions import decode_action, fling_arms, nearest_arm, pixels_to_world
 from garmentfw.spatial.aom import AOM_THRESHOLD_PX, optimize_fling_points
 from garmentfw.spatial.masks import ActionMasks, apply_mask
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
-from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
+from garmentfw.types import ArmBase, Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = ["NoValidActionError", "arms_for", "select_action", "value_map_to_observation"]
 
@@ -52,27 +52,29 @@ def arms_for(
     row: int,
     col: int,
     pick_world: np.ndarray,
+    arms: Sequence[ArmBase],
 ) -> tuple[str, ...]:
     """Assign arms to a valid action.
 
-    Flings keep the left arm on the ``-w`` grasp unless only the swapped assignment is
-    reachable; p&p uses the arm that reaches, the nearer one when both do.
+    Flings keep the first arm of :func:`fling_arms` (``left``) on the ``-w`` grasp unless only
+    the swapped assignment is reachable; p&p uses the arm that reaches, the nearer one when
+    both do. ``arms`` are the observation's (:attr:`Observation.arms`).
     """
     if kind is PrimitiveKind.FLING:
+        first, second = fling_arms(arms)
         if (
             masks is not None
             and not masks.fling_ordered[k, row, col]
             and masks.fling_swapped[k, row, col]
         ):
-            return ("right", "left")
-        return ("left", "right")
+            return (second, first)
+        return (first, second)
     if masks is not None:
-        able = tuple(arm for arm, m in masks.pick_place_arms.items() if m[k, row, col])
-        if len(able) == 1:
-            return able
+        able = [arm for arm in arms if arm.name in masks.pick_place_arms
+                and masks.pick_place_arms[arm.name][k, row, col]]
         if able:
             return (nearest_arm(pick_world, able),)
-    return (nearest_arm(pick_world),)
+    return (nearest_arm(pick_world, arms),)
 
 
 def select_action(
@@ -157,7 +159,7 @@ def select_action(
         k,
         row,
         col,
-        arms=arms_for(kind, masks, k, row, col, pick_world),
+        arms=arms_for(kind, masks, k, row, col, pick_world, observation.arms),
         pixels_override=override,
         value=float(chosen[k, row, col]),
         value_map=value_map_to_observation(transforms, k, chosen[k]),

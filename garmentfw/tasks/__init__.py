@@ -2,27 +2,34 @@
 
 ``GeneratedTaskSampler`` builds training tasks on demand; ``StoredTaskSampler`` loads the
 shipped 50-task held-out sets (checksums verified). Initial states are simulated by the cloth
-solver (``garmentfw_sapien_cloth.solver.crumple``) and cached by ``InitialStateCache``.
+solver (``garmentfw_sapien_cloth.solver.crumple``) and cached by ``InitialStateCache``. A task's
+split, difficulty and crumpling are the records :class:`garmentfw.types.Split`,
+:class:`~garmentfw.types.Difficulty` and :data:`~garmentfw.types.Crumple`.
 """
 
 from garmentfw.tasks.cache import InitialStateCache, task_key
 from garmentfw.tasks.config import GeneratedTasksConfig, StoredTasksConfig
 from garmentfw.tasks.generate import (
-    DIFFICULTIES,
     DROP_HEIGHT_M,
+    EASY_DRAG_M,
+    EASY_LIFT_M,
+    EASY_ROTATION_RAD,
     MASS_KG,
     STIFFNESS,
     TRAIN_SHAPES,
     TRANSLATE_M,
     make_task,
+    parse_difficulty,
     task_seed,
 )
 from garmentfw.tasks.sampler import GeneratedTaskSampler, StoredTaskSampler
 from garmentfw.tasks.store import dataset_dir, load_task_set, save_task_set, set_name
 
 __all__ = [
-    "DIFFICULTIES",
     "DROP_HEIGHT_M",
+    "EASY_DRAG_M",
+    "EASY_LIFT_M",
+    "EASY_ROTATION_RAD",
     "MASS_KG",
     "STIFFNESS",
     "TRAIN_SHAPES",
@@ -35,6 +42,7 @@ __all__ = [
     "dataset_dir",
     "load_task_set",
     "make_task",
+    "parse_difficulty",
     "save_task_set",
     "set_name",
     "task_key",

@@ -10,18 +10,23 @@ from pathlib import Path
 
 import numpy as np
 
-from garmentfw.types import TaskSpec
+from garmentfw.types import TaskSpec, crumple_to_mapping
 
 __all__ = ["InitialStateCache", "task_key"]
 
 
 def task_key(task: TaskSpec, *, salt: str = "") -> str:
-    """Hex digest of the task fields that determine its initial state (plus a solver ``salt``)."""
+    """Hex digest of the task fields that determine its initial state (plus a solver ``salt``).
+
+    The crumpling enters in its stored form (:func:`garmentfw.types.crumple_to_mapping`), so a
+    task keeps its key as the records change shape.
+    """
     g = task.garment
     payload = {
         "category": g.category.value, "params": dict(sorted(g.params.items())),
-        "resolution_m": g.resolution_m, "difficulty": task.difficulty, "mass_kg": task.mass_kg,
-        "stiffness": task.stiffness, "crumple": dict(sorted(task.crumple.items())), "salt": salt,
+        "resolution_m": g.resolution_m, "difficulty": str(task.difficulty),
+        "mass_kg": task.mass_kg, "stiffness": task.stiffness,
+        "crumple": crumple_to_mapping(task.crumple), "salt": salt,
     }
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:32]
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from garmentfw.types import Difficulty, Split
 from garmentfw.validation import at_least, positive, validate
 
 __all__ = ["EasyTasksConfig", "GeneratedTasksConfig", "StoredTasksConfig"]
@@ -15,9 +16,9 @@ class GeneratedTasksConfig:
 
     category: str = "long_sleeve"
     """Garment category: long_sleeve, pants, skirt, tshirt or towel."""
-    split: str = "train"
+    split: Split = Split.TRAIN
     """Shape region: ``train`` or ``test``."""
-    difficulty: str = "hard"
+    difficulty: Difficulty = Difficulty.HARD
     """``hard`` (dropped and crumpled) or ``easy`` (small perturbation of the flat pose)."""
     num_tasks: int | None = field(default=None, metadata=at_least(0))
     """Number of distinct tasks (None: the split's size, 2000 train or 50 test; 0: unbounded)."""
@@ -34,8 +35,8 @@ class StoredTasksConfig:
 
     category: str = "long_sleeve"
     """Garment category: long_sleeve, pants, skirt, tshirt or towel."""
-    difficulty: str = "hard"
-    """Difficulty of the stored set."""
+    difficulty: Difficulty = Difficulty.HARD
+    """Difficulty of the stored set: ``hard`` or ``easy``."""
     path: str = ""
     """Task set file; empty: the shipped ``datasets/<category>_test_<difficulty>.npz``."""
 
@@ -44,5 +45,5 @@ class StoredTasksConfig:
 class EasyTasksConfig(GeneratedTasksConfig):
     """Easy tasks: the flat garment perturbed by one small pick-and-drag (as in Cloth Funnels)."""
 
-    difficulty: str = "easy"
+    difficulty: Difficulty = Difficulty.EASY
     """``easy`` by default."""

@@ -10,7 +10,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.tasks.config import GeneratedTasksConfig, StoredTasksConfig
 from garmentfw.tasks.generate import TEST_SHAPES, TRAIN_TASKS, make_task
 from garmentfw.tasks.store import dataset_dir, load_task_set, set_name
-from garmentfw.types import TaskSpec
+from garmentfw.types import Split, TaskSpec
 
 __all__ = ["GeneratedTaskSampler", "StoredTaskSampler"]
 
@@ -29,7 +29,7 @@ class GeneratedTaskSampler:
         self.config = config or GeneratedTasksConfig()
         make_task(self.config.category, self.config.split, 0, difficulty=self.config.difficulty,
                   resolution_m=self.config.resolution_m)
-        if self.config.split == "test" and len(self) > TEST_SHAPES:
+        if self.config.split == Split.TEST and len(self) > TEST_SHAPES:
             raise ConfigError(f"task.num_tasks = {self.config.num_tasks} exceeds the test split's "
                               f"{TEST_SHAPES} tasks; use at most {TEST_SHAPES} (or null for all)")
 
@@ -47,7 +47,7 @@ class GeneratedTaskSampler:
         """Number of distinct tasks (the split's size when ``num_tasks`` is None), 0 when unbounded."""
         c = self.config
         if c.num_tasks is None:
-            return TEST_SHAPES if c.split == "test" else TRAIN_TASKS
+            return TEST_SHAPES if c.split == Split.TEST else TRAIN_TASKS
         return max(0, int(c.num_tasks))
 
 
@@ -63,7 +63,7 @@ class StoredTaskSampler:
         """
         self.config = config or StoredTasksConfig()
         c = self.config
-        path = Path(c.path) if c.path else dataset_dir() / set_name(c.category, "test",
+        path = Path(c.path) if c.path else dataset_dir() / set_name(c.category, Split.TEST,
                                                                      c.difficulty)
         self.tasks: list[TaskSpec] = load_task_set(path)
 

@@ -2,7 +2,8 @@
 
 A task set file holds, per task, the generator inputs (category, split, difficulty, index) and
 the settled initial particle positions quantised to int16 steps of ``QUANTUM_M``. The task specs
-themselves are regenerated from the inputs by :func:`garmentfw.tasks.make_task`.
+themselves are regenerated from the inputs by :func:`garmentfw.tasks.make_task`: the file holds
+split and difficulty as their string values and no crumple records (they follow from the seed).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import numpy as np
 
 from garmentfw.errors import ConfigError
 from garmentfw.tasks.generate import make_task
-from garmentfw.types import TaskSpec
+from garmentfw.types import Difficulty, Split, TaskSpec
 
 __all__ = ["CHECKSUMS", "QUANTUM_M", "dataset_dir", "load_task_set", "save_task_set", "sha256"]
 
@@ -41,8 +42,9 @@ def sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def set_name(category: str, split: str = "test", difficulty: str = "hard") -> str:
-    """File name of a task set."""
+def set_name(category: str, split: Split | str = Split.TEST,
+             difficulty: Difficulty | str = Difficulty.HARD) -> str:
+    """File name of a task set, e.g. ``towel_test_hard.npz``."""
     return f"{category}_{split}_{difficulty}.npz"
 
 
@@ -63,7 +65,7 @@ def save_task_set(path: Path, tasks: Sequence[TaskSpec], positions: Sequence[np.
     path = Path(path)
     first = tasks[0]
     meta = {"format": _FORMAT, "category": first.garment.category.value,
-            "split": first.garment.split, "difficulty": first.difficulty,
+            "split": str(first.garment.split), "difficulty": str(first.difficulty),
             "resolution_m": first.garment.resolution_m, "indices": [int(i) for i in indices],
             "task_ids": [t.task_id for t in tasks], "quantum_m": QUANTUM_M}
     flat = np.concatenate([np.asarray(p, np.float64) for p in positions])

@@ -17,6 +17,7 @@ import numpy as np
 
 from garmentfw.core import EpisodeSink, Policy, Primitive, Simulator
 from garmentfw.types import (
+    ArmBase,
     CameraModel,
     EpisodeMeta,
     Frame,
@@ -100,12 +101,27 @@ def check_observation(observation: Observation) -> None:
     if observation.target is not None:
         _expect(observation.target.mask.shape == (height, width), "target mask size differs")
         _expect(observation.target.flat_area_m2 > 0, "flat area must be positive")
+    names = [arm.name for arm in observation.arms]
+    _expect(all(isinstance(arm, ArmBase) for arm in observation.arms), "arms must be ArmBase records")
+    _expect(len(set(names)) == len(names), f"arm names repeat: {names}")
+    for arm, reach in observation.reach_maps.items():
+        _expect(np.shape(reach) == (height, width), f"reach map of {arm!r} is {np.shape(reach)}")
+        _expect(not names or arm in names, f"reach map of {arm!r}, an arm not in {names}")
+
+
+def _check_arms(observation: Observation, arms: Sequence[str]) -> None:
+    """The observation reports each of the simulator's arms (base pose and reach), in order."""
+    names = tuple(arm.name for arm in observation.arms)
+    _expect(names == tuple(arms), f"Observation.arms names {names}, the simulator has {tuple(arms)}: "
+            "report every arm's base and reach (garmentfw.types.ArmBase)")
+    _expect(all(arm.reach_m > 0 for arm in observation.arms), "an arm reaches nothing (reach_m = 0)")
 
 
 def _same_observation(a: Observation, b: Observation) -> None:
     _expect(np.array_equal(a.rgb, b.rgb), "rgb differs")
     _expect(np.array_equal(a.depth, b.depth), "depth differs")
     _expect(np.array_equal(a.mask, b.mask), "mask differs")
+    _expect(a.arms == b.arms, "arms differ")
     if a.state is not None and b.state is not None:
         _expect(
             np.array_equal(a.state.particle_positions, b.state.particle_positions), "particles differ"
@@ -113,7 +129,7 @@ def _same_observation(a: Observation, b: Observation) -> None:
 
 
 def check_simulator(make_sim: Callable[[], Simulator], task: TaskSpec) -> None:
-    """Check a simulator: protocol, observation, determinism, grasp/move/release/settle.
+    """Check a simulator: protocol, observation, its arms, determinism, grasp/move/release/settle.
 
     Args:
         make_sim: Creates a fresh simulator (called twice).
@@ -128,6 +144,7 @@ def check_simulator(make_sim: Callable[[], Simulator], task: TaskSpec) -> None:
         first = sim.reset(task)
         checks.run("observation", lambda: check_observation(first))
         checks.run("privileged_state", lambda: _expect(first.state is not None, "no privileged state"))
+        checks.run("arms", lambda: _check_arms(first, sim.arms))
         checks.run("seed_determinism", lambda: _same_observation(first, other.reset(task)))
         checks.run("observe_is_stable", lambda: _same_observation(first, sim.observe()))
         checks.run("grasp_move_release", lambda: _exercise_grippers(sim))

@@ -19,6 +19,7 @@ from garmentfw.camera import top_down_camera, world_to_pixel
 from garmentfw.core.simulator import FrameCallback
 from garmentfw.errors import SimulationError
 from garmentfw.types import (
+    ArmBase,
     CameraModel,
     Frame,
     GarmentCategory,
@@ -28,7 +29,7 @@ from garmentfw.types import (
     PrivilegedState,
     TaskSpec,
 )
-from garmentfw.validation import at_least, positive, validate
+from garmentfw.validation import at_least, non_negative, positive, validate
 
 __all__ = ["FakeSimulator", "FakeSimulatorConfig", "FakeTaskSampler", "FakeTaskSamplerConfig"]
 
@@ -56,6 +57,12 @@ class FakeSimulatorConfig:
     """Rest distance over which free particles follow a gripper, metres."""
     frame_interval_s: float = field(default=0.1, metadata=positive("s"))
     """Simulated time between dense frames, seconds."""
+    arm_base_x_m: float = field(default=0.765, metadata=non_negative("m"))
+    """Distance of each arm base from the table centre along x, metres (``left`` at -x,
+    ``right`` at +x, as in APS-Net's rig); reported in ``Observation.arms``."""
+    arm_reach_m: float = field(default=0.85, metadata=positive("m"))
+    """Reach of each arm on the table plane, metres (UR5: about 0.85 m); the fake's grippers
+    move anywhere, but its observations report this reach."""
 
     def __post_init__(self) -> None:
         validate(self)
@@ -84,6 +91,7 @@ class FakeSimulator:
         self.camera: CameraModel = top_down_camera(
             width=c.image_size, height=c.image_size, height_m=c.camera_height_m
         )
+        self._arm_bases = ArmBase.facing_pair(c.arm_base_x_m, reach_m=c.arm_reach_m)
         self._positions = self._rest.copy()
         self._grasps: dict[str, np.ndarray] = {}
         self._grippers: dict[str, np.ndarray] = {}
@@ -102,13 +110,19 @@ class FakeSimulator:
         )
 
     def reset(self, task: TaskSpec) -> Observation:
-        """Crumple the grid deterministically from the task's seed and crumple parameters."""
+        """Crumple the grid deterministically from the task's seed and crumple record.
+
+        The grid is squeezed to 45-75 % of its size (drawn from the seed: the fake's stand-in for
+        the physics), rotated by the record's ``rotation_rad`` and translated by its translation;
+        a task without a record (the fake sampler's) is rotated by an angle drawn from the seed.
+        """
         self._task = task
         rng = np.random.default_rng(task.seed)
+        drawn_angle, squeeze = rng.uniform(0, 2 * math.pi), rng.uniform(0.45, 0.75)
         crumple = task.crumple
-        angle = float(crumple.get("rotation_rad", rng.uniform(0, 2 * math.pi)))
-        squeeze = float(crumple.get("squeeze", rng.uniform(0.45, 0.75)))
-        shift = np.array([crumple.get("translate_x_m", 0.0), crumple.get("translate_y_m", 0.0)])
+        angle = drawn_angle if crumple is None else crumple.rotation_rad
+        shift = (np.zeros(2) if crumple is None
+                 else np.array([crumple.translate_x_m, crumple.translate_y_m]))
         rotation = np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
         xy = (self._rest[:, :2] * squeeze) @ rotation.T + shift
         xy += rng.normal(0.0, 0.01, xy.shape)
@@ -130,8 +144,12 @@ class FakeSimulator:
         return Observation(
             rgb=rgb, depth=depth, mask=mask, camera=self.camera, state=self.state(),
             joint_positions={arm: np.zeros(6) for arm in self.arms},
-            sim_time_s=self._time, target=self._target,
+            sim_time_s=self._time, target=self._target, arms=self.arm_bases(),
         )
+
+    def arm_bases(self) -> tuple[ArmBase, ...]:
+        """The arms (``arm_base_x_m``, ``arm_reach_m``), reported in every observation."""
+        return self._arm_bases
 
     def state(self) -> PrivilegedState:
         """Particle positions and keypoints."""

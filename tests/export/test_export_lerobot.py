@@ -10,6 +10,7 @@ import pytest
 
 from garmentfw.cli.main import main
 from garmentfw.errors import RecordingError
+from garmentfw.export.config import LeRobotSinkConfig
 from garmentfw.export.frames import action_vector, layout_of
 from garmentfw.export.lerobot import DatasetBuilder, export_lerobot
 from garmentfw.export.sink import LeRobotSink
@@ -26,10 +27,9 @@ from garmentfw.keys import (
     OBS_IMAGE_TOP,
     OBS_STATE,
 )
-from garmentfw.record.config import LeRobotSinkConfig
-from garmentfw.record.demo import demo_episode
 from garmentfw.record.reader import read_episode
 from garmentfw.record.sink import McapSink
+from garmentfw.testing.episodes import demo_episode
 from garmentfw.types import PrimitiveAction, PrimitiveKind
 
 REPO = "garmentfw/test_demo"

@@ -16,6 +16,9 @@ from garmentfw.errors import ConfigError
 from garmentfw.garments import build_mesh
 from garmentfw.tasks import (
     DROP_HEIGHT_M,
+    EASY_DRAG_M,
+    EASY_LIFT_M,
+    EASY_ROTATION_RAD,
     MASS_KG,
     STIFFNESS,
     TRANSLATE_M,
@@ -30,6 +33,7 @@ from garmentfw.tasks import (
     set_name,
 )
 from garmentfw.tasks.store import sha256
+from garmentfw.types import CrumpleDrag, CrumpleDrop, Difficulty, Split
 
 CATEGORIES = ("long_sleeve", "pants", "skirt", "tshirt", "towel")
 
@@ -37,22 +41,31 @@ CATEGORIES = ("long_sleeve", "pants", "skirt", "tshirt", "towel")
 def test_garments_tasks_deterministic_and_in_range() -> None:
     tasks = [make_task("long_sleeve", "train", i) for i in range(60)]
     again = make_task("long_sleeve", "train", 17)
-    assert again.seed == tasks[17].seed and dict(again.crumple) == dict(tasks[17].crumple)
-    assert again.garment.params == tasks[17].garment.params
+    assert again == tasks[17] and again.crumple == tasks[17].crumple
     assert len({t.seed for t in tasks}) == 60
     for t in tasks:
         assert MASS_KG[0] <= t.mass_kg <= MASS_KG[1]
         assert STIFFNESS[0] <= t.stiffness <= STIFFNESS[1]
         c = t.crumple
-        assert DROP_HEIGHT_M[0] <= c["drop_height_m"] <= DROP_HEIGHT_M[1]
-        assert -math.pi <= c["rotation_rad"] <= math.pi
-        assert TRANSLATE_M[0] <= math.hypot(c["translate_x_m"], c["translate_y_m"]) <= TRANSLATE_M[1]
-        assert 0 <= c["lift_particle"] < build_mesh(t.garment).particle_count
-    easy = make_task("towel", "train", 3, difficulty="easy")
-    assert easy.difficulty == "easy" and easy.crumple["drop_height_m"] < 0.2
-    assert "drag_x_m" in easy.crumple
+        assert isinstance(c, CrumpleDrop) and t.difficulty is Difficulty.HARD
+        assert DROP_HEIGHT_M[0] <= c.drop_height_m <= DROP_HEIGHT_M[1]
+        assert -math.pi <= c.rotation_rad <= math.pi
+        assert TRANSLATE_M[0] <= math.hypot(c.translate_x_m, c.translate_y_m) <= TRANSLATE_M[1]
+        assert 0 <= c.lift_particle < build_mesh(t.garment).particle_count
+    for t in (make_task("towel", Split.TRAIN, i, difficulty=Difficulty.EASY) for i in range(20)):
+        c = t.crumple
+        assert isinstance(c, CrumpleDrag) and t.difficulty is Difficulty.EASY
+        assert EASY_LIFT_M[0] <= c.lift_m <= EASY_LIFT_M[1]
+        assert EASY_DRAG_M[0] <= math.hypot(c.drag_x_m, c.drag_y_m) <= EASY_DRAG_M[1]
+        assert abs(c.rotation_rad) <= EASY_ROTATION_RAD
+        assert TRANSLATE_M[0] <= math.hypot(c.translate_x_m, c.translate_y_m) <= TRANSLATE_M[1]
+    # strings are the enums' values: the same task either way
+    assert make_task("towel", "train", 3, difficulty="easy") == make_task(
+        "towel", Split.TRAIN, 3, difficulty=Difficulty.EASY)
     # test tasks use the held-out shapes, in order
-    assert make_task("pants", "test", 4).garment.shape_id == "pants/test/00004"
+    test_task = make_task("pants", "test", 4)
+    assert test_task.garment.shape_id == "pants/test/00004"
+    assert test_task.garment.split is Split.TEST and test_task.difficulty is Difficulty.HARD
 
 
 def test_garments_tasks_sampler_uses_only_its_rng() -> None:
@@ -61,8 +74,10 @@ def test_garments_tasks_sampler_uses_only_its_rng() -> None:
     a = [sampler.sample(np.random.default_rng(5)).task_id for _ in range(3)]
     assert len(set(a)) == 1
     assert len(sampler) == 2000
-    with pytest.raises(ConfigError, match="difficulty"):
-        GeneratedTaskSampler(GeneratedTasksConfig(difficulty="medium"))
+    with pytest.raises(ConfigError, match=r"unknown difficulty 'medium'; use one of hard, easy"):
+        GeneratedTaskSampler(GeneratedTasksConfig(difficulty="medium"))  # type: ignore[arg-type]
+    with pytest.raises(ConfigError, match=r"unknown split 'tset'; use one of train, test"):
+        make_task("towel", "tset", 0)
 
 
 @pytest.mark.parametrize("category", CATEGORIES)
@@ -73,7 +88,8 @@ def test_garments_stored_test_sets(category: str) -> None:
     for task in sampler.tasks:
         pos = task.initial_positions
         assert pos is not None and pos.shape == (build_mesh(task.garment).particle_count, 3)
-        assert task.garment.split == "test"
+        assert task.garment.split is Split.TEST and task.difficulty is Difficulty.HARD
+        assert isinstance(task.crumple, CrumpleDrop)
         assert pos[:, 2].min() >= 0.0 and pos[:, 2].max() < 0.5  # settled on the table
         assert np.abs(pos[:, :2]).max() < 0.72  # inside the camera view
     assert sampler.sample(np.random.default_rng(0)) in sampler.tasks

@@ -5,18 +5,26 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
+from garmentfw.config import component_config
+from garmentfw.errors import ConfigError, MalformedActionError, UnreachableError
 from garmentfw.primitives import (
+    CarryConfig,
     Fling,
     FlingConfig,
     FoldStep,
+    FoldStepConfig,
+    OnUnreachable,
     PickPlace,
-    UnreachableActionError,
+    PickPlaceConfig,
     fling_waypoints,
 )
 from garmentfw.primitives._motion import privileged_sag_m
+from garmentfw.registry import ComponentKind
 from garmentfw.testing import FakeSimulator, check_primitive
 from garmentfw.types import GarmentCategory, GarmentSpec, PrimitiveAction, PrimitiveKind, TaskSpec
 
@@ -76,11 +84,23 @@ def test_bad_actions_say_what_is_wrong():
     sim = FakeSimulator()
     sim.reset(TASK)
     one = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=np.zeros((1, 3)))
-    with pytest.raises(UnreachableActionError, match="2 grasp points"):
+    with pytest.raises(MalformedActionError, match="2 grasp points"):
         Fling().execute(sim, one)
     no_place = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=np.zeros((1, 3)))
-    with pytest.raises(UnreachableActionError, match="places_world"):
+    with pytest.raises(MalformedActionError, match="places_world"):
         PickPlace().execute(sim, no_place)
+    two = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=np.zeros((2, 3)),
+                          places_world=np.zeros((2, 3)))
+    with pytest.raises(MalformedActionError, match="1 to 1 grasps, got 2"):
+        PickPlace().execute(sim, two)
+    same_arm = PrimitiveAction(kind=PrimitiveKind.FOLD_STEP, picks_world=np.zeros((2, 3)),
+                               places_world=np.zeros((2, 3)), arms=("left", "left"))
+    with pytest.raises(MalformedActionError, match="one arm assigned to two grasps"):
+        FoldStep().execute(sim, same_arm)
+    third = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=np.zeros((1, 3)),
+                            places_world=np.zeros((1, 3)), arms=("middle",))
+    with pytest.raises(MalformedActionError, match="unknown arms"):
+        PickPlace().execute(sim, third)
 
 
 def test_fling_arms_from_the_action_are_respected():
@@ -121,3 +141,51 @@ def test_fling_stretches_until_the_force_sensors_read_taut():
     plain = FakeSimulator()
     plain.reset(TASK)
     assert "sag_m" in Fling().execute(plain, action).info  # no sensors: the privileged sag
+
+
+class _ReachingFake(FakeSimulator):
+    """The fake whose arms report what their reach discs (Observation.arms) cover."""
+
+    def reachable(self, paths):
+        bases = {arm.name: arm for arm in self.arm_bases()}
+        return {arm: all(bases[arm].distance_xy_m(p) <= bases[arm].reach_m for p in points)
+                for arm, points in paths.items()}
+
+
+def test_unreachable_actions_raise_or_are_flagged_by_one_enum():
+    sim = _ReachingFake()
+    before = sim.reset(TASK)
+    # the left base is at x = -0.765 m with 0.85 m reach: a place at x = +0.3 m is 1.065 m away
+    far = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=np.array([[-0.1, 0.0, 0.0]]),
+                          places_world=np.array([[0.3, 0.0, 0.0]]), arms=("left",))
+    with pytest.raises(UnreachableError, match="left arm"):
+        PickPlace(PickPlaceConfig(on_unreachable=OnUnreachable.ERROR)).execute(sim, far)
+    flagged = PickPlace().execute(sim, far)  # flag is the default: nothing moves
+    assert not flagged.reachable and flagged.info["unreachable"] == "pick_place path"
+    np.testing.assert_array_equal(flagged.observation.state.particle_positions,
+                                  before.state.particle_positions)
+    near = dataclasses.replace(far, arms=("right",))  # 0.865 and 0.465 m from the right base
+    assert not PickPlace().execute(sim, near).reachable
+    closer = dataclasses.replace(far, places_world=np.array([[0.05, 0.0, 0.0]]))  # 0.815 m
+    assert PickPlace().execute(sim, closer).reachable
+
+
+def test_carry_configs_share_their_fields_and_keep_their_defaults_and_keys():
+    shared = [f.name for f in dataclasses.fields(CarryConfig)]
+    assert [f.name for f in dataclasses.fields(PickPlaceConfig)] == shared
+    assert [f.name for f in dataclasses.fields(FoldStepConfig)] == shared
+    pick, fold = PickPlaceConfig(), FoldStepConfig()
+    assert (pick.lift_height_m, pick.place_offset_m, pick.approach_m) == (0.25, 0.005, 0.005)
+    assert (fold.lift_height_m, fold.place_offset_m, fold.approach_m) == (0.08, 0.02, 0.0)
+    assert (fold.lift_speed_m_s, fold.move_speed_m_s, fold.settle_time_s) == (0.5, 0.5, 1.0)
+    # the recipe keys stay primitives.<name>.<field>, with the ranges declared once
+    _, config = component_config(ComponentKind.PRIMITIVE, {"name": "fold_step", "approach_m": 0.01},
+                                 path="primitives.fold_step")
+    assert isinstance(config, FoldStepConfig) and config.approach_m == 0.01
+    assert config.lift_height_m == 0.08
+    with pytest.raises(ConfigError, match=r"primitives.fold_step.lift_height_m = 0.0 is out of range: "
+                                          r"must be > 0 m"):
+        component_config(ComponentKind.PRIMITIVE, {"name": "fold_step", "lift_height_m": 0},
+                         path="primitives.fold_step")
+    with pytest.raises(ConfigError, match=r"FoldStepConfig.move_speed_m_s = -1"):
+        FoldStepConfig(move_speed_m_s=-1)

@@ -16,23 +16,24 @@ from mcap.writer import Writer
 
 from garmentfw.cli.main import main
 from garmentfw.errors import RecordingError
-from garmentfw.record.compare import step_differences
 from garmentfw.record.config import McapSinkConfig
-from garmentfw.record.demo import demo_episode
 from garmentfw.record.reader import read_episode, scan
 from garmentfw.record.recover import recover
 from garmentfw.record.sink import McapSink
+from garmentfw.testing.compare import step_differences
+from garmentfw.testing.episodes import demo_episode
 
 STEPS = 12
 
 CHILD = textwrap.dedent("""
     import sys, time
     from pathlib import Path
-    from garmentfw.record.demo import demo_episode
+    from garmentfw.testing.episodes import demo_episode
+    from garmentfw.record.config import McapSinkConfig
     from garmentfw.record.sink import McapSink
 
     episode = demo_episode(steps={steps}, seed=5)
-    sink = McapSink()
+    sink = McapSink(McapSinkConfig(dense_rate_hz=0))
     sink.open(episode.meta, Path(sys.argv[1]))
     for step in episode.steps:
         for frame in step.frames:
@@ -86,7 +87,7 @@ def test_sigkill_mid_episode_then_recover_keeps_every_finished_step(tmp_path, ep
 
 
 def test_truncation_at_any_size_recovers_a_prefix_of_the_steps(tmp_path, episode):
-    sink = McapSink()
+    sink = McapSink(McapSinkConfig(dense_rate_hz=0))
     sink.open(episode.meta, tmp_path)
     for step in episode.steps[:6]:
         sink.write(step)
@@ -108,7 +109,7 @@ def test_truncation_at_any_size_recovers_a_prefix_of_the_steps(tmp_path, episode
 
 
 def test_recovering_a_complete_file_keeps_everything(tmp_path, episode):
-    sink = McapSink()
+    sink = McapSink(McapSinkConfig(dense_rate_hz=0))
     sink.open(episode.meta, tmp_path)
     for step in episode.steps[:3]:
         sink.write(step)
@@ -130,7 +131,7 @@ def _error_line(capsys, argv) -> str:
 def test_bad_inputs_give_one_clear_line(tmp_path, capsys, episode):
     (tmp_path / "notes.txt").write_text("not a recording\n")
     (tmp_path / "empty.mcap").write_bytes(b"")
-    sink = McapSink()
+    sink = McapSink(McapSinkConfig(dense_rate_hz=0))
     sink.open(episode.meta, tmp_path)
     sink.write(episode.steps[0])
     good = sink.close()
@@ -154,7 +155,7 @@ def test_bad_inputs_give_one_clear_line(tmp_path, capsys, episode):
 
 
 def test_inspect_prints_topics_counts_duration_and_metadata(tmp_path, capsys, episode):
-    sink = McapSink()
+    sink = McapSink(McapSinkConfig(dense_rate_hz=0))
     sink.open(episode.meta, tmp_path)
     for step in episode.steps[:2]:
         sink.write(step)
@@ -170,7 +171,7 @@ def test_inspect_prints_topics_counts_duration_and_metadata(tmp_path, capsys, ep
 
 
 def _finished(episode, directory, config=None):
-    sink = McapSink(config)
+    sink = McapSink(config or McapSinkConfig(dense_rate_hz=0))
     sink.open(episode.meta, directory)
     for step in episode.steps[:3]:
         sink.write(step)

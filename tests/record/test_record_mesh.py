@@ -8,8 +8,8 @@ from mcap_protobuf.decoder import DecoderFactory
 
 from garmentfw.keys import TOPIC
 from garmentfw.record.config import McapSinkConfig
-from garmentfw.record.demo import demo_episode
 from garmentfw.record.sink import McapSink
+from garmentfw.testing.episodes import demo_episode
 
 
 def _messages(path, topic):

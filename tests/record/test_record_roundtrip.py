@@ -15,13 +15,13 @@ from mcap_protobuf.decoder import DecoderFactory
 from garmentfw import registry
 from garmentfw.keys import SCHEMA, TOPIC
 from garmentfw.record import messages as msg
-from garmentfw.record.compare import step_differences
 from garmentfw.record.config import McapSinkConfig
-from garmentfw.record.demo import demo_episode
 from garmentfw.record.reader import iter_episodes, read_episode, scan
 from garmentfw.record.sink import McapSink
 from garmentfw.registry import ComponentKind
 from garmentfw.testing import check_sink
+from garmentfw.testing.compare import step_differences
+from garmentfw.testing.episodes import demo_episode
 
 
 @pytest.fixture(scope="module")
@@ -29,8 +29,11 @@ def episode():
     return demo_episode(steps=4, seed=3)
 
 
+EVERY_FRAME = McapSinkConfig(dense_rate_hz=0)  # round trips keep every frame the loop produced
+
+
 def record(episode, directory, config=None, *, via_frame=True):
-    sink = McapSink(config)
+    sink = McapSink(config or EVERY_FRAME)
     sink.open(episode.meta, directory)
     for step in episode.steps:
         for frame in step.frames if via_frame else ():
@@ -54,7 +57,8 @@ def test_round_trip_equals_what_was_recorded(episode, tmp_path):
     rgb[5, 5, 0] ^= 1
     changed = dataclasses.replace(loaded.steps[1], before=dataclasses.replace(
         loaded.steps[1].before, rgb=rgb), metrics={"coverage": 0.0, "iou": 0.0})
-    assert step_differences(episode.steps[1], changed) == ["step.metrics", "before.rgb"]
+    assert step_differences(episode.steps[1], changed) == [
+        "before.rgb", "metrics[coverage]", "metrics[iou]"]
 
 
 def test_frames_from_the_step_when_sink_frame_was_not_called(episode, tmp_path):
@@ -202,14 +206,13 @@ def test_terminated_truncated_reachable_and_info_survive(episode, tmp_path):
         (False, False, False)] * 3 + [(True, False, True)]
     assert dict(loaded.steps[1].info) == {"grasped": 12, "wall_s": 0.25, "arm": "left",
                                           "limits": [1, 2]}
-    assert dict(loaded.steps[0].info) == {}
+    assert dict(loaded.steps[0].info) == dict(ended.steps[0].info) != {}  # the fling's own
     for original, back in zip(ended.steps, loaded.steps, strict=True):
         assert step_differences(original, back) == []
     # each new field is compared: flipping one is reported by name
     flipped = dataclasses.replace(loaded.steps[1], reachable=True, terminated=True,
                                   info={"grasped": 13})
-    assert step_differences(ended.steps[1], flipped) == [
-        "step.terminated", "step.reachable", "step.info"]
+    assert step_differences(ended.steps[1], flipped) == ["terminated", "reachable", "info"]
     truncated = read_episode(record(episode, tmp_path / "plain"))
     assert [(s.terminated, s.truncated) for s in truncated.steps][-1] == (False, True)
 

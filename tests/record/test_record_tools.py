@@ -10,9 +10,9 @@ import pytest
 
 from garmentfw.cli.main import main
 from garmentfw.errors import RecordingError
-from garmentfw.record.demo import demo_episode
 from garmentfw.record.sink import McapSink
 from garmentfw.record.strip import render_strip
+from garmentfw.testing.episodes import demo_episode
 
 
 def test_strip_is_drawn_from_the_file(tmp_path, capsys):
@@ -41,8 +41,8 @@ def test_bench_record_reports_both_ratios(capsys, monkeypatch):
     argv = ["bench", "record", "--json", "--episodes", "1", "--steps", "2", "--repeats", "1"]
     assert main(argv) == 0
     report = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert report["frames"] == 2 and report["sim"] == "fake"
-    assert report["record_s"] > 0 and report["episode_s"] > report["record_s"]
-    assert report["record_overhead"] == pytest.approx(report["record_s"] / report["episode_s"])
-    assert report["export_vs_lerobot"] == pytest.approx(report["export_s"] / report["lerobot_s"])
-    assert report["goals"] == {"record_overhead": 0.05, "export_vs_lerobot": 1.2}
+    assert report["sim"] == "fake"
+    assert report["frames"] == 2  # read from the two datasets written: one frame per step
+    assert 0 < report["record_overhead"] < 1  # the recorder costs something, less than the episode
+    assert 0.2 < report["export_vs_lerobot"] < 5  # both wrote the same frames in comparable time
+    assert report["export_s"] > 0 and report["lerobot_s"] > 0

@@ -6,6 +6,7 @@ import pytest
 from garmentfw.spatial import (
     TransformSet,
     action_masks,
+    observation_masks,
     optimize_fling_points,
     select_action,
     shoulder_keypoints,
@@ -69,7 +70,7 @@ def values(fling=None, pick=None):
 
 def test_selection_masks_compares_primitives_and_decodes():
     obs = garment_observation()
-    masks = action_masks(TS, obs.mask, obs.camera)
+    masks = observation_masks(TS, obs)
     on = np.argwhere(masks.fling[0])[0]
     off = np.argwhere(~masks.fling[0])[0]
     r, c = (int(i) for i in on)
@@ -100,7 +101,7 @@ def test_selection_without_masks_still_limits_fling_rotation_and_accepts_tensors
 
 def test_no_valid_action_raises():
     obs = garment_observation()
-    masks = action_masks(TS, np.zeros((128, 128), bool), obs.camera)
+    masks = action_masks(TS, np.zeros((128, 128), bool), obs.camera, arms=obs.arms)
     with pytest.raises(NoValidActionError, match="no valid action"):
         select_action(TS, obs, values(), masks=masks)
 

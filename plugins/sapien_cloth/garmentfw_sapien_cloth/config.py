@@ -2,22 +2,12 @@
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass, field
 
 from garmentfw.validation import at_least, between, non_negative, positive, validate
 
-__all__ = ["ArmsConfig", "CameraConfig", "ClothLookConfig", "SapienClothConfig", "UnreachableMode"]
-
-
-class UnreachableMode(enum.StrEnum):
-    """What the simulator does with a gripper path that an arm cannot follow."""
-
-    ERROR = "error"
-    """Raise :class:`garmentfw_sapien_cloth.robot.UnreachableError` before moving."""
-    FLAG = "flag"
-    """Move the picker anyway and report the path as unreachable."""
+__all__ = ["ArmsConfig", "CameraConfig", "ClothLookConfig", "SapienClothConfig"]
 
 
 @dataclass
@@ -43,10 +33,17 @@ class CameraConfig:
 
 @dataclass
 class ArmsConfig:
-    """The two UR5 arms facing each other across the table."""
+    """The two UR5 arms facing each other across the table.
+
+    Their bases and reach go out in every ``Observation.arms``: spatial action masks, arm choice
+    and recordings read them from there. A gripper path an arm cannot follow raises
+    :class:`garmentfw.errors.UnreachableError` (primitives check first, by their
+    ``on_unreachable``).
+    """
 
     base_x_m: float = field(default=0.765, metadata=non_negative("m"))
-    """Distance of each arm base from the table centre along x, metres (left at -x, right at +x)."""
+    """Distance of each arm base from the table centre along x, metres (``left`` at -x,
+    ``right`` at +x; APS-Net's rig: 0.765 m)."""
     base_z_m: float = 0.0
     """Height of the arm bases, metres (mounted on the table top)."""
     tool_length_m: float = field(default=0.16, metadata=non_negative("m"))
@@ -58,8 +55,6 @@ class ArmsConfig:
     """Tool-axis error below which the picker counts as pointing down, radians."""
     path_step_m: float = field(default=0.02, metadata=positive("m"))
     """Spacing of the IK samples along a gripper path when checking reachability, metres."""
-    unreachable: UnreachableMode = UnreachableMode.ERROR
-    """Reject (``error``) or move and flag (``flag``) a path an arm cannot follow."""
 
     def __post_init__(self) -> None:
         validate(self)
@@ -114,7 +109,8 @@ class SapienClothConfig:
     reach_map_heights_m: tuple[float, ...] = field(default=(0.03, 0.13, 0.25), metadata=positive("m"))
     """Picker heights at which the per-arm reachability maps sent with every observation must
     hold, metres: a pixel is reachable when it is at every height (grasp, rise, pick-and-place
-    lift), so a masked action can follow its whole vertical path."""
+    lift), so a masked action can follow its whole vertical path. Each arm's ``reach_m`` in
+    ``Observation.arms`` is the largest distance from its base reached at every height."""
     frame_interval_s: float = field(default=1.0 / 30.0, metadata=positive("s"))
     """Simulated time between dense frames reported while moving, seconds."""
     settle_speed_m_s: float = field(default=0.05, metadata=positive("m/s"))

@@ -20,8 +20,9 @@ import numpy as np
 
 from garmentfw.camera import pixel_to_world, top_down_camera
 from garmentfw.core.simulator import FrameCallback
-from garmentfw.errors import GarmentfwError, SimulationError
+from garmentfw.errors import GarmentfwError, SimulationError, UnreachableError
 from garmentfw.types import (
+    ArmBase,
     CameraModel,
     Frame,
     GarmentTarget,
@@ -29,10 +30,10 @@ from garmentfw.types import (
     PrivilegedState,
     TaskSpec,
 )
-from garmentfw_sapien_cloth.config import CameraConfig, SapienClothConfig, UnreachableMode
+from garmentfw_sapien_cloth.config import CameraConfig, SapienClothConfig
 from garmentfw_sapien_cloth.gripper import MeshGraph, contact_particle, pinch
 from garmentfw_sapien_cloth.render import sample_cloth_rgb
-from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics, UnreachableError
+from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics
 
 __all__ = ["SapienClothSimulator", "camera_model", "look_at_camera"]
 
@@ -82,14 +83,18 @@ class SapienClothSimulator:
         self.camera = camera_model(c.camera)
         self.view_camera = look_at_camera(c.view_camera, c.view_camera_eye_m,
                                           c.view_camera_target_m)
-        bases = {"left": (np.array([-c.arms.base_x_m, 0.0, c.arms.base_z_m]), 0.0),
-                 "right": (np.array([c.arms.base_x_m, 0.0, c.arms.base_z_m]), math.pi)}
+        # the one source of the arms' geometry for kinematics, scene and Observation.arms;
+        # the reach is filled in by arm_bases() from IK on first use
+        mounts = ArmBase.facing_pair(c.arms.base_x_m, base_z_m=c.arms.base_z_m, reach_m=0.0)
+        bases = {arm.name: (np.array(arm.position_m), arm.yaw_rad) for arm in mounts}
         self.kinematics = {
             name: ArmKinematics(tuple(base), yaw, tool_length_m=c.arms.tool_length_m,
                                 tolerance_m=c.arms.ik_tolerance_m,
                                 axis_tolerance_rad=c.arms.ik_orientation_tolerance_rad)
             for name, (base, yaw) in bases.items()
         }
+        self._mounts = mounts
+        self._arm_bases: tuple[ArmBase, ...] | None = None
         self.scene = ClothScene(table_size_m=(c.table_width_m, c.table_depth_m), arm_bases=bases,
                                 cameras={OBSERVATION: self.camera, VIEW: self.view_camera},
                                 lean_cameras=(OBSERVATION,))
@@ -109,8 +114,6 @@ class SapienClothSimulator:
         self._control: Any = None
         self._graph: Any = None
         self._target: GarmentTarget | None = None
-        self.unreachable_paths: list[str] = []
-        """Arms whose last commanded path was unreachable (``flag`` mode), since the last reset."""
 
     # -- task ----------------------------------------------------------------------------------
     def reset(self, task: TaskSpec) -> Observation:
@@ -161,7 +164,6 @@ class SapienClothSimulator:
                                   sample_cloth_rgb(rng, look.hue, look.saturation, look.value))
         self._joints = {arm: PARK_Q.copy() for arm in self.arms}
         self._grippers = dict(self._park_tips)
-        self.unreachable_paths = []
         return self.observe()
 
     def _require_task(self) -> None:
@@ -178,8 +180,23 @@ class SapienClothSimulator:
             rgb=picture.rgb, depth=picture.depth, mask=picture.cloth_mask, camera=self.camera,
             state=self.state(), joint_positions=self.joint_positions(),
             link_poses=self.link_poses(), sim_time_s=float(self._cloth_state.time_s),
-            target=self._target, reach_maps=self.reach_maps(),
+            target=self._target, reach_maps=self.reach_maps(), arms=self.arm_bases(),
         )
+
+    def arm_bases(self) -> tuple[ArmBase, ...]:
+        """The arms' bases (from ``arms.base_x_m``, ``base_z_m``) and reach (computed once).
+
+        An arm's ``reach_m`` is the largest horizontal distance from its base that its picker
+        reaches at every height of ``reach_map_heights_m`` (inverse kinematics).
+        """
+        if self._arm_bases is None:
+            heights = self.config.reach_map_heights_m
+            self._arm_bases = tuple(
+                dataclasses.replace(arm, reach_m=min(self.reach_interval(arm.name, h)[1]
+                                                     for h in heights))
+                for arm in self._mounts
+            )
+        return self._arm_bases
 
     def reach_maps(self) -> dict[str, np.ndarray]:
         """Arm name -> reachability map at every configured height (computed once, then cached)."""
@@ -258,13 +275,10 @@ class SapienClothSimulator:
         return dense, q, ok
 
     def _check(self, arm: str, ok: np.ndarray, what: str) -> None:
-        if ok.all():
-            return
-        if self.config.arms.unreachable == UnreachableMode.ERROR:
+        if not ok.all():
             raise UnreachableError(
                 f"the {arm} arm cannot {what} within its joint limits; choose points within "
-                f"reach (see reachability_map) or set arms.unreachable=flag")
-        self.unreachable_paths.append(arm)
+                "reach (Observation.reach_maps, reachability_map)")
 
     # -- grippers ------------------------------------------------------------------------------
     def grasp(self, points_world: Mapping[str, np.ndarray]) -> Mapping[str, int]:

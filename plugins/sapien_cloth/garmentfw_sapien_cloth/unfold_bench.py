@@ -30,10 +30,12 @@ import numpy as np
 
 from garmentfw.errors import SimulationError
 from garmentfw.types import (
+    Difficulty,
     GarmentCategory,
     Observation,
     PrimitiveAction,
     PrimitiveKind,
+    Split,
     TaskSpec,
 )
 
@@ -147,7 +149,7 @@ def measure(category: str = "long_sleeve", *, hard: int | None = None, easy: int
 
     fling = fling or FlingConfig()
     start = time.perf_counter()
-    stored = load_task_set(dataset_dir() / set_name(category, "test", "hard"))[:hard]
+    stored = load_task_set(dataset_dir() / set_name(category, Split.TEST, Difficulty.HARD))[:hard]
     sim = SapienClothSimulator()
     diverged = 0
     curves, flat = [], []
@@ -161,7 +163,8 @@ def measure(category: str = "long_sleeve", *, hard: int | None = None, easy: int
             diverged += failed
             bar.update()
         for index in range(easy):
-            curve, failed = _flings(sim, make_task(category, "test", index, difficulty="easy"),
+            curve, failed = _flings(sim, make_task(category, Split.TEST, index,
+                                                   difficulty=Difficulty.EASY),
                                     fling, 1, refling_below=0.0)
             flat.append((curve[0], curve[-1]))
             diverged += failed

@@ -11,6 +11,7 @@ from garmentfw_sapien_cloth.config import SapienClothConfig
 from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 from garmentfw_sapien_cloth.unfold_bench import corner_move_error, corner_moves
 
+from garmentfw.errors import UnreachableError
 from garmentfw.garments import build_mesh, default_spec
 from garmentfw.metrics import coverage
 from garmentfw.primitives import (
@@ -19,7 +20,6 @@ from garmentfw.primitives import (
     OnUnreachable,
     PickPlace,
     PickPlaceConfig,
-    UnreachableActionError,
 )
 from garmentfw.tasks import make_task
 from garmentfw.testing import check_primitive, check_simulator
@@ -90,12 +90,14 @@ def test_unreachable_action_is_rejected_or_flagged(sim):
     observation = sim.reset(flat_task())
     far = PrimitiveAction(kind=PrimitiveKind.PICK_PLACE, picks_world=np.array([[0.1, 0.0, 0.0]]),
                           places_world=np.array([[-0.65, 0.7, 0.0]]), arms=("right",))
-    with pytest.raises(UnreachableActionError, match="right"):
+    with pytest.raises(UnreachableError, match="right"):
         PickPlace(PickPlaceConfig(on_unreachable=OnUnreachable.ERROR)).execute(sim, far)
     flagged = PickPlace().execute(sim, far)  # flag is the default
     assert not flagged.reachable
     np.testing.assert_array_equal(flagged.observation.state.particle_positions,
                                   observation.state.particle_positions)
+    with pytest.raises(UnreachableError, match="the right arm cannot"):  # the simulator refuses
+        sim.move({"right": np.array([-0.65, 0.7, 0.1])}, speed_m_s=0.5)  # too, whatever the mode
 
 
 def test_joint_states_follow_the_pickers(sim):

@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from garmentfw_sapien_cloth.config import SapienClothConfig
+from garmentfw_sapien_cloth.config import ArmsConfig, SapienClothConfig
 from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics
 from garmentfw_sapien_cloth.scene import ClothScene
 from garmentfw_sapien_cloth.shaders import lean_shader_dir
@@ -15,6 +15,8 @@ from garmentfw_sapien_cloth.simulator import VIEW, SapienClothSimulator
 from garmentfw.camera import pixel_to_world, world_to_pixel
 from garmentfw.garments import build_mesh, default_spec
 from garmentfw.garments.raster import rasterize_triangles
+from garmentfw.spatial import reach_map
+from garmentfw.testing import check_observation
 from garmentfw.types import TaskSpec
 
 
@@ -162,3 +164,30 @@ def test_reachability_map_matches_ik(sim):
             continue  # within the sweep's resolution of the boundary
         point[2] = height
         assert arm.solve(point, None, iterations=150).ok == right[row, col], (row, col)
+
+
+def test_observation_reports_the_configured_arms(sim):
+    # sim.arms.base_x_m is the one source: kinematics, reach maps and Observation.arms follow it
+    moved = SapienClothSimulator(SapienClothConfig(crumple=False, arms=ArmsConfig(base_x_m=0.7)))
+    try:
+        observation = moved.reset(flat_task("towel"))
+        check_observation(observation)
+        left, right = observation.arms
+        assert (left.name, right.name) == moved.arms
+        assert left.position_m == (-0.7, 0.0, 0.0) and right.position_m == (0.7, 0.0, 0.0)
+        assert (left.yaw_rad, right.yaw_rad) == (0.0, pytest.approx(np.pi))
+        for arm in observation.arms:
+            np.testing.assert_allclose(moved.kinematics[arm.name].base.homogeneous,
+                                       arm.world_from_base(), atol=1e-12)
+            outer = [moved.reach_interval(arm.name, h)[1] for h in moved.config.reach_map_heights_m]
+            assert arm.reach_m == min(outer) and 0.7 < arm.reach_m < 1.0
+        # the reach disc the masks fall back on holds the exact reach map (its outer radius)
+        discs = reach_map(moved.camera, observation.arms)
+        for name, exact in observation.reach_maps.items():
+            assert exact.any() and not (exact & ~discs[name]).any()
+        # 6.5 cm nearer the centre than the default rig's (0.765 m): about 6 pixels
+        inner = {name: np.flatnonzero(maps["right"][64]).min()
+                 for name, maps in (("default", sim.reach_maps()), ("moved", observation.reach_maps))}
+        assert 4 <= inner["default"] - inner["moved"] <= 8, inner
+    finally:
+        moved.close()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from garmentfw_sapien_cloth.solver import (
@@ -16,6 +18,7 @@ from garmentfw_sapien_cloth.solver import (
 from garmentfw.errors import SimulationError
 from garmentfw.garments import build_mesh, default_spec
 from garmentfw.tasks import StoredTaskSampler, StoredTasksConfig, make_task
+from garmentfw.types import CrumpleDrop
 
 
 def test_solver_grasp_attach_drive_release() -> None:
@@ -101,10 +104,25 @@ def test_solver_crumple_stable_over_parameter_range(mass: float, stiffness: floa
 def test_solver_crumple_is_deterministic_and_reproduces_stored_set() -> None:
     stored = StoredTaskSampler(StoredTasksConfig(category="towel"))[0]
     fresh = make_task("towel", "test", 0)
+    assert stored == fresh and isinstance(fresh.crumple, CrumpleDrop)  # the same typed task
     a, b = crumple(fresh), crumple(fresh)
     assert np.array_equal(a, b)
+    assert stored.initial_positions is not None
     assert np.linalg.norm(a - stored.initial_positions, axis=1).max() < 1e-4  # quantisation
-    assert crumple(stored) is not None  # cached positions are returned as they are
+    cached = crumple(stored)  # cached positions are returned as they are, not simulated again
+    assert cached.dtype == np.float32
+    np.testing.assert_array_equal(cached, stored.initial_positions)
+
+
+def test_solver_crumple_without_record_settles_the_flat_garment() -> None:
+    """A task with no crumple record starts flat: the rest pose, settled and centred."""
+    task = dataclasses.replace(make_task("towel", "train", 11), crumple=None)
+    x = crumple(task)
+    rest = build_mesh(task.garment).rest_positions
+    assert np.abs(x[:, :2].mean(axis=0)).max() < 1e-6
+    centred = rest[:, :2] - rest[:, :2].mean(axis=0)
+    assert np.linalg.norm(x[:, :2] - centred, axis=1).max() < 0.01
+    assert x[:, 2].min() >= 0.0 and x[:, 2].max() < 0.02
 
 
 def test_solver_dt_override_and_no_self_collision() -> None:

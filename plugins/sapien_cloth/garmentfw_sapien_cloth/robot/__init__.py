@@ -3,9 +3,8 @@
 from garmentfw_sapien_cloth.robot.kinematics import (
     ArmKinematics,
     IKResult,
-    UnreachableError,
     ur5_package_dir,
     ur5_urdf_path,
 )
 
-__all__ = ["ArmKinematics", "IKResult", "UnreachableError", "ur5_package_dir", "ur5_urdf_path"]
+__all__ = ["ArmKinematics", "IKResult", "ur5_package_dir", "ur5_urdf_path"]

@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from garmentfw.errors import GarmentfwError
 
-__all__ = ["ArmKinematics", "IKResult", "UnreachableError", "ur5_package_dir", "ur5_urdf_path"]
+__all__ = ["ArmKinematics", "IKResult", "ur5_package_dir", "ur5_urdf_path"]
 
 _URDF = "robots/ur_description/urdf/ur5_joint_limited_robot.urdf"
 _DOWN = np.array([0.0, 0.0, -1.0])
@@ -32,10 +32,6 @@ READY_Q = np.array([0.0, -1.9, 1.9, -1.57, -1.57, 0.0])
 """A seed configuration: elbow up, tool pointing down, tip about 0.5 m in front of the base."""
 PARK_Q = np.array([0.0, -2.9, 2.6, -1.3, -1.57, 0.0])
 """The parked configuration: folded back over the base, outside the observation camera's view."""
-
-
-class UnreachableError(GarmentfwError):
-    """An arm cannot follow a gripper path within its joint limits."""
 
 
 @functools.cache

@@ -21,34 +21,22 @@ Units: metres, seconds, kilograms. Table top at z = 0.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from garmentfw.lazy import lazy_exports
 
 # Lazy facade: the plugin's hooks module lives in this package and is imported at start-up, so
 # importing the package must not compile or load the numba kernels.
 _EXPORTS = {
-    "MASS_RANGE_KG": "model",
-    "ClothControl": "model",
-    "ClothModel": "model",
-    "ClothState": "model",
-    "Grasp": "model",
-    "SolverConfig": "model",
-    "build_model": "model",
-    "ClothSolver": "solver",
-    "model_from_mesh": "solver",
-    "crumple": "crumpling",
-    "crumple_state": "crumpling",
+    "MASS_RANGE_KG": ".model",
+    "ClothControl": ".model",
+    "ClothModel": ".model",
+    "ClothState": ".model",
+    "Grasp": ".model",
+    "SolverConfig": ".model",
+    "build_model": ".model",
+    "ClothSolver": ".solver",
+    "model_from_mesh": ".solver",
+    "crumple": ".crumpling",
+    "crumple_state": ".crumpling",
 }
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str) -> Any:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    module = importlib.import_module(f"{__name__}.{_EXPORTS[name]}")
-    return getattr(module, name)
-
-
-def __dir__() -> list[str]:
-    return __all__
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

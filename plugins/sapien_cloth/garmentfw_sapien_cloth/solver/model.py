@@ -18,54 +18,61 @@ MASS_RANGE_KG = (0.2, 2.0)
 
 @dataclass
 class SolverConfig:
-    """Numerical and material settings of the XPBD cloth solver."""
+    """Numerical and material settings of the XPBD cloth solver (SI units).
+
+    The stored crumpled test sets were produced with the defaults: changing ``dt_s``,
+    ``damping_per_s`` or the bending settings changes the task distribution.
+    """
 
     dt_s: float = 1.0 / 600.0
-    """Substep length, seconds (stable over the whole mass/stiffness range at this value)."""
+    """Substep length, seconds, > 0; the default is stable over the whole mass (0.2-2.0 kg)
+    and stiffness (0-1) range."""
     iterations: int = 1
-    """Constraint iterations per substep (small-steps XPBD: one is usually best)."""
+    """Gauss-Seidel constraint sweeps per substep, >= 1 (small-steps XPBD: one)."""
     gravity_m_s2: float = -9.81
-    """Gravity along z, metres per second squared."""
+    """Gravity along z, metres per second squared (negative: down)."""
     damping_per_s: float = 0.5
-    """Linear velocity damping rate, 1/s (velocity decays as exp(-rate * t))."""
+    """Linear velocity damping rate, 1/s, >= 0 (velocity decays as exp(-rate * t))."""
     stretch_compliance: float = 1e-8
-    """Compliance of the structural edges, m/N."""
+    """XPBD compliance of the structural edges, m/N, >= 0 (1e-8: practically inextensible)."""
     shear_compliance: float = 1e-6
-    """Compliance of the shear (quad diagonal) edges, m/N."""
+    """XPBD compliance of the shear edges (the longest edge of each triangle), m/N, >= 0."""
     bend_compliance_soft: float = 1.0
-    """Bending compliance at stiffness 0, m/N."""
+    """Bending compliance at stiffness 0, m/N, > 0."""
     bend_compliance_stiff: float = 1e-3
-    """Bending compliance at stiffness 1, m/N (log-interpolated in between)."""
+    """Bending compliance at stiffness 1, m/N, > 0 (log-interpolated in between)."""
     bend_yield_ratio: float = 0.95
-    """A bending pair yields once its particles are closer than this fraction of their rest
-    distance (a hinge folded past about 36 degrees at 0.95); 0 never yields."""
+    """Fraction of its rest distance, in [0, 1), below which a bending pair yields into a
+    crease (0.95: a hinge folded past about 36 degrees); 0 never yields."""
     bend_crease_compliance: float = math.inf
-    """Compliance of a yielded bending pair, m/N: the weak pull of a crease back towards flat
-    (inf: a crease does not resist at all)."""
+    """Compliance of a yielded bending pair, m/N, > 0: its pull back towards flat (inf: a
+    crease does not resist)."""
     air_density_kg_m3: float = 1.2
-    """Density of the still air around the cloth, kg/m^3 (room conditions; 0: vacuum)."""
+    """Density of the still air around the cloth, kg/m^3, >= 0 (1.2: room conditions; 0:
+    vacuum)."""
     drag_coefficient: float = 2.0
-    """Pressure drag coefficient of the cloth moving along its normal, dimensionless: about
-    1.2 for a flat plate and 1.4-2.3 for a cup opening into the flow (a billowing sheet, a
-    parachute canopy); both layers of a garment together count as one sheet."""
+    """Pressure drag coefficient of the cloth moving along its normal, dimensionless, >= 0:
+    about 1.2 for a flat plate and 1.4-2.3 for a cup opening into the flow (a billowing sheet,
+    a parachute canopy); both layers of a garment together count as one sheet."""
     thickness_m: float = 0.012
-    """Self-collision distance between particles, metres (the two layers' gap)."""
+    """Self-collision distance between particles, metres, > 0 (equal to the garment layer
+    gap)."""
     self_collision: bool = True
-    """Particle-particle self-collision (spatial hash)."""
+    """Particle-particle self-collision (spatial hash) on or off."""
     self_friction: float = 0.3
-    """Cloth-on-cloth friction coefficient."""
+    """Cloth-on-cloth friction coefficient, dimensionless, >= 0."""
     table_friction: float = 0.6
-    """Cloth-on-table friction coefficient."""
+    """Cloth-on-table friction coefficient, dimensionless, >= 0."""
     table_height_m: float = 0.0
     """Table top height, metres; particles stay ``thickness_m / 2`` above it."""
     collision_margin_m: float = 0.0075
-    """Skin of the candidate-pair list, metres: pairs within thickness + margin are listed, and
-    the list is rebuilt once two particles may together have closed by the margin. A speed
-    setting: the results depend on it only through the rare pair that the contact pass itself
-    pushes into contact from beyond the margin (in the benchmark fling of the long sleeve,
-    margins of 7.5 and 10 mm first differ at substep 1555 of 1798)."""
+    """Skin of the candidate-pair list, metres, > 0: pairs within thickness + margin are
+    listed, and the list is rebuilt once two particles may together have closed by the margin.
+    A speed setting: the results depend on it only through the rare pair that the contact pass
+    itself pushes into contact from beyond the margin."""
     max_speed_m_s: float = 60.0
-    """A particle faster than this means the simulation exploded (SimulationError)."""
+    """Particle speed, m/s, > 0, above which the simulation counts as diverged
+    (SimulationError)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,10 +91,10 @@ class ClothModel:
     rest_length: np.ndarray
     """(C,) float64 rest lengths, metres."""
     yield_length: np.ndarray
-    """(C,) float64 length below which a constraint is inactive, metres (bending pairs:
-    ``bend_yield_ratio`` x rest; 0 for the edges)."""
+    """(C,) float64 length below which a constraint takes ``crease_compliance``, metres
+    (bending pairs: ``bend_yield_ratio`` x rest; 0 for the edges)."""
     compliance: np.ndarray
-    """(C,) float64 XPBD compliance, m/N."""
+    """(C,) float64 XPBD compliance, m/N, >= 0."""
     crease_compliance: np.ndarray
     """(C,) float64 compliance below ``yield_length``, m/N (inf: inactive there)."""
     kind: np.ndarray
@@ -102,7 +109,7 @@ class ClothModel:
     """(M,) float64 share of each triangle in the air drag of its patch of garment: 1 for a
     single sheet, 1/2 for each of the two layers of a garment (stacked, they are one plate)."""
     mass_kg: float
-    """Total mass, kilograms."""
+    """Total mass, kilograms, in [0.2, 2.0]."""
     stiffness: float
     """Dimensionless bending stiffness in [0, 1]."""
     config: SolverConfig

@@ -96,8 +96,11 @@ def _primitive(name: str) -> Any:
     return factory.build(config)
 
 
-def _peer(files: list[Path], root: Path) -> float:
-    """Time lerobot's own writer on the same frames, prepared in memory beforehand."""
+def _peer(files: list[Path], root: Path) -> tuple[float, int]:
+    """Time lerobot's own writer on the same frames, prepared in memory beforehand.
+
+    Returns the seconds and the number of frames the dataset holds.
+    """
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
     from garmentfw.export.frames import episode_frames, layout_of
@@ -118,16 +121,21 @@ def _peer(files: list[Path], root: Path) -> float:
             dataset.add_frame(frame)
         dataset.save_episode()
     dataset.finalize()
-    return time.perf_counter() - started
+    return time.perf_counter() - started, int(dataset.meta.total_frames)
 
 
-def _ours(files: list[Path], out_root: Path) -> float:
+def _ours(files: list[Path], out_root: Path) -> tuple[float, int]:
+    """Time ``export_lerobot`` of the recorded files; returns the seconds and the frames written."""
+    import json as _json
+
     from garmentfw.export.lerobot import export_lerobot
 
     gc.collect()
     started = time.perf_counter()
-    export_lerobot(files, out_root, "bench/ours")
-    return time.perf_counter() - started
+    root = export_lerobot(files, out_root, "bench/ours")
+    seconds = time.perf_counter() - started
+    info = _json.loads((root.root / "meta" / "info.json").read_text())
+    return seconds, int(info["total_frames"])
 
 
 def main(argv: list[str]) -> int:
@@ -162,12 +170,16 @@ def main(argv: list[str]) -> int:
             peer.append(_peer(files, work / f"peer-{r}"))
             if not r % 2:
                 ours.append(_ours(files, work / f"ours-{r}"))
-        frames = sum(1 for _ in files) * args.steps
+    counts = {n for _, n in ours} | {n for _, n in peer}
+    if len(counts) != 1:
+        raise RuntimeError(f"the export and lerobot's writer stored different frame counts {counts}")
+    frames = counts.pop()
+    export_s, lerobot_s = min(s for s, _ in ours), min(s for s, _ in peer)
     result = {
         "record_overhead": record_s / episode_s,
-        "export_vs_lerobot": min(ours) / min(peer),
-        "record_s": record_s, "episode_s": episode_s, "export_s": min(ours),
-        "lerobot_s": min(peer), "episodes": args.episodes, "steps": args.steps,
+        "export_vs_lerobot": export_s / lerobot_s,
+        "record_s": record_s, "episode_s": episode_s, "export_s": export_s,
+        "lerobot_s": lerobot_s, "episodes": args.episodes, "steps": args.steps,
         "frames": frames, "sim": args.sim, "dense": not args.no_dense, "goals": GOALS,
     }
     if args.json:
@@ -176,7 +188,7 @@ def main(argv: list[str]) -> int:
     print(f"recording: {record_s * 1e3:.1f} ms in the recorder over {episode_s * 1e3:.1f} ms of "
           f"episode ({args.episodes} x {args.steps} steps, sim={args.sim}): "
           f"record_overhead {result['record_overhead']:.3f} (goal <= {GOALS['record_overhead']})")
-    print(f"export: {min(ours):.3f} s vs lerobot's own writer {min(peer):.3f} s on {frames} frames: "
+    print(f"export: {export_s:.3f} s vs lerobot's own writer {lerobot_s:.3f} s on {frames} frames: "
           f"export_vs_lerobot {result['export_vs_lerobot']:.3f} "
           f"(goal <= {GOALS['export_vs_lerobot']})")
     return 0
