@@ -22,13 +22,6 @@ class GarmentfwError(Exception):
     """Base of every error a user can cause."""
 
 
-class UnknownComponentError(GarmentfwError, KeyError):
-    """A component name that no installed plugin registers."""
-
-    def __str__(self) -> str:  # KeyError quotes its message otherwise
-        return str(self.args[0]) if self.args else ""
-
-
 class PluginConflictError(GarmentfwError):
     """Two distributions register the same component name."""
 
@@ -39,6 +32,13 @@ class PluginLoadError(GarmentfwError):
 
 class ConfigError(GarmentfwError):
     """A recipe, override or config field that does not compose."""
+
+
+class UnknownComponentError(ConfigError, KeyError):
+    """A component name that no installed plugin registers."""
+
+    def __str__(self) -> str:  # KeyError quotes its message otherwise
+        return str(self.args[0]) if self.args else ""
 
 
 class SimulationError(GarmentfwError):

@@ -116,11 +116,16 @@ def _as_factory(value: Any) -> ComponentFactory:
     raise TypeError(f"a factory must be a ComponentFactory, a callable or 'module:attr', got {value!r}")
 
 
-@functools.cache
 def _table(kind: ComponentKind) -> Mapping[str, Registered]:
-    from garmentfw.hooks.manager import distribution_of, plugin_manager
+    from garmentfw.hooks.manager import plugin_manager
 
-    manager = plugin_manager()
+    return _table_of(kind, plugin_manager())  # a new manager (hooks reset) is a new table
+
+
+@functools.cache
+def _table_of(kind: ComponentKind, manager: Any) -> Mapping[str, Registered]:
+    from garmentfw.hooks.manager import distribution_of
+
     table: dict[str, Registered] = {}
     hook = getattr(manager.hook, kind.hook)
     for impl in hook.get_hookimpls():  # registration order
@@ -162,5 +167,5 @@ def build(kind: ComponentKind, name: str, config: Any = None) -> Any:
 
 
 def reset() -> None:
-    """Forget the cached tables (after plugins change)."""
-    _table.cache_clear()
+    """Forget the cached tables (after a plugin was registered in-process)."""
+    _table_of.cache_clear()

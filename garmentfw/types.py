@@ -37,6 +37,7 @@ __all__ = [
     "PrimitiveKind",
     "PrimitiveResult",
     "PrivilegedState",
+    "SpatialChoice",
     "Split",
     "StepRecord",
     "TaskSpec",
@@ -119,8 +120,9 @@ class Difficulty(enum.StrEnum, metaclass=_ByValue):
 class GarmentSpec:
     """Which garment: a category and the template parameters that build its mesh."""
 
-    category: GarmentCategory
-    """Garment category."""
+    category: GarmentCategory | str
+    """Garment category: a built-in :class:`GarmentCategory`, or the name of a garment template
+    a plugin registered (``garmentfw_register_garments``)."""
     shape_id: str
     """Stable identifier of the shape, e.g. ``long_sleeve/train/00017``."""
     params: Mapping[str, float] = field(default_factory=dict)
@@ -379,6 +381,45 @@ class Observation:
 
 
 @dataclass(frozen=True, eq=False)
+class SpatialChoice:
+    """How a spatial-action-map policy (APS-Net, FlingBot, Cloth Funnels) chose an action.
+
+    Such a policy scores every pixel of every image of its transform set
+    (:class:`garmentfw.spatial.TransformSet`) and takes the argmax; this record says which
+    transformed image held the chosen pixel and what the policy expected of it. It is
+    provenance for recordings and figures: the primitive reads only the action's points.
+    """
+
+    transform_index: int
+    """Index of the transformed image that held the action in the policy's transform set."""
+    rotation_rad: float
+    """That image's rotation ``theta_k``: the world angle (from +x towards +y, seen from above)
+    of its column axis, along which a fling's grasp axis and a pick-and-place's move run,
+    radians."""
+    scale: float
+    """That image's magnification ``s_k`` (dimensionless; above 1 zooms in)."""
+    value: float | None = None
+    """The policy's predicted value of the action (the masked map's maximum); None when the
+    policy drew the action without scoring it (e.g. the random policy)."""
+    value_map: np.ndarray | None = None
+    """(H, W) float32 masked value map of the chosen primitive in the chosen transform,
+    resampled into the observation frame (``-inf`` where masked or outside the transformed
+    image): the map the argmax was taken from. None when not kept."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "transform_index", int(self.transform_index))
+        object.__setattr__(self, "rotation_rad", float(self.rotation_rad))
+        object.__setattr__(self, "scale", float(self.scale))
+        if self.value is not None:
+            object.__setattr__(self, "value", float(self.value))
+        if self.value_map is not None:
+            value_map = np.asarray(self.value_map, dtype=np.float32)
+            if value_map.ndim != 2:
+                raise ValueError(f"value_map must be (H, W), got {value_map.shape}")
+            object.__setattr__(self, "value_map", value_map)
+
+
+@dataclass(frozen=True, eq=False)
 class PrimitiveAction:
     """A primitive and its parameters, in world and in pixel coordinates.
 
@@ -403,16 +444,9 @@ class PrimitiveAction:
     """Privileged: the keypoint whose particle group each grasp holds, for experts that read
     the simulator's state; a simulator that can (``PrivilegedGrasp``) grasps those particles
     wherever they lie instead of the top-most cloth at ``picks_world``. Empty: a real grasp."""
-    rotation_rad: float | None = None
-    """Rotation of the transformed image that held the chosen action, radians."""
-    scale: float | None = None
-    """Scale of the transformed image that held the chosen action."""
-    transform_index: int | None = None
-    """Index into the policy's transform set."""
-    value: float | None = None
-    """Predicted value of the action."""
-    value_map: np.ndarray | None = None
-    """(H, W) float32 value map the action was chosen from, in the observation frame."""
+    choice: SpatialChoice | None = None
+    """How a spatial-action-map policy chose this action (transform, value, value map); None
+    for a policy that does not choose on transformed images. Primitives ignore it."""
     info: Mapping[str, Any] = _EMPTY
     """Anything else a policy wants recorded (JSON-serialisable)."""
 

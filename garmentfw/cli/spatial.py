@@ -65,8 +65,9 @@ def _show(args: argparse.Namespace) -> int:
         transforms, observation, args.out, detail_index=args.detail, reach_m=args.reach_m
     )
     pixels = np.asarray(action.picks_pixel).round(1).tolist()
+    transform = action.choice.transform_index if action.choice is not None else None
     print(
         f"wrote {args.out}: {action.kind.value} at pixels {pixels} "
-        f"(transform {action.transform_index}, AOM applied: {action.info.get('aom_applied', False)})"
+        f"(transform {transform}, AOM applied: {action.info.get('aom_applied', False)})"
     )
     return 0

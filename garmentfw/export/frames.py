@@ -112,8 +112,9 @@ def action_vector(action: PrimitiveAction) -> np.ndarray:
             if pixel is not None:
                 row, col = np.asarray(pixel)[i]
                 v[f"{what}_{i}.row_px"], v[f"{what}_{i}.col_px"] = float(row), float(col)
-    v["rotation_rad"] = action.rotation_rad if action.rotation_rad is not None else 0.0
-    v["scale"] = action.scale if action.scale is not None else 1.0
+    choice = action.choice  # no spatial choice: the neutral rotation 0 and scale 1
+    v["rotation_rad"] = choice.rotation_rad if choice is not None else 0.0
+    v["scale"] = choice.scale if choice is not None else 1.0
     return np.array([v[name] for name in ACTION_NAMES], np.float32)
 
 

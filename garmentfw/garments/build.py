@@ -39,17 +39,40 @@ KEYPOINT_RADIUS_M = 0.03
 
 
 def template(category: GarmentCategory | str) -> Template:
-    """The template of a category.
+    """The template registered under ``category`` (the garments hook: built-in or a plugin's).
 
     Raises:
-        ConfigError: Unknown category (the message lists the known ones).
+        ConfigError: No garment template of that name (the message lists the known ones), or the
+            registered component has no ``template``.
+
+    """
+    from garmentfw.registry import ComponentKind, get
+
+    entry = get(ComponentKind.GARMENT, str(category))
+    found = getattr(entry.factory.build(), "template", None)
+    if not isinstance(found, Template):
+        raise ConfigError(f"garment template '{entry.name}' from {entry.distribution} has no "
+                          "`template` (a garmentfw.garments.Template); see docs/garments.md")
+    return found
+
+
+def builtin_template(category: GarmentCategory | str) -> Template:
+    """The shipped template of a built-in category (what the built-in registrations build).
+
+    Raises:
+        ConfigError: Not a built-in category.
 
     """
     try:
         return TEMPLATES[GarmentCategory(category)]
     except ValueError:
         known = ", ".join(c.value for c in TEMPLATES)
-        raise ConfigError(f"unknown garment category {category!r}; known: {known}") from None
+        raise ConfigError(f"unknown built-in garment category {category!r}; known: {known}") from None
+
+
+def parse_category(name: str) -> GarmentCategory | str:
+    """``name`` as a built-in :class:`GarmentCategory` when it is one, else the name itself."""
+    return GarmentCategory(name) if name in GarmentCategory._value2member_map_ else name
 
 
 def parse_split(split: Split | str) -> Split:
@@ -73,7 +96,7 @@ def default_spec(category: GarmentCategory | str, *, resolution_m: float = 0.02)
     for name, rng in tpl.params.items():
         u = 0.5 * (lo + hi) if name == tpl.split_param else 0.5
         params[name] = rng.low + u * (rng.high - rng.low)
-    return GarmentSpec(category=tpl.category, shape_id=f"{tpl.category.value}/default",
+    return GarmentSpec(category=tpl.category, shape_id=f"{tpl.category!s}/default",
                        params=params, split=Split.TRAIN, resolution_m=resolution_m)
 
 
@@ -93,14 +116,14 @@ def sample_spec(
     split = parse_split(split)
     if index < 0 or (split is Split.TEST and index >= TEST_SHAPES):
         raise ConfigError(f"{split} shape index {index} out of range (test has {TEST_SHAPES})")
-    key = zlib.crc32(f"{tpl.category.value}/{split}".encode())
+    key = zlib.crc32(f"{tpl.category!s}/{split}".encode())
     rng = np.random.default_rng([key, index])
     lo, hi = SPLITS[split]
     params = {}
     for name, prange in tpl.params.items():
         u = rng.uniform(lo, hi) if name == tpl.split_param else rng.uniform()
         params[name] = float(prange.low + u * (prange.high - prange.low))
-    return GarmentSpec(category=tpl.category, shape_id=f"{tpl.category.value}/{split}/{index:05d}",
+    return GarmentSpec(category=tpl.category, shape_id=f"{tpl.category!s}/{split}/{index:05d}",
                        params=params, split=split, resolution_m=resolution_m)
 
 
@@ -118,19 +141,19 @@ def build_mesh(spec: GarmentSpec, *, layer_gap_m: float = DEFAULT_LAYER_GAP_M) -
     tpl = template(spec.category)
     unknown = set(spec.params) - set(tpl.params)
     if unknown:
-        raise ConfigError(f"unknown {tpl.category.value} parameters {sorted(unknown)}; "
+        raise ConfigError(f"unknown {tpl.category!s} parameters {sorted(unknown)}; "
                           f"known: {sorted(tpl.params)}")
     if not 0.005 <= spec.resolution_m <= 0.1:
         raise ConfigError(f"resolution_m={spec.resolution_m} outside [0.005, 0.1] m")
     params = {n: float(spec.params.get(n, 0.5 * (r.low + r.high))) for n, r in tpl.params.items()}
-    key = (tpl.category.value, tuple(sorted(params.items())), spec.resolution_m, layer_gap_m)
+    key = (str(tpl.category), tuple(sorted(params.items())), spec.resolution_m, layer_gap_m)
     return dataclasses.replace(_build_cached(key), spec=spec)
 
 
 @functools.lru_cache(maxsize=64)
 def _build_cached(key: tuple) -> GarmentMesh:
     category, items, resolution, gap = key
-    tpl = TEMPLATES[GarmentCategory(category)]
+    tpl = template(category)
     pattern = tpl.build(dict(items), resolution)
     lo, hi = pattern.points.min(axis=0), pattern.points.max(axis=0)
     centre = 0.5 * (lo + hi)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from garmentfw.garments.build import build_mesh, default_spec, sample_spec, template
+from garmentfw.garments.build import build_mesh, builtin_template, default_spec, sample_spec
 from garmentfw.garments.config import GarmentTemplateConfig
 from garmentfw.garments.mesh import GarmentMesh
 from garmentfw.types import GarmentSpec, Split
@@ -13,12 +13,16 @@ __all__ = ["GarmentTemplate"]
 
 
 class GarmentTemplate:
-    """One category's template as a component: ``sample(split, index)`` and ``build(spec)``."""
+    """A built-in category's template as a component: ``sample(split, index)`` and ``build(spec)``.
+
+    A plugin registers a garment of its own with a component that has a ``template``
+    (:class:`garmentfw.garments.Template`); :func:`garmentfw.garments.template` finds it by name.
+    """
 
     def __init__(self, config: GarmentTemplateConfig | None = None) -> None:
         """Validate the category (ConfigError lists the known ones)."""
         self.config = config or GarmentTemplateConfig()
-        self.template = template(self.config.category)
+        self.template = builtin_template(self.config.category)
 
     def default(self) -> GarmentSpec:
         """The spec at the centre of the training region."""

@@ -29,8 +29,8 @@ SEAM = 2
 class GarmentMesh:
     """A garment particle mesh in its canonical flat pose (centred at the origin, on the table)."""
 
-    category: GarmentCategory
-    """Garment category."""
+    category: GarmentCategory | str
+    """Garment category (see :attr:`garmentfw.types.GarmentSpec.category`)."""
     spec: GarmentSpec
     """The spec the mesh was built from."""
     rest_positions: np.ndarray

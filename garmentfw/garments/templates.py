@@ -49,8 +49,8 @@ class Pattern:
 class Template:
     """A garment template: parameter ranges, the split parameter and the pattern builder."""
 
-    category: GarmentCategory
-    """Category it builds."""
+    category: GarmentCategory | str
+    """Category it builds (a built-in one, or the name a plugin registers it under)."""
     params: Mapping[str, ParamRange]
     """Parameter name -> range."""
     split_param: str

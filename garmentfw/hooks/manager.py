@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import importlib.metadata
+import importlib.util
 import os
 import pkgutil
 import types
@@ -28,9 +29,10 @@ def autoload_disabled() -> bool:
 
 def builtin_modules() -> list[str]:
     """Modules of ``garmentfw.builtin``: the core's own components, registered like plugins."""
-    import garmentfw.builtin as builtin
-
-    return sorted(f"{builtin.__name__}.{m.name}" for m in pkgutil.iter_modules(builtin.__path__))
+    spec = importlib.util.find_spec("garmentfw.builtin")  # loaded by name, like any plugin
+    assert spec is not None and spec.submodule_search_locations is not None
+    return sorted(f"garmentfw.builtin.{m.name}"
+                  for m in pkgutil.iter_modules(spec.submodule_search_locations))
 
 
 _DISTRIBUTIONS: dict[int, tuple[str, str]] = {}
@@ -111,8 +113,5 @@ def plugin_distributions() -> dict[str, str]:
 
 def reset() -> None:
     """Forget the loaded plugins (tests, or after installing a plugin in-process)."""
-    plugin_manager.cache_clear()
+    plugin_manager.cache_clear()  # the registry's tables belong to the manager, so they go too
     _packages_distributions.cache_clear()
-    from garmentfw import registry
-
-    registry.reset()

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from garmentfw.errors import RecordingError
+from garmentfw.garments.build import parse_category
 from garmentfw.keys import METADATA_CONFIG, METADATA_EPISODE, METADATA_VERSIONS, TOPIC
 from garmentfw.record import messages as msg
 from garmentfw.record.integrity import Scan, scan
@@ -26,13 +27,13 @@ from garmentfw.types import (
     Difficulty,
     EpisodeMeta,
     Frame,
-    GarmentCategory,
     GarmentSpec,
     GarmentTarget,
     Observation,
     PrimitiveAction,
     PrimitiveKind,
     PrivilegedState,
+    SpatialChoice,
     Split,
     StepRecord,
     TaskSpec,
@@ -263,9 +264,22 @@ def _action(entry: Mapping[str, Any]) -> PrimitiveAction:
         picks_pixel=_optional_array(a["picks_pixel"]),
         places_pixel=_optional_array(a["places_pixel"]), arms=tuple(a["arms"]),
         grasp_keypoints=tuple(a.get("grasp_keypoints", ())),
-        rotation_rad=a["rotation_rad"], scale=a["scale"], transform_index=a["transform_index"],
-        value=a["value"], value_map=entry.get("value_map"), info=a.get("info") or {},
+        choice=_choice(a, entry.get("value_map")), info=a.get("info") or {},
     )
+
+
+def _choice(action: Mapping[str, Any], value_map: np.ndarray | None) -> SpatialChoice | None:
+    """The spatial choice of a ``/policy/action`` record, with its ``/policy/value_map``.
+
+    Files recorded before :class:`~garmentfw.types.SpatialChoice` existed hold its fields flat
+    in the action; they read as a choice when the transform index, rotation and scale were set
+    (spatial decoding always set the three together), else as none.
+    """
+    c = action["choice"] if "choice" in action else action
+    if c is None or any(c.get(key) is None for key in ("transform_index", "rotation_rad", "scale")):
+        return None
+    return SpatialChoice(transform_index=c["transform_index"], rotation_rad=c["rotation_rad"],
+                         scale=c["scale"], value=c.get("value"), value_map=value_map)
 
 
 def _task(data: Mapping[str, Any]) -> TaskSpec:
@@ -275,7 +289,7 @@ def _task(data: Mapping[str, Any]) -> TaskSpec:
     back into :data:`garmentfw.types.Crumple` records by the task's difficulty.
     """
     garment = dict(data["garment"])
-    garment["category"] = GarmentCategory(garment["category"])
+    garment["category"] = parse_category(str(garment["category"]))
     garment["split"] = Split(garment.get("split", Split.TRAIN))
     difficulty = Difficulty(data.get("difficulty", Difficulty.HARD))
     return TaskSpec(

@@ -37,6 +37,7 @@ from garmentfw.types import (
     Frame,
     Observation,
     PrimitiveAction,
+    SpatialChoice,
     StepRecord,
     TaskSpec,
     crumple_to_mapping,
@@ -315,9 +316,7 @@ class McapSink:
             "picks_world": action.picks_world, "places_world": action.places_world,
             "picks_pixel": action.picks_pixel, "places_pixel": action.places_pixel,
             "arms": list(action.arms), "grasp_keypoints": list(action.grasp_keypoints),
-            "rotation_rad": action.rotation_rad, "scale": action.scale,
-            "transform_index": action.transform_index, "value": action.value,
-            "has_value_map": action.value_map is not None, "info": _plain_info(action.info),
+            "choice": _choice(action.choice), "info": _plain_info(action.info),
         })
         t = self._log_time(sim_time_s)
         self._add(TOPIC.ACTION_3D, step, t, msg.encode_action_3d(
@@ -326,10 +325,10 @@ class McapSink:
             self._add(TOPIC.LOG, step, t, msg.encode_log(
                 f"step {step}: {action.kind} unreachable: the arms could not follow its whole "
                 "trajectory", t, warning=True))
-        if action.value_map is not None:
+        if action.choice is not None and action.choice.value_map is not None:
             t = self._log_time(sim_time_s)
             self._add(TOPIC.VALUE_MAP, step, t, msg.encode_image(
-                np.asarray(action.value_map, np.float32), t, frame_id=msg.camera_frame_id()))
+                action.choice.value_map, t, frame_id=msg.camera_frame_id()))
 
     def _next_sample(self) -> int:
         self._last_sample = self._samples
@@ -347,6 +346,15 @@ def _register_schema(writer: Writer, name: str) -> int:
 
 def _arrays(values: Mapping[str, Any]) -> dict[str, list[float]]:
     return {str(k): np.asarray(v, np.float64).ravel().tolist() for k, v in values.items()}
+
+
+def _choice(choice: SpatialChoice | None) -> dict[str, Any] | None:
+    """The ``choice`` object of ``/policy/action``; its value map goes to ``/policy/value_map``."""
+    if choice is None:
+        return None
+    return {"transform_index": choice.transform_index, "rotation_rad": choice.rotation_rad,
+            "scale": choice.scale, "value": choice.value,
+            "has_value_map": choice.value_map is not None}
 
 
 def _plain_info(info: Mapping[str, Any]) -> Any:

@@ -26,7 +26,14 @@ from garmentfw.camera import pixel_to_world
 from garmentfw.errors import GarmentfwError
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
-from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveAction, PrimitiveKind
+from garmentfw.types import (
+    ArmBase,
+    CameraModel,
+    Observation,
+    PrimitiveAction,
+    PrimitiveKind,
+    SpatialChoice,
+)
 
 __all__ = [
     "action_offsets_px",
@@ -138,9 +145,13 @@ def decode_action(
         arms: Arm of each grasp; default: fling :func:`fling_arms`, pick-and-place the arm
             nearest to the pick (both from ``observation.arms``).
         pixels_override: (2, 2) observation pixels replacing the decoded fling grasps (AOM).
-        value: Value of the action.
-        value_map: (H, W) value map in the observation frame.
+        value: Value of the action (:attr:`SpatialChoice.value`).
+        value_map: (H, W) value map in the observation frame (:attr:`SpatialChoice.value_map`).
         info: Extra JSON-serialisable diagnostics.
+
+    Returns:
+        The action, with the transform, value and value map in its
+        :attr:`~garmentfw.types.PrimitiveAction.choice`.
 
     """
     transformed = np.array([row, col], dtype=np.float64) + action_offsets_px(transforms, kind)
@@ -149,6 +160,8 @@ def decode_action(
         original = np.asarray(pixels_override, dtype=np.float64).reshape(2, 2)
     camera, depth, mask = observation.camera, observation.depth, observation.mask
     transform = transforms.transforms[k]
+    choice = SpatialChoice(transform_index=int(k), rotation_rad=transform.rotation_rad,
+                           scale=transform.scale, value=value, value_map=value_map)
     details = {"transformed_pixel": [int(k), int(row), int(col)], **dict(info or {})}
     if kind is PrimitiveKind.FLING:
         picks = pixels_to_world(camera, original, depth=depth, mask=mask)
@@ -157,11 +170,7 @@ def decode_action(
             picks_world=picks,
             picks_pixel=original,
             arms=arms or fling_arms(observation.arms),
-            rotation_rad=transform.rotation_rad,
-            scale=transform.scale,
-            transform_index=int(k),
-            value=value,
-            value_map=value_map,
+            choice=choice,
             info=details,
         )
     pick = pixels_to_world(camera, original[:1], depth=depth, mask=mask)
@@ -173,10 +182,6 @@ def decode_action(
         picks_pixel=original[:1],
         places_pixel=original[1:],
         arms=arms or (nearest_arm(pick[0], observation.arms),),
-        rotation_rad=transform.rotation_rad,
-        scale=transform.scale,
-        transform_index=int(k),
-        value=value,
-        value_map=value_map,
+        choice=choice,
         info=details,
     )

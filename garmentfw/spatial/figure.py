@@ -115,8 +115,8 @@ def spatial_figure(
     action = select_action(
         transforms, observation, values, masks=masks, shoulders_px=shoulder_keypoints(pixels)
     )
-    k = action.transform_index if detail_index is None else detail_index
-    assert k is not None
+    assert action.choice is not None  # select_action always records its choice
+    k = action.choice.transform_index if detail_index is None else detail_index
     seen = transform_observation(transforms, observation)
     kind = action.kind
     panels = [

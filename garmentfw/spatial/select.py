@@ -99,6 +99,10 @@ def select_action(
         aom_threshold_px: AOM ``delta``, pixels.
         info: Extra diagnostics recorded in the action.
 
+    Returns:
+        The action; its :attr:`~garmentfw.types.PrimitiveAction.choice` holds the chosen
+        transform, the value and the chosen transform's masked map in the observation frame.
+
     Raises:
         NoValidActionError: When every action is masked out.
 

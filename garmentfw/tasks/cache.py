@@ -23,7 +23,7 @@ def task_key(task: TaskSpec, *, salt: str = "") -> str:
     """
     g = task.garment
     payload = {
-        "category": g.category.value, "params": dict(sorted(g.params.items())),
+        "category": str(g.category), "params": dict(sorted(g.params.items())),
         "resolution_m": g.resolution_m, "difficulty": str(task.difficulty),
         "mass_kg": task.mass_kg, "stiffness": task.stiffness,
         "crumple": crumple_to_mapping(task.crumple), "salt": salt,

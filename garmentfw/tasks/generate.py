@@ -94,7 +94,7 @@ def make_task(
     split, difficulty = parse_split(split), parse_difficulty(difficulty)
     if split is Split.TEST and not 0 <= index < TEST_SHAPES:
         raise ConfigError(f"test task index {index} out of range [0, {TEST_SHAPES})")
-    cat = tpl.category.value
+    cat = str(tpl.category)
     seed = task_seed(cat, split, difficulty, index)
     rng = np.random.default_rng(seed)
     shape = index if split is Split.TEST else int(rng.integers(0, TRAIN_SHAPES))

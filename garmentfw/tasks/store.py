@@ -64,7 +64,7 @@ def save_task_set(path: Path, tasks: Sequence[TaskSpec], positions: Sequence[np.
     """
     path = Path(path)
     first = tasks[0]
-    meta = {"format": _FORMAT, "category": first.garment.category.value,
+    meta = {"format": _FORMAT, "category": str(first.garment.category),
             "split": str(first.garment.split), "difficulty": str(first.difficulty),
             "resolution_m": first.garment.resolution_m, "indices": [int(i) for i in indices],
             "task_ids": [t.task_id for t in tasks], "quantum_m": QUANTUM_M}

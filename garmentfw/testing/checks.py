@@ -199,6 +199,11 @@ def _check_action(action: PrimitiveAction, observation: Observation) -> None:
         h, w = observation.mask.shape
         inside = (pixels >= 0).all() and (pixels[:, 0] < h).all() and (pixels[:, 1] < w).all()
         _expect(bool(inside), f"grasp pixels {pixels.tolist()} outside the {h}x{w} image")
+    choice = action.choice
+    if choice is not None and choice.value_map is not None:  # recorded in the camera's frame
+        _expect(choice.value_map.shape == observation.mask.shape,
+                f"value map {choice.value_map.shape} is not in the {observation.mask.shape} "
+                "observation frame")
 
 
 def check_policy(make_policy: Callable[[], Policy], observation: Observation, *, seed: int = 0) -> None:

@@ -27,6 +27,7 @@ from garmentfw.types import (
     Observation,
     PrimitiveAction,
     PrimitiveKind,
+    SpatialChoice,
     StepRecord,
     TaskSpec,
 )
@@ -45,8 +46,10 @@ class DemoEpisode:
 class DemoPolicy:
     """Alternates a fling by the garment's two x-extreme points and a 10 cm pick-and-place.
 
-    Not a policy to learn from: it exists so that recordings carry both primitives, a value
-    map, a transform index and action info. Value maps are drawn from the episode seed.
+    Not a policy to learn from: it exists so that recordings carry both primitives, action
+    info and each form of :class:`~garmentfw.types.SpatialChoice`: flings one with a value map
+    (drawn from the episode seed), the second step's pick-and-place one without, the fourth's
+    none.
     """
 
     def reset(self, *, seed: int) -> None:
@@ -66,15 +69,18 @@ class DemoPolicy:
                               points[np.argmax(points[:, 0])]]).astype(np.float64)
             return PrimitiveAction(
                 kind=PrimitiveKind.FLING, picks_world=picks, picks_pixel=world_to_pixel(camera, picks),
-                arms=("left", "right"), rotation_rad=0.25 * index, scale=1.0, transform_index=index,
-                value=float(value_map.max()), value_map=value_map, info={"demo": True},
+                arms=("left", "right"), info={"demo": True},
+                choice=SpatialChoice(transform_index=index, rotation_rad=0.25 * index, scale=1.0,
+                                     value=float(value_map.max()), value_map=value_map),
             )
         pick = points[np.argmax(points[:, 1])][None].astype(np.float64)
         place = pick + np.array([[0.0, 0.1, 0.0]])
         return PrimitiveAction(
             kind=PrimitiveKind.PICK_PLACE, picks_world=pick, places_world=place,
             picks_pixel=world_to_pixel(camera, pick), places_pixel=world_to_pixel(camera, place),
-            arms=("right",), rotation_rad=0.0, scale=1.5, value=0.5,
+            arms=("right",),
+            choice=None if index % 4 == 3 else SpatialChoice(
+                transform_index=index, rotation_rad=0.0, scale=1.5, value=0.5),
         )
 
 

@@ -30,7 +30,7 @@ from garmentfw.keys import (
 from garmentfw.record.reader import read_episode
 from garmentfw.record.sink import McapSink
 from garmentfw.testing.episodes import demo_episode
-from garmentfw.types import PrimitiveAction, PrimitiveKind
+from garmentfw.types import PrimitiveAction, PrimitiveKind, SpatialChoice
 
 REPO = "garmentfw/test_demo"
 
@@ -132,7 +132,8 @@ def test_action_vector_layout():
     action = PrimitiveAction(
         kind=PrimitiveKind.PICK_PLACE, picks_world=np.array([[0.1, -0.2, 0.0]]),
         places_world=np.array([[0.3, 0.4, 0.05]]), picks_pixel=np.array([[10.0, 20.0]]),
-        arms=("right",), rotation_rad=0.5, scale=1.5)
+        arms=("right",),
+        choice=SpatialChoice(transform_index=7, rotation_rad=0.5, scale=1.5, value=0.2))
     v = dict(zip(ACTION_NAMES, action_vector(action).tolist(), strict=True))
     assert len(ACTION_NAMES) == 26
     assert (v["primitive"], v["num_grasps"], v["arm_0"], v["arm_1"]) == (1, 1, 1, -1)
@@ -143,6 +144,7 @@ def test_action_vector_layout():
     fling = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=np.zeros((2, 3)))
     f = dict(zip(ACTION_NAMES, action_vector(fling).tolist(), strict=True))
     assert (f["primitive"], f["num_grasps"], f["arm_0"], f["scale"]) == (0, 2, -1, 1)
+    assert f["rotation_rad"] == 0  # no spatial choice: the neutral rotation and scale
     with pytest.raises(RecordingError, match="3 grasps"):
         action_vector(PrimitiveAction(kind=PrimitiveKind.FOLD_STEP, picks_world=np.zeros((3, 3))))
 

@@ -136,7 +136,7 @@ def test_garments_train_and_test_regions(category: str) -> None:
 
 
 def test_garments_errors_say_what_to_do() -> None:
-    with pytest.raises(ConfigError, match="known: long_sleeve"):
+    with pytest.raises(ConfigError, match="known garment templates: long_sleeve"):
         sample_spec("dress", "train", 0)
     with pytest.raises(ConfigError, match="split"):
         sample_spec("towel", "validation", 0)

@@ -60,7 +60,7 @@ def test_random_actions_are_valid_masked_actions(shirt_obs):
         assert masks.for_kind(action.kind)[k, row, col]
         kinds.append(action.kind)
         if action.kind is PrimitiveKind.FLING:
-            assert abs(action.rotation_rad) <= np.pi / 2 + 1e-9
+            assert abs(action.choice.rotation_rad) <= np.pi / 2 + 1e-9
             assert shirt_obs.mask[tuple(np.floor(action.picks_pixel + 0.5).astype(int).T)].all()
         else:
             assert shirt_obs.mask[tuple(np.floor(action.picks_pixel[0] + 0.5).astype(int))]

@@ -263,3 +263,56 @@ def test_files_recorded_with_done_only_still_read(episode, tmp_path):
     steps = read_episode(sink.close()).steps
     assert [(s.terminated, s.truncated, s.reachable, dict(s.info)) for s in steps] == [
         (False, False, True, {})] * 3 + [(False, True, True, {})]
+
+
+def _actions(path):
+    found = scan(path)
+    return [json.loads(m.data) for m in found.messages if found.topic(m) == TOPIC.ACTION]
+
+
+def test_spatial_choice_is_an_object_of_the_action_and_its_map_a_topic(episode, tmp_path):
+    path = record(episode, tmp_path)
+    choices = [a["choice"] for a in _actions(path)]
+    assert all("rotation_rad" not in a and "value" not in a for a in _actions(path))
+    assert choices[3] is None  # the demo's second pick-and-place chose no transform
+    assert [(c["transform_index"], c["scale"], c["has_value_map"]) for c in choices[:3]] == [
+        (0, 1.0, True), (1, 1.5, False), (2, 1.0, True)]
+    assert choices[2]["rotation_rad"] == 0.5 and choices[1]["value"] == 0.5
+    loaded = read_episode(path).steps
+    chosen = episode.steps[2].action.choice
+    assert np.array_equal(loaded[2].action.choice.value_map, chosen.value_map)
+    assert loaded[2].action.choice.value_map.dtype == np.float32
+    # the comparison sees inside the choice: a changed value map and a lost choice are caught
+    changed = dataclasses.replace(chosen, value_map=chosen.value_map + 1.0)
+    assert step_differences(episode.steps[2], dataclasses.replace(
+        loaded[2], action=dataclasses.replace(loaded[2].action, choice=changed))) == [
+        "action.choice.value_map"]
+    assert step_differences(episode.steps[1], dataclasses.replace(
+        loaded[1], action=dataclasses.replace(loaded[1].action, choice=None))) == [
+        "action.choice"]
+
+
+class _FlatChoiceSink(McapSink):
+    """Writes ``/policy/action`` as files recorded before the choice was a record of its own."""
+
+    def _json(self, topic, sequence, sim_time_s, value):
+        if topic == TOPIC.ACTION:
+            value = dict(value)
+            choice = value.pop("choice") or {}
+            for key in ("rotation_rad", "scale", "transform_index", "value"):
+                value[key] = choice.get(key)
+            value["has_value_map"] = choice.get("has_value_map", False)
+        super()._json(topic, sequence, sim_time_s, value)
+
+
+def test_files_with_the_choice_flat_in_the_action_still_read(episode, tmp_path):
+    sink = _FlatChoiceSink(EVERY_FRAME)
+    sink.open(episode.meta, tmp_path)
+    for step in episode.steps:
+        sink.write(step)
+    path = sink.close()
+    assert _actions(path)[0]["transform_index"] == 0 and "choice" not in _actions(path)[0]
+    loaded = read_episode(path).steps
+    for original, back in zip(episode.steps, loaded, strict=True):
+        assert step_differences(original, back) == []
+    assert loaded[3].action.choice is None and loaded[2].action.choice.value_map is not None

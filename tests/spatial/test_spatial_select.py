@@ -77,8 +77,8 @@ def test_selection_masks_compares_primitives_and_decodes():
     pr, pc = (int(i) for i in np.argwhere(masks.pick_place[1])[0])
     maps = values(fling=[((0, *off), 9.0), ((0, r, c), 0.5)], pick=[((1, pr, pc), 0.6)])
     chosen = select_action(TS, obs, maps, masks=masks)
-    assert chosen.kind is P and chosen.transform_index == 1  # the 9.0 fling is masked out
-    assert chosen.value == pytest.approx(0.6)
+    assert chosen.kind is P and chosen.choice.transform_index == 1  # the 9.0 fling is masked out
+    assert chosen.choice.value == pytest.approx(0.6)
     assert chosen.info["transformed_pixel"] == [1, pr, pc]
     maps = values(fling=[((0, r, c), 0.7)], pick=[((1, pr, pc), 0.6)])
     fling = select_action(TS, obs, maps, masks=masks)
@@ -88,7 +88,10 @@ def test_selection_masks_compares_primitives_and_decodes():
         TS, obs, values(fling=[((0, r, c), 0.6)], pick=[((1, pr, pc), 0.6)]), masks=masks
     )
     assert tie.kind is P  # fling only when strictly larger
-    assert fling.value_map.shape == (128, 128) and fling.value_map[r, c] == pytest.approx(0.7)
+    value_map = fling.choice.value_map
+    assert value_map.shape == (128, 128) and value_map.dtype == np.float32
+    assert value_map[r, c] == pytest.approx(0.7) == fling.choice.value
+    assert np.nanmax(value_map) == fling.choice.value  # the map the argmax was taken from
 
 
 def test_selection_without_masks_still_limits_fling_rotation_and_accepts_tensors():

@@ -117,8 +117,9 @@ def test_decoded_fling_and_pick_place_geometry():
     np.testing.assert_allclose(pp.picks_pixel, [[c, c]], atol=1e-9)
     np.testing.assert_allclose(pp.places_pixel, [[c - 4, c]], atol=1e-9)
     assert pp.places_world[0, 1] > pp.picks_world[0, 1]  # placed towards +y
-    assert pp.rotation_rad == pytest.approx(math.pi / 2) and pp.scale == 2.0
-    assert pp.transform_index == 3 and len(pp.arms) == 1
+    assert pp.choice.rotation_rad == pytest.approx(math.pi / 2) and pp.choice.scale == 2.0
+    assert pp.choice.transform_index == 3 and len(pp.arms) == 1
+    assert (pp.choice.value, pp.choice.value_map) == (None, None)  # decoded, not scored
 
 
 def test_importing_the_core_areas_does_not_import_torch():

@@ -1,4 +1,7 @@
-"""Registration of this package's components (lazy: nothing heavy is imported here)."""
+"""Registration of this package's components: the simulator and its benchmarks (lazy).
+
+The one ``garmentfw`` entry point of the distribution; nothing heavy is imported here.
+"""
 
 from __future__ import annotations
 
@@ -21,14 +24,18 @@ def garmentfw_register_simulators() -> dict[str, ComponentFactory]:
 
 @hookimpl
 def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench sim`` and ``garmentfw bench unfold``."""
+    """``garmentfw bench sim``, ``bench unfold`` and ``bench cloth`` (the ``bench`` package)."""
     return {
         "sim": ComponentFactory(
-            target="garmentfw_sapien_cloth.bench:main",
+            target="garmentfw_sapien_cloth.bench.sim:main",
             summary="wall seconds of one fling and one pick-and-place, ms per observation",
         ),
         "unfold": ComponentFactory(
-            target="garmentfw_sapien_cloth.unfold_bench:main",
+            target="garmentfw_sapien_cloth.bench.unfold:main",
             summary="coverage after the privileged shoulder fling (stored hard and easy tasks)",
+        ),
+        "cloth": ComponentFactory(
+            target="garmentfw_sapien_cloth.bench.cloth:main",
+            summary="cloth substeps/s vs Newton XPBD (CPU, self-collision); --fidelity vs VBD",
         ),
     }

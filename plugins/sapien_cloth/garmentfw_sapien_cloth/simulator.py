@@ -128,7 +128,7 @@ class SapienClothSimulator:
 
         mesh = build_mesh(task.garment)
         g = task.garment
-        shape = (g.category.value, g.shape_id, tuple(sorted(g.params.items())), g.resolution_m)
+        shape = (str(g.category), g.shape_id, tuple(sorted(g.params.items())), g.resolution_m)
         model_key = (shape, float(task.mass_kg), float(task.stiffness))
         if model_key not in self._models:
             solver_config = SolverConfig(thickness_m=mesh.layer_gap_m)

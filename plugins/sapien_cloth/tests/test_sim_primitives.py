@@ -6,10 +6,9 @@ import dataclasses
 
 import numpy as np
 import pytest
-from garmentfw_sapien_cloth.bench import extreme_mask_points
+from garmentfw_sapien_cloth.bench import corner_move_error, corner_moves, extreme_mask_points
 from garmentfw_sapien_cloth.config import SapienClothConfig
 from garmentfw_sapien_cloth.simulator import SapienClothSimulator
-from garmentfw_sapien_cloth.unfold_bench import corner_move_error, corner_moves
 
 from garmentfw.errors import UnreachableError
 from garmentfw.garments import build_mesh, default_spec

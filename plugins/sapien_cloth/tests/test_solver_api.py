@@ -135,7 +135,7 @@ def test_solver_dt_override_and_no_self_collision() -> None:
 
 
 def test_solver_bench_reports_fields() -> None:
-    from garmentfw_sapien_cloth.solver.bench import speed
+    from garmentfw_sapien_cloth.bench.cloth import speed
 
     out = speed(substeps=20, peer=False)
     assert out["particles"] > 1500 and out["substeps_per_s"] > 0

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from garmentfw_sapien_cloth.unfold_bench import FLINGS, main, measure
+from garmentfw_sapien_cloth.bench.unfold import FLINGS, main, measure
 
 
 def test_bench_unfold_measures_the_shoulder_fling_on_the_first_tasks():

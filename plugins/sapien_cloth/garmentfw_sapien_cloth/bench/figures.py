@@ -1,4 +1,4 @@
-"""Regenerate the simulator figures of docs/: ``python -m garmentfw_sapien_cloth.figures OUT_DIR``.
+"""Redraw the simulator figures of docs/: ``python -m garmentfw_sapien_cloth.bench.figures OUT``.
 
 Writes ``scene.png`` (the view camera with the arms holding a garment, and the observation's
 RGB, depth, mask and reachability maps) and ``fling_before_after.png`` (a crumpled long sleeve

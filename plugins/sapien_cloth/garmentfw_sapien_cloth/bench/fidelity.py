@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["SCENARIOS", "run_all", "run_scenario"]
+__all__ = ["SCENARIOS", "lifted_start", "run_all", "run_scenario"]
 
 PEER_DT_S = 1.0 / 300.0
 """Newton VBD substep, seconds (VBD is implicit; it needs no XPBD-sized steps)."""
@@ -40,7 +40,11 @@ class Scenario:
     (``release``,) | (``free``, s)."""
 
 
-def _lifted(rest: np.ndarray) -> np.ndarray:
+def lifted_start(rest: np.ndarray) -> np.ndarray:
+    """Rest pose tilted by 20 degrees about x and lifted so its lowest point is 0.3 m up.
+
+    The ``lifted`` start of the scenarios and the drop that ``garmentfw bench cloth`` times.
+    """
     a = math.radians(20.0)
     rot = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
     pos = rest @ rot.T
@@ -102,8 +106,13 @@ def _play(scenario: Scenario, mesh, dt: float, step: Callable, positions: Callab
 
 
 def _ours(scenario: Scenario, mesh, start: np.ndarray) -> np.ndarray:
-    from garmentfw_sapien_cloth.solver.model import ClothControl, Grasp, SolverConfig
-    from garmentfw_sapien_cloth.solver.solver import ClothSolver, model_from_mesh
+    from garmentfw_sapien_cloth.solver import (
+        ClothControl,
+        ClothSolver,
+        Grasp,
+        SolverConfig,
+        model_from_mesh,
+    )
 
     vacuum = SolverConfig(thickness_m=mesh.layer_gap_m, air_density_kg_m3=0.0)  # as the peer
     solver = ClothSolver(model_from_mesh(mesh, mass_kg=0.5, stiffness=0.9, config=vacuum))
@@ -128,7 +137,7 @@ def _ours(scenario: Scenario, mesh, start: np.ndarray) -> np.ndarray:
 
 
 def _peer(scenario: Scenario, mesh, start: np.ndarray) -> np.ndarray:
-    from garmentfw_sapien_cloth.solver.peer import NewtonCloth
+    from garmentfw_sapien_cloth.bench.peer import NewtonCloth
 
     sim = NewtonCloth(mesh.rest_positions.astype(np.float64), mesh.triangles, start,
                       mass_kg=0.5, dt_s=PEER_DT_S, solver="vbd", iterations=PEER_ITERATIONS,
@@ -144,7 +153,7 @@ def run_scenario(scenario: Scenario) -> dict:
 
     mesh = build_mesh(default_spec(scenario.category))
     rest = mesh.rest_positions.astype(np.float64)
-    start = _lifted(rest) if scenario.start == "lifted" else rest.copy()
+    start = lifted_start(rest) if scenario.start == "lifted" else rest.copy()
     t0 = time.perf_counter()
     ours = _ours(scenario, mesh, start)
     t1 = time.perf_counter()

@@ -11,23 +11,15 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import math
 import os
 import sys
 import time
 
 import numpy as np
 
+from garmentfw_sapien_cloth.bench.fidelity import lifted_start
+
 __all__ = ["main", "speed"]
-
-
-def _drop_start(rest: np.ndarray) -> np.ndarray:
-    """Rest pose tilted by 20 degrees about x and lifted so its lowest point is 0.3 m up."""
-    a = math.radians(20.0)
-    rot = np.array([[1, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
-    pos = rest @ rot.T
-    pos[:, 2] += 0.3 - pos[:, 2].min()
-    return pos
 
 
 def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
@@ -49,7 +41,7 @@ def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
     # in vacuum, as the peer (Newton's XPBD has no air drag): the same work on both sides
     cfg = SolverConfig(thickness_m=mesh.layer_gap_m, air_density_kg_m3=0.0)
     model = model_from_mesh(mesh, mass_kg=0.5, stiffness=0.9, config=cfg)
-    start = _drop_start(mesh.rest_positions.astype(np.float64))
+    start = lifted_start(mesh.rest_positions.astype(np.float64))
     warm = ClothSolver(model)
     state = warm.state(start)
     warm.step(state, state, None)  # compile / load the cached kernels
@@ -75,7 +67,7 @@ def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
         "candidate_pairs": pairs,
     }
     if peer:
-        from garmentfw_sapien_cloth.solver.peer import NewtonCloth
+        from garmentfw_sapien_cloth.bench.peer import NewtonCloth
 
         t0 = time.perf_counter()
         make = lambda: NewtonCloth(  # noqa: E731
@@ -121,7 +113,7 @@ def main(argv: list[str]) -> int:
                         help="skip the Newton peer (runs without the plugin's bench extra)")
     args = parser.parse_args(argv)
     if args.fidelity or not args.no_peer:  # before any work: fail in one line, not after minutes
-        from garmentfw_sapien_cloth.solver.peer import require_newton
+        from garmentfw_sapien_cloth.bench.peer import require_newton
 
         if args.fidelity:
             require_newton(purpose="--fidelity (against Newton's VBD)", alternative="")
@@ -138,7 +130,7 @@ def main(argv: list[str]) -> int:
 
 def _compute(args: argparse.Namespace) -> dict:
     if args.fidelity:
-        from garmentfw_sapien_cloth.solver.fidelity import run_all
+        from garmentfw_sapien_cloth.bench.fidelity import run_all
 
         return {"scenarios": run_all()}
     return speed(substeps=args.substeps, peer_substeps=args.peer_substeps, peer=not args.no_peer)

@@ -1,0 +1,33 @@
+"""The plugin's benchmarks and figures, beside what they measure but never imported by it.
+
+Registered by :mod:`garmentfw_sapien_cloth.plugin` (the ``benchmarks`` hook, one entry point
+with the simulator):
+
+- ``garmentfw bench sim`` (:mod:`.sim`): wall time of one fling and one pick-and-place, render
+  time of an observation;
+- ``garmentfw bench unfold`` (:mod:`.unfold`): what the privileged shoulder fling achieves on
+  the stored test tasks, and the pick-and-place corner moves;
+- ``garmentfw bench cloth`` (:mod:`.cloth`): the cloth solver's speed against Newton's XPBD
+  (:mod:`.peer`) and, with ``--fidelity``, its reference scenarios against Newton's VBD
+  (:mod:`.fidelity`).
+
+``python -m garmentfw_sapien_cloth.bench.figures OUT_DIR`` redraws the simulator figures of
+``docs/``. The arrow runs one way: these modules import the simulator and the solver, which
+import nothing from here.
+"""
+
+from __future__ import annotations
+
+from garmentfw.lazy import lazy_exports
+
+# Lazy: the helpers below are light, but Newton (peer) and the simulator load on first use.
+_EXPORTS = {
+    "extreme_mask_points": ".sim",
+    "reachable_pick_place": ".sim",
+    "corner_move_error": ".unfold",
+    "corner_moves": ".unfold",
+    "NewtonCloth": ".peer",
+    "require_newton": ".peer",
+}
+
+__all__, __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

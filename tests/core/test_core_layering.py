@@ -1,0 +1,69 @@
+"""garmentfw's layering: every import between its packages points down (docs/architecture.md)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import garmentfw
+
+ROOT = Path(garmentfw.__file__).parent
+
+LAYERS = [  # bottom first; a package may import only packages of lower layers
+    {"errors", "lazy"},
+    {"__init__", "types", "keys", "validation"},
+    {"camera", "core"},
+    {"hooks"},
+    {"registry"},
+    {"garments", "metrics"},
+    {"tasks", "rewards", "spatial"},
+    {"primitives"},
+    {"policies"},
+    {"record", "config"},
+    {"export"},
+    {"rollout"},
+    {"testing", "bench"},
+    {"cli", "builtin"},
+]
+RANK = {name: level for level, names in enumerate(LAYERS) for name in names}
+
+
+def _package(path: Path) -> str:
+    relative = path.relative_to(ROOT)
+    return relative.parts[0] if len(relative.parts) > 1 else relative.stem
+
+
+def _imports(path: Path) -> set[str]:
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        names: list[str] = []
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module]
+        elif isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        for name in names:
+            parts = name.split(".")
+            if parts[0] == "garmentfw":
+                found.add(parts[1] if len(parts) > 1 else "__init__")
+    return found
+
+
+def test_every_package_has_a_layer():
+    packages = {_package(p) for p in ROOT.rglob("*.py")}
+    assert packages <= set(RANK), sorted(packages - set(RANK))
+
+
+def test_no_import_points_up_or_sideways():
+    upward = []
+    for path in sorted(ROOT.rglob("*.py")):
+        source = _package(path)
+        for target in _imports(path) - {source}:
+            if RANK[target] >= RANK[source]:
+                upward.append(f"{path.relative_to(ROOT)} imports garmentfw.{target}")
+    assert upward == []
+
+
+def test_the_check_sees_an_upward_import(tmp_path):
+    module = tmp_path / "probe.py"
+    module.write_text("def f():\n    from garmentfw.rollout import run_episode\n")
+    assert _imports(module) == {"rollout"} and RANK["rollout"] > RANK["metrics"]
