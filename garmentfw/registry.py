@@ -117,7 +117,7 @@ def _as_factory(value: Any) -> ComponentFactory:
 
 
 def _table(kind: ComponentKind) -> Mapping[str, Registered]:
-    from garmentfw.hooks.manager import plugin_manager
+    from garmentfw.hooks import plugin_manager
 
     return _table_of(kind, plugin_manager())  # a new manager (hooks reset) is a new table
 

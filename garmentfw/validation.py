@@ -32,6 +32,7 @@ This module imports nothing heavy: config modules are imported when the registry
 from __future__ import annotations
 
 import dataclasses
+import enum
 import math
 import numbers
 import os
@@ -51,6 +52,7 @@ __all__ = [
     "between",
     "check_output_dir",
     "non_negative",
+    "parse_choice",
     "positive",
     "validate",
     "validate_values",
@@ -222,3 +224,17 @@ def _shown(value: Any) -> str:
     if isinstance(value, (list, tuple)):
         return "(" + ", ".join(_shown(v) for v in value) + ")"
     return repr(float(value)) if isinstance(value, float) else repr(value)
+
+
+def parse_choice[E: enum.Enum](kind: type[E], value: E | str, what: str) -> E:
+    """``value`` as a member of the enum ``kind`` (by value).
+
+    Raises:
+        ConfigError: Not one of them; the message names ``what`` and lists the known values.
+
+    """
+    try:
+        return kind(value)
+    except ValueError:
+        known = ", ".join(str(m.value) for m in kind)
+        raise ConfigError(f"unknown {what} {value!r}; use one of {known}") from None

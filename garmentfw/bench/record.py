@@ -57,7 +57,7 @@ class _TimedSink:
 
 def _record(args: argparse.Namespace, directory: Path) -> tuple[float, float, list[Path]]:
     """Episodes through the real loop (``run_episode``) with registered components."""
-    from garmentfw.record.sink import McapSink
+    from garmentfw.record import McapSink
     from garmentfw.rollout import run_episode
 
     build = registry.build
@@ -103,9 +103,9 @@ def _peer(files: list[Path], root: Path) -> tuple[float, int]:
     """
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from garmentfw.export.frames import episode_frames, layout_of
+    from garmentfw.export import episode_frames, layout_of
     from garmentfw.export.lerobot import ROBOT_TYPE
-    from garmentfw.record.reader import read_episode
+    from garmentfw.record import read_episode
 
     episodes = [read_episode(path, frames=False) for path in files]
     layout = layout_of(episodes[0].steps[0].before)
@@ -128,7 +128,7 @@ def _ours(files: list[Path], out_root: Path) -> tuple[float, int]:
     """Time ``export_lerobot`` of the recorded files; returns the seconds and the frames written."""
     import json as _json
 
-    from garmentfw.export.lerobot import export_lerobot
+    from garmentfw.export import export_lerobot
 
     gc.collect()
     started = time.perf_counter()

@@ -39,7 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _run_lerobot(args: argparse.Namespace) -> int:
     check_output_dir(args.out_root / args.repo_id, what="the dataset folder OUT_ROOT/REPO_ID",
                      hint="choose another OUT_ROOT")  # before anything is read or written
-    from garmentfw.export.lerobot import export_lerobot
+    from garmentfw.export import export_lerobot
 
     _quiet_progress_bars()
     started = time.perf_counter()

@@ -27,8 +27,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     if args.recover:
-        from garmentfw.record.reader import read_episode
-        from garmentfw.record.recover import recover
+        from garmentfw.record import read_episode
+        from garmentfw.record.recover import recover  # the module shares the function's name
 
         source, output = args.recover
         done = recover(source, output)
@@ -50,7 +50,7 @@ def _run(args: argparse.Namespace) -> int:
 def describe(path: Path) -> str:
     """The report ``garmentfw inspect FILE`` prints."""
     from garmentfw.keys import TOPIC
-    from garmentfw.record.reader import scan
+    from garmentfw.record import scan
 
     found = scan(path)
     counts = collections.Counter(m.channel_id for m in found.messages)

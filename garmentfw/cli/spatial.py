@@ -45,9 +45,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _show(args: argparse.Namespace) -> int:
+    from garmentfw.spatial import transform_set
     from garmentfw.spatial.demo import garment_observation
     from garmentfw.spatial.figure import spatial_figure
-    from garmentfw.spatial.transforms import transform_set
     from garmentfw.types import GarmentCategory
 
     try:

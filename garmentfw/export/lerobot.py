@@ -123,7 +123,7 @@ def export_lerobot(sources: Path | str | Iterable[Path | str], out_root: Path | 
         RecordingError: Bad input files, an existing destination, or nothing to export.
 
     """
-    from garmentfw.record.reader import episode_files, read_episode
+    from garmentfw.record import episode_files, read_episode
 
     if not repo_id or repo_id.startswith(("/", ".")) or ".." in repo_id.split("/"):
         raise RecordingError(f"invalid --repo-id {repo_id!r}; use the form user/name")

@@ -15,6 +15,7 @@ from garmentfw.garments.mesh import GarmentMesh, layered, sheet_area
 from garmentfw.garments.raster import rasterize_triangles
 from garmentfw.garments.templates import TEMPLATES, Template
 from garmentfw.types import CameraModel, GarmentCategory, GarmentSpec, GarmentTarget, Split
+from garmentfw.validation import parse_choice
 
 __all__ = [
     "DEFAULT_LAYER_GAP_M",
@@ -76,16 +77,8 @@ def parse_category(name: str) -> GarmentCategory | str:
 
 
 def parse_split(split: Split | str) -> Split:
-    """``split`` as a :class:`Split`.
-
-    Raises:
-        ConfigError: Not a split (the message lists the known ones).
-
-    """
-    try:
-        return Split(split)
-    except ValueError:
-        raise ConfigError(f"unknown split {split!r}; use one of {', '.join(Split)}") from None
+    """``split`` as a :class:`Split` (ConfigError lists the known ones)."""
+    return parse_choice(Split, split, "split")
 
 
 def default_spec(category: GarmentCategory | str, *, resolution_m: float = 0.02) -> GarmentSpec:

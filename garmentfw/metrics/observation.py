@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 from garmentfw.camera import world_to_pixel
-from garmentfw.core.reward import Metric
+from garmentfw.core import Metric
 from garmentfw.errors import GarmentfwError
 from garmentfw.metrics.config import (
     DeformableDistanceConfig,

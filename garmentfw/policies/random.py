@@ -4,12 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from garmentfw.core.policy import seeded_rng
+from garmentfw.core import seeded_rng
 from garmentfw.policies.config import RandomPolicyConfig
-from garmentfw.spatial.actions import decode_action, pixels_to_world
-from garmentfw.spatial.masks import ActionMasks, observation_masks
-from garmentfw.spatial.select import NoValidActionError, arms_for
-from garmentfw.spatial.transforms import transform_set
+from garmentfw.spatial import (
+    ActionMasks,
+    NoValidActionError,
+    arms_for,
+    decode_action,
+    observation_masks,
+    pixels_to_world,
+    transform_set,
+)
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = ["RandomPolicy"]

@@ -18,10 +18,9 @@ import numpy as np
 
 from garmentfw.camera import world_to_pixel
 from garmentfw.errors import GarmentfwError
-from garmentfw.metrics.image import coverage
-from garmentfw.metrics.keypoints import common_keypoints
+from garmentfw.metrics import common_keypoints, coverage
 from garmentfw.policies.config import ScriptedPolicyConfig
-from garmentfw.spatial.actions import fling_arms, nearest_arm
+from garmentfw.spatial import fling_arms, nearest_arm
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = ["PolicyInputError", "ScriptedPolicy", "fling_pair"]

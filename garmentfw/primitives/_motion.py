@@ -10,7 +10,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.core import FrameCallback, Simulator
 from garmentfw.errors import MalformedActionError, UnreachableError
 from garmentfw.primitives.config import OnUnreachable
 from garmentfw.primitives.protocols import PrivilegedGrasp, ReachabilityAware, TautnessSensor
@@ -67,7 +67,7 @@ def assign_arms(sim: Simulator, action: PrimitiveAction, *,
             one or two grasps.
 
     """
-    from garmentfw.spatial.actions import fling_arms, nearest_arm  # spatial loads OpenCV: on use
+    from garmentfw.spatial import fling_arms, nearest_arm  # spatial loads OpenCV: on use
 
     picks = action.picks_world
     if action.arms:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.core import FrameCallback, Simulator
 from garmentfw.errors import MalformedActionError
 from garmentfw.primitives._motion import (
     FrameLog,
@@ -64,7 +64,7 @@ class Fling:
         picks = action.picks_world
         if len(picks) != 2:
             raise MalformedActionError(f"a fling needs 2 grasp points, got {len(picks)}")
-        from garmentfw.spatial.actions import fling_arms  # spatial loads OpenCV: on use
+        from garmentfw.spatial import fling_arms  # spatial loads OpenCV: on use
 
         bases = arm_bases(sim)
         arms = assign_arms(sim, action, bases=bases)

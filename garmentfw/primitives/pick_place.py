@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.core import FrameCallback, Simulator
 from garmentfw.errors import MalformedActionError
 from garmentfw.primitives._motion import (
     FrameLog,

@@ -275,7 +275,7 @@ def _choice(action: Mapping[str, Any], value_map: np.ndarray | None) -> SpatialC
     in the action; they read as a choice when the transform index, rotation and scale were set
     (spatial decoding always set the three together), else as none.
     """
-    c = action["choice"] if "choice" in action else action
+    c = action.get("choice", action)
     if c is None or any(c.get(key) is None for key in ("transform_index", "rotation_rad", "scale")):
         return None
     return SpatialChoice(transform_index=c["transform_index"], rotation_rad=c["rotation_rad"],

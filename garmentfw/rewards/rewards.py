@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from garmentfw.metrics.observation import CoverageMetric, DeformableDistanceMetric
+from garmentfw.metrics import CoverageMetric, DeformableDistanceMetric
 from garmentfw.rewards.config import CIKRewardConfig, CoverageRewardConfig, FunnelsRewardConfig
 from garmentfw.rewards.terms import cik_terms
 from garmentfw.types import Observation, TaskSpec

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import math
 
-from garmentfw.metrics.keypoints import keypoint_distance_sum
-from garmentfw.metrics.observation import (
+from garmentfw.metrics import (
     CoverageMetric,
     IoUMetric,
+    keypoint_distance_sum,
     keypoint_metrics,
     require_state,
     require_target,

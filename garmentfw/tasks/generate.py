@@ -18,6 +18,7 @@ import numpy as np
 from garmentfw.errors import ConfigError
 from garmentfw.garments import TEST_SHAPES, build_mesh, parse_split, sample_spec, template
 from garmentfw.types import Crumple, CrumpleDrag, CrumpleDrop, Difficulty, Split, TaskSpec
+from garmentfw.validation import parse_choice
 
 __all__ = [
     "DROP_HEIGHT_M",
@@ -55,17 +56,8 @@ TRAIN_TASKS = 2000
 
 
 def parse_difficulty(difficulty: Difficulty | str) -> Difficulty:
-    """``difficulty`` as a :class:`Difficulty`.
-
-    Raises:
-        ConfigError: Not a difficulty (the message lists the known ones).
-
-    """
-    try:
-        return Difficulty(difficulty)
-    except ValueError:
-        known = ", ".join(Difficulty)
-        raise ConfigError(f"unknown difficulty {difficulty!r}; use one of {known}") from None
+    """``difficulty`` as a :class:`Difficulty` (ConfigError lists the known ones)."""
+    return parse_choice(Difficulty, difficulty, "difficulty")
 
 
 def task_seed(category: str, split: Split | str, difficulty: Difficulty | str, index: int) -> int:

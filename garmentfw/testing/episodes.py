@@ -16,10 +16,10 @@ import numpy as np
 import garmentfw
 from garmentfw.camera import world_to_pixel
 from garmentfw.core import EpisodeSink, Simulator
-from garmentfw.metrics.observation import CoverageMetric, IoUMetric
+from garmentfw.metrics import CoverageMetric, IoUMetric
 from garmentfw.primitives import Fling, PickPlace
 from garmentfw.rewards import CoverageReward
-from garmentfw.rollout.episode import run_episode
+from garmentfw.rollout import run_episode
 from garmentfw.testing.fake_sim import FakeSimulator, FakeSimulatorConfig, FakeTaskSampler
 from garmentfw.types import (
     EpisodeMeta,

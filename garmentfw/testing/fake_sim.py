@@ -16,7 +16,7 @@ import cv2
 import numpy as np
 
 from garmentfw.camera import top_down_camera, world_to_pixel
-from garmentfw.core.simulator import FrameCallback
+from garmentfw.core import FrameCallback
 from garmentfw.errors import SimulationError
 from garmentfw.types import (
     ArmBase,

@@ -10,10 +10,11 @@ from garmentfw.testing import (
     FakeSimulator,
     FakeTaskSampler,
     check_observation,
+    check_policy,
     check_primitive,
     check_simulator,
 )
-from garmentfw.types import PrimitiveAction, PrimitiveKind
+from garmentfw.types import PrimitiveAction, PrimitiveKind, SpatialChoice
 
 
 @pytest.fixture
@@ -57,3 +58,25 @@ def test_observation_check_rejects_wrong_dtypes(task):
         check_observation(dataclasses.replace(observation, depth=observation.depth.astype(np.float64)))
     with pytest.raises(AssertionError, match="mask"):
         check_observation(dataclasses.replace(observation, mask=observation.mask.astype(np.uint8)))
+
+
+class _HalfMapPolicy:
+    """Records a value map at half the observation's resolution: the action check must fail."""
+
+    def reset(self, *, seed):
+        self._seed = seed
+
+    def act(self, observation):
+        h, w = observation.mask.shape
+        choice = SpatialChoice(transform_index=0, rotation_rad=0.0, scale=1.0, value=1.0,
+                               value_map=np.ones((h // 2, w // 2), np.float32))
+        return PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=np.zeros((2, 3)), choice=choice)
+
+
+def test_policy_check_wants_the_value_map_in_the_observation_frame(task):
+    observation = FakeSimulator().reset(task)
+    with pytest.raises(ConformanceError, match="value map") as caught:
+        check_policy(_HalfMapPolicy, observation)
+    assert {f.check for f in caught.value.failures} == {"action_0", "action_1", "action_2"}
+    with pytest.raises(ValueError, match="value_map must be"):
+        SpatialChoice(transform_index=0, rotation_rad=0.0, scale=1.0, value_map=np.ones((2, 2, 1)))

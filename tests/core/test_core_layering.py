@@ -67,3 +67,31 @@ def test_the_check_sees_an_upward_import(tmp_path):
     module = tmp_path / "probe.py"
     module.write_text("def f():\n    from garmentfw.rollout import run_episode\n")
     assert _imports(module) == {"rollout"} and RANK["rollout"] > RANK["metrics"]
+
+
+def test_public_names_are_imported_from_their_package():
+    """Outside a package its public names come from the package, not from its modules.
+
+    The built-in registrations import config modules directly (they must stay light), and a
+    name shared by a module and its function (``garmentfw.record.recover``) cannot be imported
+    from a lazy package.
+    """
+    import importlib
+
+    deep = []
+    for path in sorted(ROOT.rglob("*.py")):
+        source = _package(path)
+        if source == "builtin":
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not (isinstance(node, ast.ImportFrom) and node.level == 0 and node.module):
+                continue
+            parts = node.module.split(".")
+            if parts[0] != "garmentfw" or len(parts) < 3 or parts[1] == source:
+                continue
+            package = importlib.import_module(".".join(parts[:2]))
+            public = set(getattr(package, "__all__", ())) - {parts[2]}
+            for alias in node.names:
+                if alias.name in public:
+                    deep.append(f"{path.relative_to(ROOT)}: {alias.name} from {node.module}")
+    assert deep == []

@@ -49,5 +49,5 @@ def test_a_registered_garment_template_builds_meshes_and_tasks(scarf):
 
 def test_built_in_templates_come_from_the_registry_too(scarf):
     assert template("towel") is builtin_template("towel")
-    with pytest.raises(ConfigError, match="unknown garment template 'dress'; known garment templates: .*scarf"):
+    with pytest.raises(ConfigError, match=r"unknown garment template 'dress'; known garment templates: .*scarf"):
         template("dress")

@@ -367,13 +367,13 @@ class SapienClothSimulator:
             self._check(arm, ok, f"follow the path {np.round(starts[arm], 3).tolist()} -> "
                         f"{np.round(ends[arm], 3).tolist()}")
             plans[arm] = q
+        from garmentfw_sapien_cloth.solver import straight_path
+
         distance = max(float(np.linalg.norm(ends[a] - starts[a])) for a in targets_world)
         dt = self._solver.model.config.dt_s
         steps = max(1, math.ceil(distance / speed_m_s / dt))
         frame_every = max(1, round(self.config.frame_interval_s / dt))
-        fraction = np.arange(1, steps + 1) / steps
-        paths = {arm: starts[arm] + fraction[:, None] * (ends[arm] - starts[arm])
-                 for arm in targets_world}
+        paths = {arm: straight_path(starts[arm], ends[arm], steps) for arm in targets_world}
         held = [arm for arm in targets_world if arm in self._control.grasps]
         for k0 in range(0, steps, frame_every):  # one solver call per frame interval
             k1 = min(k0 + frame_every, steps)
@@ -384,7 +384,7 @@ class SapienClothSimulator:
                 self._solver.simulate(self._cloth_state, self._control, (k1 - k0) * dt)
             for arm, q in plans.items():
                 self._grippers[arm] = paths[arm][k1 - 1].copy()
-                self._joints[arm] = q[min(len(q) - 1, round(fraction[k1 - 1] * (len(q) - 1)))]
+                self._joints[arm] = q[min(len(q) - 1, round(k1 / steps * (len(q) - 1)))]
             if on_frame is not None:
                 on_frame(self._frame())
 
@@ -395,23 +395,17 @@ class SapienClothSimulator:
             self._control.release(arm)
 
     def settle(self, *, max_time_s: float, on_frame: FrameCallback | None = None) -> None:
-        """Simulate until the fastest particle is slower than ``settle_speed_m_s``."""
+        """Simulate until the fastest particle is slower than ``settle_speed_m_s``.
+
+        The solver's :meth:`~garmentfw_sapien_cloth.solver.ClothSolver.settle`, run in calls of
+        at most one frame interval (a frame goes to ``on_frame`` at the end of each interval);
+        the grippers keep holding what they hold.
+        """
         self._require_task()
-        dt = self._solver.model.config.dt_s
-        frame_every = max(1, round(self.config.frame_interval_s / dt))
-        check_every = max(1, round(0.02 / dt))
-        steps = max(1, round(max_time_s / dt))
-        k = 0
-        while k < steps:  # one solver call up to the next frame or rest check
-            nxt = min(steps, (k // frame_every + 1) * frame_every,
-                      (k // check_every + 1) * check_every)
-            self._solver.simulate(self._cloth_state, self._control, (nxt - k) * dt)
-            k = nxt
-            if on_frame is not None and k % frame_every == 0:
-                on_frame(self._frame())
-            if (k % check_every == 0 and k * dt >= 0.05
-                    and self._cloth_state.max_speed() < self.config.settle_speed_m_s):
-                break
+        self._solver.settle(
+            self._cloth_state, self._control, speed_m_s=self.config.settle_speed_m_s,
+            max_time_s=max_time_s, frame_interval_s=self.config.frame_interval_s,
+            on_frame=None if on_frame is None else lambda: on_frame(self._frame()))
         if not np.isfinite(self._cloth_state.positions).all():
             raise SimulationError(f"cloth of task {self._task.task_id} has NaN after settling")
 

@@ -1,4 +1,4 @@
-"""Solver API: grasps, errors, determinism, crumpling, the benchmark."""
+"""Solver API: grasps, errors, determinism, crumpling."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from garmentfw_sapien_cloth.solver import (
     build_model,
     crumple,
     model_from_mesh,
+    straight_path,
 )
 
 from garmentfw.errors import SimulationError
@@ -134,8 +135,38 @@ def test_solver_dt_override_and_no_self_collision() -> None:
     assert solver.candidate_count == 0
 
 
-def test_solver_bench_reports_fields() -> None:
-    from garmentfw_sapien_cloth.bench.cloth import speed
+def test_solver_settle_in_frames_moves_the_cloth_as_without() -> None:
+    """Ending kernel calls at frames (the simulator's settle) changes nothing but the calls."""
+    mesh = build_mesh(default_spec("towel"))
+    model = model_from_mesh(mesh)
+    start = mesh.rest_positions + np.array([0.0, 0.0, 0.1])
+    plain, framed = ClothSolver(model), ClothSolver(model)
+    a, b = plain.state(start), framed.state(start)
+    times: list[float] = []
+    rested_a = plain.settle(a, max_time_s=0.5)
+    rested_b = framed.settle(b, max_time_s=0.5, frame_interval_s=1 / 30,
+                             on_frame=lambda: times.append(b.time_s))
+    assert rested_a == rested_b and a.step_count == b.step_count > 0
+    np.testing.assert_array_equal(a.positions, b.positions)
+    every = round(1 / 30 / model.config.dt_s)  # substeps per frame
+    assert len(times) == b.step_count // every > 3
+    np.testing.assert_allclose(np.diff(times), every * model.config.dt_s, rtol=1e-9)
 
-    out = speed(substeps=20, peer=False)
-    assert out["particles"] > 1500 and out["substeps_per_s"] > 0
+
+def test_solver_settle_stops_at_rest_or_at_the_time_limit() -> None:
+    mesh = build_mesh(default_spec("towel"))
+    solver = ClothSolver(model_from_mesh(mesh))
+    state = solver.state(mesh.rest_positions + np.array([0.0, 0.0, 0.3]))
+    assert not solver.settle(state, max_time_s=0.1)  # still falling after 0.1 s
+    assert state.time_s == pytest.approx(0.1)
+    assert solver.settle(state, max_time_s=3.0, speed_m_s=0.05)
+    assert state.max_speed() < 0.05 and state.time_s < 3.1
+
+
+def test_straight_path_is_evenly_spaced_towards_the_end() -> None:
+    start, end = np.array([0.1, -0.2, 0.05]), np.array([0.3, 0.1, 0.4])
+    path = straight_path(start, end, 7)
+    assert path.shape == (7, 3)
+    steps = np.diff(path, axis=0, prepend=start[None])
+    np.testing.assert_allclose(steps, np.broadcast_to((end - start) / 7, steps.shape))
+    np.testing.assert_allclose(path[-1], end, atol=1e-15)

@@ -33,7 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     from garmentfw.types import PrimitiveKind
     from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m garmentfw_sapien_cloth.bench.figures",
+                                     description=__doc__.split("\n")[0])
     parser.add_argument("out", type=Path)
     parser.add_argument("--task", type=int, default=6, help="long-sleeve training task index")
     args = parser.parse_args(argv)

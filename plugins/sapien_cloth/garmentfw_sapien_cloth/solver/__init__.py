@@ -23,8 +23,8 @@ from __future__ import annotations
 
 from garmentfw.lazy import lazy_exports
 
-# Lazy facade: the plugin's hooks module lives in this package and is imported at start-up, so
-# importing the package must not compile or load the numba kernels.
+# Lazy facade: importing the package (e.g. for a submodule such as ``testsets``' --help) must
+# not compile or load the numba kernels.
 _EXPORTS = {
     "MASS_RANGE_KG": ".model",
     "ClothControl": ".model",
@@ -35,6 +35,7 @@ _EXPORTS = {
     "build_model": ".model",
     "ClothSolver": ".solver",
     "model_from_mesh": ".solver",
+    "straight_path": ".solver",
     "crumple": ".crumpling",
     "crumple_state": ".crumpling",
 }

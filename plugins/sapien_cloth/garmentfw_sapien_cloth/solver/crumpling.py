@@ -23,7 +23,7 @@ import numpy as np
 
 from garmentfw.types import CrumpleDrag, CrumpleDrop, TaskSpec
 from garmentfw_sapien_cloth.solver.model import ClothControl, ClothState, SolverConfig
-from garmentfw_sapien_cloth.solver.solver import ClothSolver, model_from_mesh
+from garmentfw_sapien_cloth.solver.solver import ClothSolver, model_from_mesh, straight_path
 
 __all__ = ["crumple", "crumple_state"]
 
@@ -51,9 +51,7 @@ def _move(solver: ClothSolver, state: ClothState, control: ClothControl, goal: n
     start = control.grasps[_PICKER].target.copy()
     dt = solver.model.config.dt_s
     steps = max(1, math.ceil(np.linalg.norm(goal - start) / (speed_m_s * dt)))
-    for k in range(1, steps + 1):
-        control.drive(_PICKER, start + (goal - start) * (k / steps))
-        solver.step(state, state, control)
+    solver.follow(state, control, {_PICKER: straight_path(start, goal, steps)})
 
 
 def _drop(solver: ClothSolver, state: ClothState, control: ClothControl, point: np.ndarray,

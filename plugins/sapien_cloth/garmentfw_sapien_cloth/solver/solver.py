@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -21,7 +21,7 @@ from garmentfw_sapien_cloth.solver.model import (
 if TYPE_CHECKING:
     from garmentfw.garments import GarmentMesh
 
-__all__ = ["ClothSolver", "model_from_mesh"]
+__all__ = ["ClothSolver", "model_from_mesh", "straight_path"]
 
 _NO_GRASP = ClothControl()
 
@@ -191,8 +191,23 @@ class ClothSolver:
                 f"{vmax:.3g} m/s; lower dt_s, raise compliance or check grasp targets")
 
     def settle(self, state: ClothState, control: ClothControl | None = None, *,
-               speed_m_s: float = 0.05, max_time_s: float = 3.0, min_time_s: float = 0.05) -> bool:
+               speed_m_s: float = 0.05, max_time_s: float = 3.0, min_time_s: float = 0.05,
+               frame_interval_s: float | None = None,
+               on_frame: Callable[[], None] | None = None) -> bool:
         """Simulate until the largest particle speed drops below ``speed_m_s``.
+
+        The speed is tested every 20 ms of simulated time once ``min_time_s`` has passed.
+
+        Args:
+            state: Advanced in place.
+            control: Grasps held where they are meanwhile (None: none).
+            speed_m_s: Rest threshold, m/s.
+            max_time_s: Longest settling, seconds (whole substeps).
+            min_time_s: Simulated time before the first rest test, seconds.
+            frame_interval_s: Also end a kernel call at every multiple of this interval
+                (``picker_forces`` then averages over one frame), seconds; None: only at the
+                rest tests.
+            on_frame: Called at every frame interval (before that instant's rest test).
 
         Returns:
             True when the cloth came to rest before ``max_time_s`` seconds.
@@ -200,10 +215,28 @@ class ClothSolver:
         """
         dt = self.model.config.dt_s
         check = max(1, round(0.02 / dt))  # test for rest every 20 ms
+        frame = 0 if frame_interval_s is None else max(1, round(frame_interval_s / dt))
         steps = round(max_time_s / dt)
-        for k in range(check, steps + 1, check):
-            self._run(state, control, None, check)
-            if k * dt >= min_time_s and state.max_speed() < speed_m_s:
+        k = 0
+        while k < steps:  # one kernel call up to the next rest test or frame
+            end = min(steps, (k // check + 1) * check)
+            if frame:
+                end = min(end, (k // frame + 1) * frame)
+            self._run(state, control, None, end - k)
+            k = end
+            if frame and on_frame is not None and k % frame == 0:
+                on_frame()
+            if k % check == 0 and k * dt >= min_time_s and state.max_speed() < speed_m_s:
                 return True
-        self._run(state, control, None, steps % check)
         return False
+
+
+def straight_path(start: np.ndarray, end: np.ndarray, steps: int) -> np.ndarray:
+    """(steps, 3) picker positions from ``start`` (excluded) to ``end`` (the last row), metres.
+
+    Evenly spaced along the straight line: row k is ``start + (k + 1) / steps * (end - start)``
+    (the last row is ``end`` up to rounding); for :meth:`ClothSolver.follow`, one row per
+    substep. The simulator's moves and the crumpling picker both follow such paths.
+    """
+    fraction = np.arange(1, steps + 1) / steps
+    return start + fraction[:, None] * (end - start)

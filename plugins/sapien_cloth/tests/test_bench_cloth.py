@@ -1,4 +1,4 @@
-"""`garmentfw bench cloth` without the bench extra: one line with the pip command; --no-peer runs."""
+"""`garmentfw bench cloth`: its fields; without the bench extra one line names the pip command."""
 
 from __future__ import annotations
 
@@ -40,3 +40,10 @@ def test_no_peer_runs_without_the_extra(without_newton, capsys):
     assert main(["bench", "cloth", "--no-peer", "--substeps", "20", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["substeps_per_s"] > 0 and "ratio" not in result
+
+
+def test_bench_cloth_speed_reports_fields() -> None:
+    from garmentfw_sapien_cloth.bench.cloth import speed
+
+    out = speed(substeps=20, peer=False)
+    assert out["particles"] > 1500 and out["substeps_per_s"] > 0
