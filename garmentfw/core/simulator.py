@@ -7,7 +7,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from garmentfw.types import Frame, Observation, PrivilegedState, TaskSpec
+from garmentfw.types import ArmBase, Frame, Observation, PrivilegedState, TaskSpec
 
 FrameCallback = Callable[[Frame], None]
 """Receives dense samples while the simulator moves the grippers."""
@@ -33,6 +33,13 @@ class Simulator(Protocol):
 
     def observe(self) -> Observation:
         """Render the current state."""
+        ...
+
+    def arm_bases(self) -> tuple[ArmBase, ...]:
+        """The arms' bases and reach, as every observation reports them (:attr:`Observation.arms`).
+
+        Primitives read them here to choose arms without rendering an observation.
+        """
         ...
 
     def state(self) -> PrivilegedState:

@@ -50,8 +50,8 @@ class FrameLog:
 
 
 def arm_bases(sim: Simulator) -> tuple[ArmBase, ...]:
-    """The simulator's arms as its observation reports them (:attr:`Observation.arms`)."""
-    return tuple(arm for arm in sim.observe().arms if arm.name in sim.arms)
+    """The simulator's arms (:meth:`Simulator.arm_bases`, what its observations report)."""
+    return tuple(arm for arm in sim.arm_bases() if arm.name in sim.arms)
 
 
 def assign_arms(sim: Simulator, action: PrimitiveAction, *,

@@ -145,6 +145,8 @@ def check_simulator(make_sim: Callable[[], Simulator], task: TaskSpec) -> None:
         checks.run("observation", lambda: check_observation(first))
         checks.run("privileged_state", lambda: _expect(first.state is not None, "no privileged state"))
         checks.run("arms", lambda: _check_arms(first, sim.arms))
+        checks.run("arm_bases", lambda: _expect(tuple(sim.arm_bases()) == tuple(first.arms),
+                                                "arm_bases() differs from the observation's arms"))
         checks.run("seed_determinism", lambda: _same_observation(first, other.reset(task)))
         checks.run("observe_is_stable", lambda: _same_observation(first, sim.observe()))
         checks.run("grasp_move_release", lambda: _exercise_grippers(sim))
