@@ -64,15 +64,17 @@ class ScriptedPolicy:
 
     def _out_of_reach(self, observation: Observation, picks: np.ndarray,
                       arms: tuple[str, ...]) -> bool:
-        """True when the observation's reach maps say an arm cannot reach its grasp."""
+        """True when an arm cannot reach its grasp: by its reach map, else by its reach disc."""
         maps = observation.reach_maps
-        if not maps:
-            return False
+        bases = {arm.name: arm for arm in observation.arms}
         h, w = observation.mask.shape
-        for (row, col), arm in zip(np.round(world_to_pixel(observation.camera, picks)), arms,
-                                   strict=True):
-            inside = 0 <= row < h and 0 <= col < w
-            if arm in maps and (not inside or not maps[arm][int(row), int(col)]):
+        pixels = np.round(world_to_pixel(observation.camera, picks))
+        for (row, col), point, arm in zip(pixels, picks, arms, strict=True):
+            if arm in maps:
+                inside = 0 <= row < h and 0 <= col < w
+                if not inside or not maps[arm][int(row), int(col)]:
+                    return True
+            elif arm in bases and bases[arm].distance_xy_m(point) > bases[arm].reach_m:
                 return True
         return False
 

@@ -149,3 +149,23 @@ def test_scripted_episode_on_the_fake_simulator_improves_the_reward():
     assert result.primitives == ("fling", "pick_place", "pick_place")
     assert result.step_metrics[-1]["kd"] < result.initial_metrics["kd"]
     assert sum(result.rewards) > 0
+
+
+def test_scripted_reads_the_reach_disc_when_the_simulator_gives_no_reach_maps():
+    import dataclasses
+
+    from garmentfw.types import ArmBase
+
+    observation = FakeSimulator().reset(_fake_task())
+    assert not observation.reach_maps
+    near = np.array([[-0.1, 0.0, 0.0], [0.1, 0.0, 0.0]])
+    policy = ScriptedPolicy()
+    assert not policy._out_of_reach(observation, near, ("left", "right"))
+    short = tuple(ArmBase(a.name, a.position_m, a.yaw_rad, 0.5) for a in observation.arms)
+    assert policy._out_of_reach(dataclasses.replace(observation, arms=short), near, ("left", "right"))
+
+
+def _fake_task():
+    from garmentfw.testing import FakeTaskSampler
+
+    return FakeTaskSampler()[0]
