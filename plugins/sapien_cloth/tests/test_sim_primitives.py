@@ -55,8 +55,8 @@ def test_pick_place_brings_the_particle_within_2cm(sim):
     # 32 corner moves: folds of 20 and 15 cm, pulls of 10 cm outwards and diagonally, at
     # stiffness 0 and the task stiffness, both corners; where a point lands after the release
     # is close to chaotic (docs/simulator.md), so the bounds are on the distribution.
-    # Measured with the pinch grasp and air drag: 97 % within 2 cm, median 0.7 cm, max 5.5 cm
-    # (one pull of 10 cm); with the sphere grasp and no drag: 91 %, 0.8, 3.6
+    # Measured with the pinch grasp, air drag and the bending that creases past a right angle:
+    # 94 % within 2 cm, median 0.6 cm, max 2.5 cm (two pulls of 10 cm)
     errors = np.array([corner_move_error(sim, *move) for move in corner_moves()])
     assert np.mean(errors < 0.02) >= 0.9, errors
     assert np.median(errors) < 0.01, errors
@@ -64,8 +64,8 @@ def test_pick_place_brings_the_particle_within_2cm(sim):
 
 
 def test_pick_place_folds_stay_folded_at_task_stiffness(sim):
-    # the released corner lands on the cloth piled under the picker and ends a few centimetres
-    # from the place point; before the bending yield a fold sprang back open (~20 cm)
+    # the released corner lands on the cloth piled under the picker, within 1.1 cm (measured);
+    # with purely elastic bending the stiffest folds spring back open (up to 24 cm)
     errors = [corner_move_error(sim, s, sign, (-0.2, 0.0)) for s in (0.85, 0.9, 0.95)
               for sign in ((1, 1), (-1, -1))]
     assert max(errors) < 0.05, errors

@@ -4,10 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from garmentfw_sapien_cloth.solver import ClothControl, ClothSolver, SolverConfig, model_from_mesh
+from garmentfw_sapien_cloth.solver import (
+    ClothControl,
+    ClothSolver,
+    SolverConfig,
+    crumple_state,
+    model_from_mesh,
+)
 
 from garmentfw.camera import top_down_camera
 from garmentfw.garments import BACK, FRONT, build_mesh, default_spec, target
+from garmentfw.tasks import make_task
 
 
 def _solver(category: str, **kwargs) -> tuple:
@@ -139,3 +146,51 @@ def test_solver_crumpled_states_keep_particles_apart(category: str) -> None:
     # sets before it: at most 3, at most 6)
     assert max(close) <= 5 and sum(close) <= 12
 
+
+
+def _pulled_taut_and_laid_down(index: int) -> tuple[float, float]:
+    """Coverage before and after a crumpled training towel is held by its two top corners.
+
+    Each corner is pinched at its single corner particle (the cloth may turn about it), lifted
+    to the pattern distance apart with the towel's lower edge 0.2 m clear of the table, held
+    0.6 s, lowered 0.17 m and laid down backwards over the towel's length, released, settled.
+    """
+    task = make_task("towel", "train", index)
+    mesh = build_mesh(task.garment)
+    solver = ClothSolver(model_from_mesh(mesh, mass_kg=task.mass_kg, stiffness=task.stiffness,
+                                         label=task.task_id))
+    state = crumple_state(task, solver=solver)
+    camera = top_down_camera()
+    flat = target(mesh, camera).mask.sum()
+    before = target(mesh, camera, positions=state.positions).mask.sum() / flat
+    corners = [mesh.keypoints[name] for name in ("top_left", "top_right")]
+    corners = [group[np.argmax(np.linalg.norm(mesh.uv[group], axis=1))] for group in corners]
+    apart = float(np.linalg.norm(mesh.uv[corners[0]] - mesh.uv[corners[1]]))
+    length = float(np.ptp(mesh.uv[:, 1]))
+    control, names = ClothControl(), ("a", "b")
+    starts = [state.positions[c].copy() for c in corners]
+    for name, corner, start in zip(names, corners, starts, strict=True):
+        control.hold(name, state, np.array([corner]), start)
+    up = [np.array([side * apart / 2, 0.0, length + 0.2]) for side in (-1, 1)]
+    down = [p - [0.0, 0.0, 0.17] for p in up]
+    laid = [p + [0.0, -length, 0.03 - p[2]] for p in down]
+    for frm, to, seconds in ((starts, up, 1.0), (up, up, 0.6), (up, down, 0.4), (down, laid, 1.5)):
+        steps = round(seconds / solver.model.config.dt_s)
+        f = np.arange(1, steps + 1)[:, None] / steps
+        solver.follow(state, control, {n: a + f * (b - a) for n, a, b in zip(names, frm, to,
+                                                                            strict=True)})
+    for name in names:
+        control.release(name)
+    solver.settle(state, speed_m_s=0.05, max_time_s=3.0)
+    return float(before), float(target(mesh, camera, positions=state.positions).mask.sum() / flat)
+
+
+def test_solver_crumpled_towel_pulled_taut_recovers_most_of_its_area() -> None:
+    # the bends of a hanging pile up to a right angle are elastic and open; measured on these
+    # four training towels: 0.34 / 0.50 / 0.42 / 0.37 -> 0.78 / 0.97 / 0.85 / 0.25 (towel 15
+    # hangs as a wad that self-friction holds shut). The goal of 0.85 on average is not met
+    # (docs/cloth.md, Limitations); this bounds what the model does now.
+    results = np.array([_pulled_taut_and_laid_down(index) for index in (3, 7, 11, 15)])
+    assert results[:, 0].max() < 0.6, results  # they start crumpled
+    assert np.sort(results[:, 1])[1:].min() > 0.7, results  # three of four open out
+    assert results[:, 1].mean() > 0.65, results

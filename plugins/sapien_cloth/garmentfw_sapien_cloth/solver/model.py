@@ -39,11 +39,11 @@ class SolverConfig:
     """XPBD compliance of the shear edges (the longest edge of each triangle), m/N, >= 0."""
     bend_compliance_soft: float = 1.0
     """Bending compliance at stiffness 0, m/N, > 0."""
-    bend_compliance_stiff: float = 1e-3
+    bend_compliance_stiff: float = 0.05
     """Bending compliance at stiffness 1, m/N, > 0 (log-interpolated in between)."""
-    bend_yield_ratio: float = 0.95
+    bend_yield_ratio: float = 0.7
     """Fraction of its rest distance, in [0, 1), below which a bending pair yields into a
-    crease (0.95: a hinge folded past about 36 degrees); 0 never yields."""
+    crease (0.7: a hinge folded past about 90 degrees); 0 never yields."""
     bend_crease_compliance: float = math.inf
     """Compliance of a yielded bending pair, m/N, > 0: its pull back towards flat (inf: a
     crease does not resist)."""
