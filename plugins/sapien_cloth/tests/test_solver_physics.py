@@ -10,6 +10,7 @@ from garmentfw_sapien_cloth.solver import (
     SolverConfig,
     crumple_state,
     model_from_mesh,
+    straight_path,
 )
 
 from garmentfw.camera import top_down_camera
@@ -147,7 +148,6 @@ def test_solver_crumpled_states_keep_particles_apart(category: str) -> None:
     assert max(close) <= 5 and sum(close) <= 12
 
 
-
 def _pulled_taut_and_laid_down(index: int) -> tuple[float, float]:
     """Coverage before and after a crumpled training towel is held by its two top corners.
 
@@ -162,7 +162,11 @@ def _pulled_taut_and_laid_down(index: int) -> tuple[float, float]:
     state = crumple_state(task, solver=solver)
     camera = top_down_camera()
     flat = target(mesh, camera).mask.sum()
-    before = target(mesh, camera, positions=state.positions).mask.sum() / flat
+
+    def cover() -> float:
+        return float(target(mesh, camera, positions=state.positions).mask.sum() / flat)
+
+    before = cover()
     corners = [mesh.keypoints[name] for name in ("top_left", "top_right")]
     corners = [group[np.argmax(np.linalg.norm(mesh.uv[group], axis=1))] for group in corners]
     apart = float(np.linalg.norm(mesh.uv[corners[0]] - mesh.uv[corners[1]]))
@@ -176,13 +180,12 @@ def _pulled_taut_and_laid_down(index: int) -> tuple[float, float]:
     laid = [p + [0.0, -length, 0.03 - p[2]] for p in down]
     for frm, to, seconds in ((starts, up, 1.0), (up, up, 0.6), (up, down, 0.4), (down, laid, 1.5)):
         steps = round(seconds / solver.model.config.dt_s)
-        f = np.arange(1, steps + 1)[:, None] / steps
-        solver.follow(state, control, {n: a + f * (b - a) for n, a, b in zip(names, frm, to,
-                                                                            strict=True)})
+        solver.follow(state, control, {n: straight_path(a, b, steps)
+                                       for n, a, b in zip(names, frm, to, strict=True)})
     for name in names:
         control.release(name)
     solver.settle(state, speed_m_s=0.05, max_time_s=3.0)
-    return float(before), float(target(mesh, camera, positions=state.positions).mask.sum() / flat)
+    return before, cover()
 
 
 def test_solver_crumpled_towel_pulled_taut_recovers_most_of_its_area() -> None:
