@@ -29,7 +29,7 @@ __all__ = [
     "template",
 ]
 
-DEFAULT_LAYER_GAP_M = 0.012
+DEFAULT_LAYER_GAP_M = 0.015
 """Gap between front and back layer in the flat pose, metres (= the solver's contact distance)."""
 SPLITS = {Split.TRAIN: (0.0, 0.80), Split.TEST: (0.85, 1.0)}
 """Split -> interval of the normalised split parameter (the rest of the range is unused)."""

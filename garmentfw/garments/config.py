@@ -17,7 +17,7 @@ class GarmentTemplateConfig:
     """Garment category: long_sleeve, pants, skirt, tshirt or towel."""
     resolution_m: float = field(default=0.02, metadata=positive("m"))
     """Target edge length of the particle mesh, metres."""
-    layer_gap_m: float = field(default=0.012, metadata=non_negative("m"))
+    layer_gap_m: float = field(default=0.015, metadata=non_negative("m"))
     """Gap between the front and back layer in the flat pose, metres."""
 
     def __post_init__(self) -> None:

@@ -45,7 +45,7 @@ class GarmentMesh:
     """Keypoint name -> int32 indices of the particle group that defines it."""
     flat_area_m2: float = 0.0
     """Area of the flat outline (both layers overlap), square metres."""
-    layer_gap_m: float = 0.012
+    layer_gap_m: float = 0.015
     """Vertical distance between the two layers in the flat pose, metres."""
 
     @property

@@ -99,7 +99,7 @@ class CarryConfig:
     0.25 m)."""
     place_offset_m: float = field(default=0.005, metadata=non_negative("m"))
     """Picker height above the place point at release, metres: 0.005 m sets the picked point
-    down (the SAPIEN cloth rests 6 mm above what it lies on); Cloth Funnels releases 0.05 m
+    down (the SAPIEN cloth rests 7.5 mm above what it lies on); Cloth Funnels releases 0.05 m
     above the grasp height (``place_offset_m=0.05, approach_m=0``)."""
     lift_speed_m_s: float = field(default=1.0, metadata=positive("m/s"))
     """Picker speed while lifting and lowering, metres per second."""

@@ -2,18 +2,21 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from garmentfw_sapien_cloth.bench.unfold import FLINGS, main, measure
 
 
 def test_bench_unfold_measures_the_shoulder_fling_on_the_first_tasks():
-    result = measure("long_sleeve", hard=2, easy=1, folds=False, progress=False)
-    assert result["tasks"] == 2 and result["easy_tasks"] == 1 and result["diverged"] == 0
-    curves = result["curves"]
-    assert len(curves) == 2 and all(len(c) == FLINGS + 1 for c in curves)
-    # the stored tasks 0 and 1: 0.34 -> 0.68 and 0.29 -> 0.68 after one fling
-    assert all(c[1] > c[0] + 0.2 for c in curves)
-    assert result["cov_1fling"] == pytest.approx(sum(c[1] for c in curves) / 2, abs=1e-3)
+    result = measure("long_sleeve", hard=4, easy=1, folds=False, progress=False)
+    assert result["tasks"] == 4 and result["easy_tasks"] == 1 and result["diverged"] == 0
+    curves = np.array(result["curves"])
+    assert curves.shape == (4, FLINGS + 1)
+    # the stored tasks 0-3: 0.69 / 0.49 / 0.48 / 0.39 -> 0.90 / 0.49 / 0.85 / 0.90 after one
+    # fling (task 1's shoulders are out of reach)
+    assert curves[:, 1].mean() > curves[:, 0].mean() + 0.2, curves
+    assert np.sum(curves[:, 1] > curves[:, 0] + 0.15) >= 3, curves
+    assert result["cov_1fling"] == pytest.approx(curves[:, 1].mean(), abs=1e-3)
     assert result["cov_3flings"] >= result["cov_1fling"] - 0.05
     assert 0.0 < result["flat_before"] <= 1.05 and 0.0 < result["flat_after"] <= 1.05
     assert result["fold_within_2cm"] is None

@@ -55,16 +55,17 @@ def test_pick_place_brings_the_particle_within_2cm(sim):
     # 32 corner moves: folds of 20 and 15 cm, pulls of 10 cm outwards and diagonally, at
     # stiffness 0 and the task stiffness, both corners; where a point lands after the release
     # is close to chaotic (docs/simulator.md), so the bounds are on the distribution.
-    # Measured with the pinch grasp, air drag and the bending that creases past a right angle:
-    # 94 % within 2 cm, median 0.6 cm, max 2.5 cm (two pulls of 10 cm)
+    # Measured with the pinch grasp, air drag, the bending that creases past a right angle and
+    # 15 mm contacts: 88 % within 2 cm, median 0.7 cm, max 5.5 cm (the 10 cm pulls); the bound on
+    # the share is bench unfold's target for fold_within_2cm
     errors = np.array([corner_move_error(sim, *move) for move in corner_moves()])
-    assert np.mean(errors < 0.02) >= 0.9, errors
+    assert np.mean(errors < 0.02) >= 0.85, errors
     assert np.median(errors) < 0.01, errors
     assert errors.max() < 0.06, errors
 
 
 def test_pick_place_folds_stay_folded_at_task_stiffness(sim):
-    # the released corner lands on the cloth piled under the picker, within 1.1 cm (measured);
+    # the released corner lands on the cloth piled under the picker, within 0.8 cm (measured);
     # with purely elastic bending the stiffest folds spring back open (up to 24 cm)
     errors = [corner_move_error(sim, s, sign, (-0.2, 0.0)) for s in (0.85, 0.9, 0.95)
               for sign in ((1, 1), (-1, -1))]

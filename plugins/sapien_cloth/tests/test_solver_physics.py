@@ -189,11 +189,13 @@ def _pulled_taut_and_laid_down(index: int) -> tuple[float, float]:
 
 
 def test_solver_crumpled_towel_pulled_taut_recovers_most_of_its_area() -> None:
-    # the bends of a hanging pile up to a right angle are elastic and open; measured on these
-    # four training towels: 0.34 / 0.50 / 0.42 / 0.37 -> 0.78 / 0.97 / 0.85 / 0.25 (towel 15
-    # hangs as a wad that self-friction holds shut). The goal of 0.85 on average is not met
-    # (docs/cloth.md, Limitations); this bounds what the model does now.
-    results = np.array([_pulled_taut_and_laid_down(index) for index in (3, 7, 11, 15)])
-    assert results[:, 0].max() < 0.6, results  # they start crumpled
-    assert np.sort(results[:, 1])[1:].min() > 0.7, results  # three of four open out
-    assert results[:, 1].mean() > 0.65, results
+    # the bends of a hanging pile up to a right angle are elastic and open. Measured on these 32
+    # training towels: 0.41 -> 0.81 on average (median 0.84, 84 % above 0.7); purely elastic
+    # bending (no yield) reaches 0.81 too. The towels that stay shut hang with a half twist, the
+    # lower part gathered into a rope under the taut top edge (docs/cloth.md, Limitations).
+    results = np.array([_pulled_taut_and_laid_down(index) for index in range(32)])
+    before, after = results[:, 0], results[:, 1]
+    assert before.mean() < 0.5 and np.mean(before < 0.6) > 0.8, results  # they start crumpled
+    assert after.mean() > 0.75, results
+    assert np.median(after) > 0.8, results
+    assert np.mean(after > 0.7) > 0.75, results

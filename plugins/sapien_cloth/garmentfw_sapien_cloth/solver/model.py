@@ -54,18 +54,20 @@ class SolverConfig:
     """Pressure drag coefficient of the cloth moving along its normal, dimensionless, >= 0:
     about 1.2 for a flat plate and 1.4-2.3 for a cup opening into the flow (a billowing sheet,
     a parachute canopy); both layers of a garment together count as one sheet."""
-    thickness_m: float = 0.012
+    thickness_m: float = 0.015
     """Self-collision distance between particles, metres, > 0 (equal to the garment layer
-    gap)."""
+    gap); above half a mesh cell's diagonal (0.0141 m at 0.02 m), so that no particle of
+    another layer passes through the hollow at a cell's centre."""
     self_collision: bool = True
     """Particle-particle self-collision (spatial hash) on or off."""
-    self_friction: float = 0.3
-    """Cloth-on-cloth friction coefficient, dimensionless, >= 0."""
+    self_friction: float = 0.45
+    """Cloth-on-cloth friction coefficient, dimensionless, >= 0 (woven cotton on cotton:
+    about 0.4-0.6)."""
     table_friction: float = 0.6
     """Cloth-on-table friction coefficient, dimensionless, >= 0."""
     table_height_m: float = 0.0
     """Table top height, metres; particles stay ``thickness_m / 2`` above it."""
-    collision_margin_m: float = 0.0075
+    collision_margin_m: float = 0.012
     """Skin of the candidate-pair list, metres, > 0: pairs within thickness + margin are
     listed, and the list is rebuilt once two particles may together have closed by the margin.
     A speed setting: the results depend on it only through the rare pair that the contact pass
