@@ -6,6 +6,7 @@ The CLI prints them in one line and exits non-zero.
 from __future__ import annotations
 
 __all__ = [
+    "CheckpointError",
     "ConfigError",
     "GarmentfwError",
     "MalformedActionError",
@@ -47,6 +48,13 @@ class SimulationError(GarmentfwError):
 
 class RecordingError(GarmentfwError):
     """A recording that cannot be written or read (corrupt, truncated, not MCAP)."""
+
+
+class CheckpointError(GarmentfwError):
+    """A training checkpoint or saved replay buffer that cannot be written or read.
+
+    Corrupt, truncated, incomplete or of another format version: train from another checkpoint.
+    """
 
 
 class MalformedActionError(GarmentfwError, ValueError):

@@ -40,6 +40,7 @@ class ComponentKind(enum.Enum):
     GARMENT = ("garments", "garment", "garment template", "garment templates")
     TASK_SAMPLER = ("task_samplers", "task", "task sampler", "task samplers")
     BENCHMARK = ("benchmarks", "bench", "benchmark", "benchmarks")
+    LEARNER = ("learners", "learner", "learner", "learners")
 
     @property
     def hook(self) -> str:

@@ -89,5 +89,14 @@ def garmentfw_register_benchmarks() -> Factories:
 
 
 @hookspec
+def garmentfw_register_learners() -> Factories:
+    """Learners (:class:`garmentfw.learning.Learner`), selected with ``learner=<name>``.
+
+    The target builds a learner from its config; it may import torch (it is only called when
+    training starts).
+    """
+
+
+@hookspec
 def garmentfw_recipe_search_paths() -> Sequence[str]:
     """Extra Hydra search paths holding YAML groups, e.g. ``["pkg://my_package.conf"]``."""

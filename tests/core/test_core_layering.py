@@ -22,6 +22,7 @@ LAYERS = [  # bottom first; a package may import only packages of lower layers
     {"record", "config"},
     {"export"},
     {"rollout"},
+    {"learning"},
     {"testing", "bench"},
     {"cli", "builtin"},
 ]
