@@ -15,6 +15,11 @@ Arm reach is an exact per-arm reachability map (H, W) bool of the observation im
 simulator gives one (:attr:`Observation.reach_maps`), else a disc of radius
 :attr:`ArmBase.reach_m` around the arm's base on the table plane. The arms come from the
 observation (:attr:`Observation.arms`): :func:`observation_masks`.
+
+Only the garment part changes between the steps of an episode: :func:`action_masks` caches the
+reach part and the source pixel of every action point (:mod:`garmentfw.spatial.maskcache`) and
+costs three array lookups per call; :func:`action_masks_reference` computes the same bits from
+scratch (the oracle of the tests and the peer of ``garmentfw bench masks``).
 """
 
 from __future__ import annotations
@@ -28,6 +33,17 @@ import numpy as np
 
 from garmentfw.camera import pixel_to_world
 from garmentfw.spatial.actions import action_offsets_px, fling_arms
+from garmentfw.spatial.maskcache import (
+    BLOCK_TRANSFORMS,
+    REACH_CACHE,
+    SOURCE_CACHE,
+    ReachMasks,
+    SourceIndices,
+    lookup_flat,
+    reach_key,
+    source_indices,
+    transform_key,
+)
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
 from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveKind
@@ -35,6 +51,7 @@ from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveKind
 __all__ = [
     "ActionMasks",
     "action_masks",
+    "action_masks_reference",
     "apply_mask",
     "observation_masks",
     "paper_reach_radius_px",
@@ -191,6 +208,11 @@ def action_masks(
 ) -> ActionMasks:
     """All spatial action masks of one observation.
 
+    The reach part is cached per transform set, camera, arms and reach-map content, and the
+    source pixel of every action point per transform set (:mod:`garmentfw.spatial.maskcache`),
+    so a call that hits the cache does three lookups into ``garment_mask``. The result equals
+    :func:`action_masks_reference` bit for bit; every array is the caller's own.
+
     Args:
         transforms: The transform set.
         garment_mask: (H, W) bool garment mask of the observation.
@@ -203,6 +225,32 @@ def action_masks(
             (the first arm of :func:`fling_arms` takes the ``-w`` grasp only).
 
     """
+    garment_mask = _checked_mask(transforms, garment_mask, fling_assignments)
+    sources, reach = _cached_parts(transforms, camera, arms, reach_maps)
+    garment_pp = lookup_flat(garment_mask, sources.pick)
+    garment_fling = lookup_flat(garment_mask, sources.left)
+    garment_fling &= lookup_flat(garment_mask, sources.right)
+    garment_fling &= garment_pp
+    ordered = reach.fling_ordered.copy()
+    swapped = (reach.fling_swapped.copy() if fling_assignments == "both"
+               else np.zeros_like(garment_pp))
+    return ActionMasks(
+        fling=garment_fling & reach.fling_allowed[fling_assignments],
+        pick_place=garment_pp & reach.workspace_pick_place,
+        garment_fling=garment_fling,
+        garment_pick_place=garment_pp,
+        workspace_fling=ordered | swapped,
+        workspace_pick_place=reach.workspace_pick_place.copy(),
+        fling_ordered=ordered,
+        fling_swapped=swapped,
+        pick_place_arms={arm: mask.copy() for arm, mask in reach.pick_place_arms.items()},
+    )
+
+
+def _checked_mask(
+    transforms: TransformSet, garment_mask: np.ndarray, fling_assignments: str
+) -> np.ndarray:
+    """The garment mask as bool, after checking it and the fling assignment mode."""
     if fling_assignments not in ("both", "ordered"):
         raise ValueError(
             f"fling_assignments must be 'both' or 'ordered', got {fling_assignments!r}"
@@ -212,6 +260,106 @@ def action_masks(
         raise ValueError(
             f"mask {garment_mask.shape} does not match the transform set {transforms.image_size}"
         )
+    return garment_mask
+
+
+def _cached_parts(
+    transforms: TransformSet,
+    camera: CameraModel,
+    arms: Sequence[ArmBase],
+    reach_maps: Mapping[str, np.ndarray] | None,
+) -> tuple[SourceIndices, ReachMasks]:
+    """The cached source indices and reach masks, computed and stored on a miss."""
+    transforms_key = transform_key(transforms)
+    key = reach_key(transforms_key, camera, arms, reach_maps)
+    sources, reach = SOURCE_CACHE.get(transforms_key), REACH_CACHE.get(key)
+    if sources is None or reach is None:
+        points = _action_points(transforms)
+        if sources is None:
+            sources = source_indices(points, transforms.image_size)
+            SOURCE_CACHE.put(transforms_key, sources)
+        if reach is None:
+            reach = _reach_masks(transforms, camera, arms, reach_maps, points)
+            REACH_CACHE.put(key, reach)
+    return sources, reach
+
+
+def _action_points(transforms: TransformSet) -> dict[str, np.ndarray]:
+    """Point name -> (K, H, W, 2) float observation pixels of that point of every action.
+
+    Names: ``pick``, ``place`` (pick-and-place), ``left``, ``right`` (fling grasps).
+    """
+    height, width = transforms.image_size
+    rows, cols = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")
+    grid = np.stack([rows, cols], -1).astype(np.float64)[None]  # (1, H, W, 2) transformed pixels
+    k = np.arange(len(transforms))[:, None, None]
+    points = {}
+    for names, kind in ((("pick", "place"), PrimitiveKind.PICK_PLACE),
+                        (("left", "right"), PrimitiveKind.FLING)):
+        for name, offset in zip(names, action_offsets_px(transforms, kind), strict=True):
+            points[name] = transforms.to_original(k, grid + offset)
+    return points
+
+
+def _reach_masks(
+    transforms: TransformSet,
+    camera: CameraModel,
+    arms: Sequence[ArmBase],
+    reach_maps: Mapping[str, np.ndarray] | None,
+    points: Mapping[str, np.ndarray],
+) -> ReachMasks:
+    """The reach part of the masks from the action points of :func:`_action_points`."""
+    reached = {name: _reach_by_blocks(camera, pixels, arms, reach_maps)
+               for name, pixels in points.items()}
+    pick, place, left, right = (reached[name] for name in ("pick", "place", "left", "right"))
+    nowhere = np.zeros(points["pick"].shape[:-1], bool)
+    pp_arms = {arm: pick[arm] & place[arm] for arm in pick}
+    workspace_pp = np.logical_or.reduce([nowhere, *pp_arms.values()])
+    ordered, swapped = nowhere, nowhere  # a fling needs two arms
+    if len(arms) >= 2:
+        first, second = fling_arms(arms)
+        ordered, swapped = left[first] & right[second], left[second] & right[first]
+    rotation_ok = transforms.fling_allowed[:, None, None]
+    allowed = {"both": (ordered | swapped) & rotation_ok, "ordered": ordered & rotation_ok}
+    for array in (workspace_pp, ordered, swapped, *pp_arms.values(), *allowed.values()):
+        array.flags.writeable = False  # shared by every call that hits the cache
+    return ReachMasks(pick_place_arms=pp_arms, workspace_pick_place=workspace_pp,
+                      fling_ordered=ordered, fling_swapped=swapped, fling_allowed=allowed)
+
+
+def _reach_by_blocks(
+    camera: CameraModel,
+    pixels: np.ndarray,
+    arms: Sequence[ArmBase],
+    reach_maps: Mapping[str, np.ndarray] | None,
+) -> dict[str, np.ndarray]:
+    """:func:`_reach` of (K, H, W, 2) pixels, evaluated on blocks of transforms.
+
+    The same bits (every operation is per pixel) at about half the time: each block's
+    temporaries stay in the CPU caches.
+    """
+    blocks = [_reach(camera, pixels[start:start + BLOCK_TRANSFORMS], arms, reach_maps)
+              for start in range(0, len(pixels), BLOCK_TRANSFORMS)]
+    return {arm: np.concatenate([block[arm] for block in blocks]) for arm in blocks[0]}
+
+
+def action_masks_reference(
+    transforms: TransformSet,
+    garment_mask: np.ndarray,
+    camera: CameraModel,
+    *,
+    arms: Sequence[ArmBase],
+    reach_maps: Mapping[str, np.ndarray] | None = None,
+    fling_assignments: str = "both",
+) -> ActionMasks:
+    """:func:`action_masks` computed from scratch, without caches: the oracle of its tests.
+
+    Maps every action point of every transformed pixel back to the observation and looks up
+    the garment mask and the reach there, as the module docstring says: a few hundred
+    milliseconds for the 80 transforms of 128 x 128 of the ``apsnet`` preset. The arguments are
+    those of :func:`action_masks`.
+    """
+    garment_mask = _checked_mask(transforms, garment_mask, fling_assignments)
     height, width = transforms.image_size
     rows, cols = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")
     grid = np.stack([rows, cols], -1).astype(np.float64)[None]  # (1, H, W, 2) transformed pixels
