@@ -111,6 +111,11 @@ class Transition:
     """The step limit ended the episode at this step."""
     reachable: bool = True
     """The arms followed the whole trajectory of the action."""
+    intrinsics: np.ndarray = field(default_factory=lambda: np.eye(3))
+    """(3, 3) pinhole intrinsics of the ``before`` camera (pixels), so that a learner can turn
+    the depth into heights above the table (:class:`garmentfw.types.CameraModel`)."""
+    world_from_camera: np.ndarray = field(default_factory=lambda: np.eye(4))
+    """(4, 4) pose of the ``before`` camera in the world, metres."""
 
     def __post_init__(self) -> None:
         rgb = np.ascontiguousarray(self.rgb, dtype=np.uint8)
@@ -121,7 +126,10 @@ class Transition:
                              f"{rgb.shape}, {depth.shape}, {mask.shape}")
         if len(self.episode_id) > EPISODE_ID_CHARS:
             raise ValueError(f"episode id {self.episode_id!r} is longer than {EPISODE_ID_CHARS} characters")
-        for name, value in (("rgb", rgb), ("depth", depth), ("mask", mask)):
+        intrinsics = np.asarray(self.intrinsics, dtype=np.float64).reshape(3, 3)
+        pose = np.asarray(self.world_from_camera, dtype=np.float64).reshape(4, 4)
+        for name, value in (("rgb", rgb), ("depth", depth), ("mask", mask),
+                            ("intrinsics", intrinsics), ("world_from_camera", pose)):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "kind", PrimitiveKind(self.kind))
         object.__setattr__(self, "step_index", int(self.step_index))
@@ -144,7 +152,8 @@ class Transition:
             mask=before.mask, kind=step.action.kind, transform_index=k, pixel=(row, col),
             reward=float(step.reward), reward_terms=step.reward_terms,
             terminated=bool(step.terminated), truncated=bool(step.truncated),
-            reachable=bool(step.reachable),
+            reachable=bool(step.reachable), intrinsics=before.camera.intrinsics,
+            world_from_camera=before.camera.world_from_camera,
         )
 
     @property
@@ -183,6 +192,8 @@ class TransitionSchema:
             "reachable": ((), np.dtype(np.bool_)),
             "episode_id": ((), np.dtype(f"<U{EPISODE_ID_CHARS}")),
             "step_index": ((), np.dtype(np.int32)),
+            "intrinsics": ((3, 3), np.dtype(np.float64)),
+            "world_from_camera": ((4, 4), np.dtype(np.float64)),
         }
         columns.update({TERM_PREFIX + name: ((), np.dtype(np.float32)) for name in self.term_names})
         return columns
@@ -206,7 +217,8 @@ class TransitionSchema:
             "pixel": transition.pixel, "reward": transition.reward,
             "terminated": transition.terminated, "truncated": transition.truncated,
             "reachable": transition.reachable, "episode_id": transition.episode_id,
-            "step_index": transition.step_index,
+            "step_index": transition.step_index, "intrinsics": transition.intrinsics,
+            "world_from_camera": transition.world_from_camera,
         }
         row.update({TERM_PREFIX + k: v for k, v in transition.reward_terms.items()})
         return row

@@ -1,0 +1,37 @@
+"""Registration of APS-Net's components (hook implementations only; nothing heavy imported)."""
+
+from __future__ import annotations
+
+from garmentfw.hooks import hookimpl
+from garmentfw.registry import ComponentFactory
+from garmentfw_apsnet.configuration import APSNetConfig
+
+
+@hookimpl
+def garmentfw_register_policies() -> dict[str, ComponentFactory]:
+    """``policy=apsnet``."""
+    return {
+        "apsnet": ComponentFactory(
+            target="garmentfw_apsnet.policy:APSNetPolicy", config=APSNetConfig,
+            summary="APS-Net: factorized coverage/IoU/keypoint value maps, fling or p&p (ICML 2025)"),
+    }
+
+
+@hookimpl
+def garmentfw_register_learners() -> dict[str, ComponentFactory]:
+    """``learner=apsnet``."""
+    return {
+        "apsnet": ComponentFactory(
+            target="garmentfw_apsnet.learner:APSNetLearner", config=APSNetConfig,
+            summary="APS-Net: each encoder's head of the executed primitive regresses its reward change"),
+    }
+
+
+@hookimpl
+def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
+    """``garmentfw bench policy``."""
+    return {
+        "policy": ComponentFactory(
+            target="garmentfw_apsnet.bench:main",
+            summary="ms per APS-Net decision (80 transforms) and per learner step, vs a plain UNet"),
+    }

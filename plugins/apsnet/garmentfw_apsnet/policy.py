@@ -1,0 +1,149 @@
+"""The APS-Net policy: value maps of every transform, masks, the primitive with the larger maximum.
+
+One decision (``act``): the masked RGB-D observation under the 80 transforms, one pass of the
+factorized network, each primitive's value map ``alpha V_C + beta V_I + (1 - alpha - beta) V_K``
+(the enabled encoders' weights, :meth:`APSNetConfig.encoder_weights`), the spatial action masks
+set invalid pixels to -inf, the primitive with the larger maximum wins and its argmax pixel and
+transform decode to the action (:func:`garmentfw.spatial.select_action`), fling grasps snapped
+to the shoulders by the AOM. While exploring (training rollouts), with probability epsilon the
+primitive is drawn at random and the action uniformly among its valid ones.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import torch
+
+from garmentfw.camera import world_to_pixel
+from garmentfw.core import seeded_rng
+from garmentfw.learning import EpsilonSchedule
+from garmentfw.spatial import (
+    ActionMasks,
+    NoValidActionError,
+    arms_for,
+    decode_action,
+    observation_masks,
+    pixels_to_world,
+    select_action,
+    shoulder_keypoints,
+    transform_set,
+)
+from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
+from garmentfw_apsnet.configuration import APSNetConfig
+from garmentfw_apsnet.modeling import build_network, on_device
+from garmentfw_apsnet.processor import APSNetProcessor
+
+__all__ = ["APSNetPolicy", "resolve_device"]
+
+KIND_ORDER = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
+"""Primitive of each decoder index of the network."""
+
+
+def resolve_device(name: str) -> torch.device:
+    """``auto`` -> CUDA when available, else the CPU; ``cpu`` / ``cuda`` as named."""
+    if name == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(name)
+
+
+class APSNetPolicy:
+    """APS-Net (:class:`garmentfw.core.Policy`); loads ``config.checkpoint`` when set."""
+
+    def __init__(self, config: APSNetConfig | None = None) -> None:
+        self.config = config or APSNetConfig()
+        if self.config.threads:
+            torch.set_num_threads(self.config.threads)
+        self.device = resolve_device(self.config.device)
+        self.transforms = transform_set(self.config.transforms)
+        self.processor = APSNetProcessor(self.transforms,
+                                         coordinate_channels=self.config.coordinate_channels)
+        self.network = on_device(build_network(self.config), self.device)
+        self.network.eval()
+        self.schedule = EpsilonSchedule(start=self.config.epsilon_start,
+                                        half_life_steps=self.config.epsilon_half_life_steps,
+                                        floor=self.config.epsilon_floor)
+        weights = torch.tensor([w for _, w in self.config.active_encoders()], dtype=torch.float32)
+        self._weights = weights.to(self.device)
+        self.env_steps = 0
+        """Environment steps taken so far in training (sets epsilon); workers set it."""
+        self._rng = seeded_rng(0)
+        if self.config.checkpoint:
+            from garmentfw.learning import load_checkpoint
+
+            state = load_checkpoint(self.config.checkpoint, load_buffer=False)
+            self.load_weights(state.learner.weights)
+            self.env_steps = int(state.config.get("env_steps", 0)) if state.config else 0
+
+    def reset(self, *, seed: int) -> None:
+        """Start an episode: its exploration draws derive from ``seed``."""
+        self._rng = seeded_rng(seed)
+
+    def load_weights(self, weights: Mapping[str, torch.Tensor]) -> None:
+        """Load network weights (``state_dict`` names, with or without the ``value.`` prefix)."""
+        plain = {k.removeprefix("value."): v for k, v in weights.items()}
+        self.network.load_state_dict(plain)
+
+    def epsilon(self) -> float:
+        """Current exploration rate (0 unless ``config.explore``)."""
+        return self.schedule.value(self.env_steps) if self.config.explore else 0.0
+
+    def masks(self, observation: Observation) -> ActionMasks:
+        """Spatial action masks of the observation on this policy's transform set."""
+        return observation_masks(self.transforms, observation,
+                                 fling_assignments=self.config.fling_assignments)
+
+    @torch.inference_mode()
+    def value_maps(self, observation: Observation) -> torch.Tensor:
+        """(K, E, 2, H, W) raw maps of every enabled encoder and primitive (reward changes)."""
+        batch = self.processor.decision_batch(observation, self.device)
+        return self.network(batch)
+
+    def combine(self, raw: torch.Tensor) -> dict[PrimitiveKind, torch.Tensor]:
+        """Primitive -> (K, H, W) weighted value map from the raw (K, E, 2, H, W) maps."""
+        combined = torch.einsum("kephw,e->kphw", raw, self._weights)
+        return {kind: combined[:, i] for i, kind in enumerate(KIND_ORDER)}
+
+    def shoulders_px(self, observation: Observation) -> np.ndarray | None:
+        """(2, 2) shoulder keypoints (row, col) for the AOM, or None (no AOM, no keypoints)."""
+        if not self.config.aom or observation.state is None:
+            return None
+        pixels = {name: world_to_pixel(observation.camera, np.asarray(point, np.float64))
+                  for name, point in observation.state.keypoints.items()}
+        return shoulder_keypoints(pixels)
+
+    def act(self, observation: Observation) -> PrimitiveAction:
+        """The greedy action, or while exploring with probability epsilon a random valid one."""
+        masks = self.masks(observation)
+        epsilon = self.epsilon()
+        info: dict[str, Any] = {"policy": "apsnet", "epsilon": epsilon}
+        if self.config.explore:
+            self.env_steps += 1
+            if self._rng.random() < epsilon:
+                return self._explore(observation, masks, info)
+        values = self.combine(self.value_maps(observation))
+        return select_action(self.transforms, observation, values, masks=masks,
+                             shoulders_px=self.shoulders_px(observation),
+                             aom_threshold_px=self.config.aom_threshold_px,
+                             info={**info, "explored": False})
+
+    def _explore(self, observation: Observation, masks: ActionMasks,
+                 info: dict[str, Any]) -> PrimitiveAction:
+        """A random primitive (the other when it has no valid action), a uniform valid action."""
+        order = list(KIND_ORDER) if self._rng.random() < 0.5 else list(reversed(KIND_ORDER))
+        for kind in order:
+            valid = np.flatnonzero(masks.for_kind(kind))
+            if valid.size:
+                break
+        else:
+            raise NoValidActionError("no valid fling or pick-and-place: the garment mask is empty "
+                                     "or out of the arms' reach")
+        k, row, col = (int(i) for i in np.unravel_index(int(valid[self._rng.integers(valid.size)]),
+                                                        masks.fling.shape))
+        pick_px = self.transforms.to_original(k, np.array([row, col], dtype=np.float64))
+        pick_world = pixels_to_world(observation.camera, pick_px[None])[0]
+        return decode_action(self.transforms, observation, kind, k, row, col,
+                             arms=arms_for(kind, masks, k, row, col, pick_world, observation.arms),
+                             info={**info, "explored": True})
