@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from garmentfw.config.recipes import DEFAULT_RECIPE, compose_recipe, find_recipe, sweep_variants
 from garmentfw.errors import GarmentfwError
@@ -36,29 +37,38 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    import hydra
-    from hydra.core.hydra_config import HydraConfig
-    from omegaconf import DictConfig
-
     from garmentfw.rollout.runner import run_recipe
 
-    source = find_recipe(args.recipe)
-    _check_before_running(args)
-
-    @hydra.main(version_base="1.3", config_path=str(source.folder), config_name=source.name)
-    def app(cfg: DictConfig) -> None:
-        run_dir = Path(HydraConfig.get().runtime.output_dir)
-        try:
-            summary = run_recipe(cfg, run_dir)  # run.json says running, then finished or failed
-        except GarmentfwError as error:
-            print(f"garmentfw: error: {error}", file=sys.stderr)
-            raise SystemExit(2) from None
+    def job(cfg: DictConfig, run_dir: Path) -> None:
+        summary = run_recipe(cfg, run_dir)  # run.json says running, then finished or failed
         finals = ", ".join(f"{k} {v['mean']:.3f}" for k, v in summary["final"].items())
         print(f"run directory: {run_dir}" + (f" (final: {finals})" if finals else ""))
 
+    check_before_running(args.recipe, args.overrides, multirun=args.multirun)
+    return hydra_job(args.recipe, args.overrides, job, multirun=args.multirun, prog="garmentfw run")
+
+
+def hydra_job(recipe: str, overrides: list[str], job: Callable[[DictConfig, Path], None], *,
+              multirun: bool = False, prog: str = "garmentfw") -> int:
+    """Run ``job(cfg, run_dir)`` as a Hydra app on the composed recipe; returns the exit code.
+
+    A :class:`GarmentfwError` inside the job prints one line and exits with 2.
+    """
+    import hydra
+    from hydra.core.hydra_config import HydraConfig
+
+    source = find_recipe(recipe)
+
+    @hydra.main(version_base="1.3", config_path=str(source.folder), config_name=source.name)
+    def app(cfg: DictConfig) -> None:
+        try:
+            job(cfg, Path(HydraConfig.get().runtime.output_dir))
+        except GarmentfwError as error:
+            print(f"garmentfw: error: {error}", file=sys.stderr)
+            raise SystemExit(2) from None
+
     argv = sys.argv
-    sys.argv = ["garmentfw run", *source.overrides, *args.overrides,
-                *(["--multirun"] if args.multirun else [])]
+    sys.argv = [prog, *source.overrides, *overrides, *(["--multirun"] if multirun else [])]
     try:
         app()
     except SystemExit as stop:  # a Hydra job ends by exiting: the code for main() to return
@@ -68,12 +78,12 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _check_before_running(args: argparse.Namespace) -> None:
+def check_before_running(recipe: str, overrides: list[str], *, multirun: bool = False) -> None:
     """Compose and check the recipe with every sweep value, and check the output folder."""
     from garmentfw.rollout.rundir import check_run_dir
 
-    cfg = compose_recipe(args.recipe, args.overrides, return_hydra_config=True)
-    for variant in sweep_variants(args.overrides)[1:] if args.multirun else ():
-        compose_recipe(args.recipe, variant)
-    key = "hydra.sweep.dir" if args.multirun else "hydra.run.dir"
+    cfg = compose_recipe(recipe, overrides, return_hydra_config=True)
+    for variant in sweep_variants(overrides)[1:] if multirun else ():
+        compose_recipe(recipe, variant)
+    key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
     check_run_dir(Path(str(OmegaConf.select(cfg, key))), hint=f"choose another with {key}=<folder>")

@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from garmentfw.validation import at_least
+from garmentfw.validation import at_least, between, positive
 
-__all__ = ["RunConfig", "SuccessConfig"]
+__all__ = ["RunConfig", "SuccessConfig", "TrainConfig"]
 
 
 @dataclass
@@ -18,6 +18,37 @@ class SuccessConfig:
     """Metric key compared, e.g. ``coverage`` (empty: only the step limit ends an episode)."""
     threshold: float = 0.95
     """Reached when the metric is at least this (at most, for a lower-is-better metric)."""
+
+
+@dataclass
+class TrainConfig:
+    """How ``garmentfw train`` trains the recipe's policy (docs/learning.md)."""
+
+    env_steps: int = field(default=100_000, metadata=at_least(1, "steps"))
+    """Environment steps (decisions) to collect in all."""
+    batch_size: int = field(default=32, metadata=at_least(1))
+    """Transitions per learner update."""
+    updates_per_step: float = field(default=1.0, metadata=positive())
+    """Learner updates per collected environment step."""
+    warmup_steps: int = field(default=32, metadata=at_least(1, "steps"))
+    """Transitions in the buffer before the first update."""
+    buffer_capacity: int = field(default=10_000, metadata=at_least(1))
+    """Replay buffer size, transitions (its real size: the oldest are overwritten)."""
+    buffer_on_disk: bool = False
+    """Keep the buffer in memory-mapped files under the run directory instead of in memory."""
+    push_every_updates: int = field(default=10, metadata=at_least(1))
+    """Updates between weight pushes to the rollout workers (K)."""
+    checkpoint_every_episodes: int = field(default=50, metadata=at_least(1))
+    """Episodes between checkpoints (and one at the end)."""
+    record_share: float = field(default=1.0, metadata=between(0, 1))
+    """Share of the training episodes the recorder keeps (1: all; a training run is a dataset)."""
+    resume_from: str = ""
+    """A checkpoint folder, or a training run directory (its latest checkpoint), to continue."""
+    learner: str = ""
+    """Registered learner; empty: the one registered under the policy's name, built with the
+    policy's config."""
+    tensorboard: bool = True
+    """Write TensorBoard scalars under ``<run_dir>/tensorboard`` (when tensorboard is installed)."""
 
 
 @dataclass
@@ -48,3 +79,5 @@ class RunConfig:
     reward: Any = None
     recorder: Any = None
     primitives: Any = field(default_factory=dict)
+    train: TrainConfig = field(default_factory=TrainConfig)
+    """Training settings (used by ``garmentfw train`` only)."""

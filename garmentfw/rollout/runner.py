@@ -99,8 +99,13 @@ class EpisodeRunner:
                      else self.recorder)
         self.versions, self.revision = versions(), git_revision()
 
-    def run(self, index: int, task: TaskSpec, seed: int) -> EpisodeResult:
-        """Episode ``index`` of the run on ``task``, seeded from the run ``seed``."""
+    def run(self, index: int, task: TaskSpec, seed: int, *,
+            sink: EpisodeSink | None = None) -> EpisodeResult:
+        """Episode ``index`` of the run on ``task``, seeded from the run ``seed``.
+
+        ``sink`` receives the episode instead of the run's recorder (e.g. one that keeps the
+        steps and forwards them to :attr:`sink`, or not).
+        """
         meta = EpisodeMeta(
             episode_id=f"episode_{index:04d}", task=task,
             seed=int(seeded_rng(seed, index, 1).integers(2**31)),
@@ -108,7 +113,7 @@ class EpisodeRunner:
         )
         return run_episode(
             sim=self.sim, policy=self.policy, primitives=self.primitives, meta=meta,
-            metrics=self.metrics, reward=self.reward, sink=self.sink,
+            metrics=self.metrics, reward=self.reward, sink=sink or self.sink,
             episode_dir=self.run_dir / "episodes", max_steps=self.max_steps, dense=self.dense,
             success=self.success,
         )

@@ -20,7 +20,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.rollout.episode import EpisodeResult
 from garmentfw.types import Direction, TaskSpec
 
-__all__ = ["run_on_workers"]
+__all__ = ["check_shared_sinks", "run_on_workers", "thread_env"]
 
 
 class _Worker:
@@ -41,7 +41,7 @@ class _Worker:
         self.runner.close()
 
 
-def _check_sinks(resolved: Mapping[str, Any]) -> None:
+def check_shared_sinks(resolved: Mapping[str, Any]) -> None:
     """Refuse a run-level recorder (:class:`garmentfw.core.RunSink`): workers cannot share it."""
     from garmentfw.config import component_config
     from garmentfw.core import RunSink
@@ -67,7 +67,7 @@ def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskS
         ConfigError: Ray is missing, or the recorder cannot be shared between workers.
 
     """
-    _check_sinks(resolved)
+    check_shared_sinks(resolved)
     try:
         import ray
     except ModuleNotFoundError:
@@ -80,7 +80,7 @@ def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskS
         if address:
             ray.init(address=address, **options)
         else:
-            ray.init(num_cpus=num_workers, runtime_env={"env_vars": _thread_env()}, **options)
+            ray.init(num_cpus=num_workers, runtime_env={"env_vars": thread_env()}, **options)
     remote: Any = ray.remote(num_cpus=1)(_Worker)
     count = min(num_workers, len(tasks))
     actors: list[Any] = [remote.remote(dict(resolved), str(run_dir)) for _ in range(count)]
@@ -102,7 +102,7 @@ def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskS
     return [results[i] for i in range(len(tasks))], directions
 
 
-def _thread_env() -> dict[str, str]:
+def thread_env() -> dict[str, str]:
     """One compute thread per worker (numba, BLAS), as a worker has one CPU."""
     keep = {k: os.environ[k] for k in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS") if k in os.environ}
     return {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", **keep}

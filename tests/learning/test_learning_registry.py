@@ -46,5 +46,5 @@ def test_a_third_party_learner_is_found_and_built():
     entry = registry.get(ComponentKind.LEARNER, "constant")
     assert entry.factory.summary == "a learner that learns nothing"
     assert registry.build(ComponentKind.LEARNER, "constant", ConstantConfig(loss=2.0)).update({}) == {"mse": 2.0}
-    with pytest.raises(UnknownComponentError, match="unknown learner 'apsnet'; known learners: constant"):
-        registry.get(ComponentKind.LEARNER, "apsnet")
+    with pytest.raises(UnknownComponentError, match=r"unknown learner 'nosuch'; known learners: .*constant"):
+        registry.get(ComponentKind.LEARNER, "nosuch")

@@ -1,0 +1,58 @@
+"""``garmentfw train [train=NAME] KEY=VALUE ...``: train the recipe's policy (Hydra app).
+
+The default recipe with the training settings of ``recipes/train/<NAME>.yaml`` (default
+``apsnet_cpu``) and the overrides; checked in one line before anything runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+from garmentfw.cli.run import check_before_running, hydra_job
+from garmentfw.config.recipes import DEFAULT_RECIPE
+
+DEFAULT_TRAIN = "apsnet_cpu"
+"""Training settings used when no ``train=NAME`` is given."""
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``train`` subcommand."""
+    parser = subparsers.add_parser(
+        "train",
+        help="train a learned policy (train=apsnet_cpu|apsnet; KEY=VALUE overrides)",
+        description="Train the recipe's policy on rollout workers with the settings of "
+        "recipes/train/<NAME>.yaml (train=NAME, default apsnet_cpu). The run directory holds "
+        "config.yaml, run.json, train_log.jsonl, checkpoints/ (latest: resumable; final: for "
+        "policy.checkpoint=...), episodes/ and tensorboard/. Example: garmentfw train "
+        "train.env_steps=200 num_workers=1; resume: garmentfw train train.resume_from=RUN_DIR.",
+    )
+    parser.add_argument("--recipe", default=DEFAULT_RECIPE,
+                        help="whole recipe to start from (default: the default recipe)")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides KEY=VALUE")
+    parser.set_defaults(func=_train)
+
+
+def training_overrides(overrides: list[str]) -> list[str]:
+    """``train=NAME`` (or the default) as the group selection ``+train=NAME``, then the rest."""
+    chosen = [o for o in overrides if o.startswith(("train=", "+train="))]
+    rest = [o for o in overrides if o not in chosen]
+    name = chosen[-1].split("=", 1)[1] if chosen else DEFAULT_TRAIN
+    return [f"+train={name}", *rest]
+
+
+def _train(args: argparse.Namespace) -> int:
+    from garmentfw.learning.train import train
+
+    overrides = training_overrides(list(args.overrides))
+
+    def job(cfg: DictConfig, run_dir: Path) -> None:
+        result = train(cfg, run_dir)
+        done = result["progress"]
+        print(f"run directory: {run_dir} ({done['env_steps']} env steps, {done['updates']} "
+              f"updates; checkpoint {result['checkpoint']})")
+
+    check_before_running(args.recipe, overrides)
+    return hydra_job(args.recipe, overrides, job, prog="garmentfw train")

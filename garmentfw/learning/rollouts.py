@@ -1,0 +1,246 @@
+"""Training rollouts: workers that run exploring episodes and return their transitions.
+
+A :class:`RolloutWorker` owns the components of the training recipe (simulator, policy copy,
+primitives, reward, recorder: :class:`garmentfw.rollout.runner.EpisodeRunner`). Each job is one
+episode ``(index, task, seed)`` with the learner's latest weights and environment-step count;
+the worker returns the episode's transitions and a few numbers of it. Every episode goes
+through the run's recorder unless it falls outside ``record_share``.
+
+:class:`LocalRollouts` runs the jobs in this process, one at a time, in order (the
+deterministic path). :class:`RayRollouts` keeps one job in flight per Ray actor; a worker that
+dies is replaced and its episode run again from the start.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+from garmentfw.core import EpisodeSink
+from garmentfw.errors import ConfigError, GarmentfwError
+from garmentfw.learning.transitions import Transition
+from garmentfw.rollout.workers import check_shared_sinks, thread_env
+from garmentfw.types import EpisodeMeta, Frame, StepRecord, TaskSpec
+
+__all__ = ["EpisodeOutcome", "Job", "LocalRollouts", "RayRollouts", "RolloutWorker",
+           "TrainablePolicy", "recorded"]
+
+
+@runtime_checkable
+class TrainablePolicy(Protocol):
+    """A policy a learner trains: it takes the learner's weights and step count."""
+
+    env_steps: int
+    """Environment steps of training so far (sets its exploration)."""
+
+    def load_weights(self, weights: Mapping[str, Any]) -> None:
+        """Load the learner's :meth:`~garmentfw.learning.Learner.policy_weights`."""
+        ...
+
+
+@dataclass(frozen=True)
+class Job:
+    """One training episode to run."""
+
+    index: int
+    """Episode index in the training run (its task and seed derive from it)."""
+    task: TaskSpec
+    """The task."""
+    seed: int
+    """The run seed."""
+    env_steps: int
+    """The learner's environment-step count when the job was handed out."""
+
+
+@dataclass(frozen=True, eq=False)
+class EpisodeOutcome:
+    """What a worker returns of one episode."""
+
+    index: int
+    """Episode index."""
+    transitions: tuple[Transition, ...]
+    """One per step."""
+    initial: Mapping[str, float]
+    """Metrics of the first observation."""
+    final: Mapping[str, float]
+    """Metrics after the last step."""
+    recording: str | None
+    """The recorded file, when the episode was recorded."""
+    wall_time_s: float
+    """Seconds the episode took on its worker."""
+    restarts: int = 0
+    """Times its worker died and the episode was run again."""
+
+
+def recorded(index: int, share: float) -> bool:
+    """Whether training episode ``index`` is recorded when a ``share`` in [0, 1] of them is.
+
+    Evenly spread: episode i is recorded when ``floor((i + 1) share) > floor(i share)``.
+    """
+    return int((index + 1) * share) > int(index * share)
+
+
+class _Keep:
+    """Keeps each step's transition and forwards the episode to ``inner`` (or nowhere)."""
+
+    def __init__(self, inner: EpisodeSink | None) -> None:
+        self.inner = inner
+        self.transitions: list[Transition] = []
+
+    def open(self, meta: EpisodeMeta, directory: Path) -> None:
+        self.transitions.clear()
+        if self.inner is not None:
+            self.inner.open(meta, directory)
+
+    def frame(self, frame: Frame) -> None:
+        if self.inner is not None:
+            self.inner.frame(frame)
+
+    def write(self, step: StepRecord) -> None:
+        self.transitions.append(Transition.from_step(step))
+        if self.inner is not None:
+            self.inner.write(step)
+
+    def close(self) -> Path | None:
+        return self.inner.close() if self.inner is not None else None
+
+
+class RolloutWorker:
+    """Runs training episodes with the run's components (one simulator, one policy copy)."""
+
+    def __init__(self, resolved: Mapping[str, Any], run_dir: str, record_share: float = 1.0) -> None:
+        from garmentfw.rollout.runner import EpisodeRunner
+
+        self.runner = EpisodeRunner(resolved, Path(run_dir))
+        self.record_share = record_share
+        policy = self.runner.policy
+        if not isinstance(policy, TrainablePolicy):
+            raise ConfigError(f"policy {type(policy).__name__} cannot be trained: it has no "
+                              "load_weights() and env_steps (choose a learned policy, e.g. "
+                              "policy=apsnet)")
+        self.policy: TrainablePolicy = policy
+
+    def run(self, job: Job, weights: Mapping[str, Any] | None) -> EpisodeOutcome:
+        """Run one episode with ``weights`` (None: keep the current ones)."""
+        if weights is not None:
+            self.policy.load_weights(weights)
+        self.policy.env_steps = job.env_steps
+        keep = _Keep(self.runner.sink if recorded(job.index, self.record_share) else None)
+        result = self.runner.run(job.index, job.task, job.seed, sink=keep)
+        final = result.step_metrics[-1] if result.step_metrics else result.initial_metrics
+        return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions),
+                              initial=dict(result.initial_metrics), final=dict(final),
+                              recording=result.recording, wall_time_s=result.wall_time_s)
+
+    def close(self) -> None:
+        """Close the simulator."""
+        self.runner.close()
+
+
+class LocalRollouts:
+    """Jobs run here, one at a time, in the order they were submitted."""
+
+    def __init__(self, resolved: Mapping[str, Any], run_dir: Path, record_share: float) -> None:
+        self.worker = RolloutWorker(resolved, str(run_dir), record_share)
+        self._queue: list[tuple[Job, Mapping[str, Any] | None]] = []
+
+    @property
+    def slots(self) -> int:
+        """Jobs that may be in flight at once."""
+        return 1
+
+    def submit(self, job: Job, weights: Mapping[str, Any] | None) -> None:
+        """Queue a job."""
+        self._queue.append((job, weights))
+
+    def pending(self) -> int:
+        """Jobs submitted and not yet returned."""
+        return len(self._queue)
+
+    def next(self) -> EpisodeOutcome:
+        """Run the oldest job."""
+        job, weights = self._queue.pop(0)
+        return self.worker.run(job, weights)
+
+    def close(self) -> None:
+        """Close the worker."""
+        self.worker.close()
+
+
+class RayRollouts:
+    """One job in flight per Ray actor; a dead actor is replaced and its job rerun."""
+
+    def __init__(self, resolved: Mapping[str, Any], run_dir: Path, record_share: float,
+                 num_workers: int, *, address: str = "", worker: type = RolloutWorker) -> None:
+        check_shared_sinks(resolved)
+        try:
+            import ray
+        except ModuleNotFoundError:
+            raise ConfigError("num_workers > 1 needs Ray: pip install 'ray==2.60.0' (or use "
+                              "num_workers=1)") from None
+        self._ray = ray
+        self._started_here = not ray.is_initialized()
+        if self._started_here:
+            options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
+                                       "configure_logging": False}
+            if address:
+                ray.init(address=address, **options)
+            else:
+                ray.init(num_cpus=num_workers, runtime_env={"env_vars": thread_env()}, **options)
+        self._make: Callable[[], Any] = lambda: ray.remote(num_cpus=1, max_restarts=0)(worker).remote(
+            dict(resolved), str(run_dir), record_share)
+        self._idle: list[Any] = [self._make() for _ in range(num_workers)]
+        self._flight: dict[Any, tuple[Any, Job, Any, int]] = {}
+        self._slots = num_workers
+
+    @property
+    def slots(self) -> int:
+        """Jobs that may be in flight at once (one per worker)."""
+        return self._slots
+
+    def submit(self, job: Job, weights: Mapping[str, Any] | None, *, restarts: int = 0) -> None:
+        """Hand a job to an idle worker (``weights`` are put in the object store once)."""
+        if not self._idle:
+            raise GarmentfwError("every rollout worker is busy: wait for next() before submitting")
+        actor = self._idle.pop()
+        ref = self._ray.put(dict(weights)) if weights is not None else None
+        future = actor.run.remote(job, ref)
+        self._flight[future] = (actor, job, ref, restarts)
+
+    def pending(self) -> int:
+        """Jobs in flight."""
+        return len(self._flight)
+
+    def next(self) -> EpisodeOutcome:
+        """The next finished episode (in completion order); a dead worker is replaced."""
+        from ray.exceptions import ActorDiedError, RayActorError
+
+        while True:
+            (done,), _ = self._ray.wait(list(self._flight), num_returns=1)
+            actor, job, ref, restarts = self._flight.pop(done)
+            try:
+                outcome: EpisodeOutcome = self._ray.get(done)
+            except (RayActorError, ActorDiedError):
+                self._ray.kill(actor, no_restart=True)
+                self._idle.append(self._make())
+                self.submit(job, self._ray.get(ref) if ref is not None else None,
+                            restarts=restarts + 1)
+                continue
+            self._idle.append(actor)
+            if restarts:
+                outcome = EpisodeOutcome(**{**outcome.__dict__, "restarts": restarts})
+            return outcome
+
+    def close(self) -> None:
+        """Close and stop every worker (and the local Ray cluster started here)."""
+        actors = [a for a, *_ in self._flight.values()] + self._idle
+        with contextlib.suppress(Exception):  # a worker that cannot close is killed below
+            self._ray.get([a.close.remote() for a in self._idle], timeout=60)
+        for actor in actors:
+            self._ray.kill(actor)
+        if self._started_here:
+            self._ray.shutdown()
+

@@ -1,0 +1,263 @@
+"""The training loop of ``garmentfw train``: rollouts into the buffer, learner updates, checkpoints.
+
+Per finished episode: its transitions go into the replay buffer; the learner then makes as
+many updates as ``updates_per_step`` times the environment steps collected so far asks for
+(once the buffer holds ``warmup_steps``); every ``push_every_updates`` updates the workers get
+the new weights with their next episode; every ``checkpoint_every_episodes`` episodes (and at
+the end) ``checkpoints/latest`` is rewritten with the learner, the buffer, the sampling
+generator and the counters. The end also writes ``checkpoints/final`` (weights and config only:
+what a policy loads, ``policy.checkpoint=<run_dir>/checkpoints/final``).
+
+With one worker (``num_workers=1``) the episodes run here in order and a run is reproducible:
+resuming from a checkpoint (``train.resume_from``) continues with the same next episodes,
+actions and batches as the uninterrupted run. With Ray workers episodes finish in any order.
+
+The run directory holds ``config.yaml``, ``run.json`` (status, seed, versions),
+``train_log.jsonl`` (one line per episode), ``checkpoints/``, ``episodes/`` (the recorded
+training episodes) and ``tensorboard/``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from garmentfw.config import build
+from garmentfw.config.schema import TrainConfig
+from garmentfw.core import TaskSampler, TaskSet, seeded_rng
+from garmentfw.errors import ConfigError
+from garmentfw.learning.buffer import ReplayBuffer
+from garmentfw.learning.learner import Learner, LearnerState
+from garmentfw.learning.rollouts import EpisodeOutcome, Job, LocalRollouts, RayRollouts
+from garmentfw.learning.schedule import EpsilonSchedule
+from garmentfw.registry import ComponentKind
+from garmentfw.rollout.provenance import git_revision, versions
+from garmentfw.rollout.rundir import mark_failed, mark_finished, prepare_run_dir, write_status
+from garmentfw.types import TaskSpec
+
+__all__ = ["Progress", "latest_checkpoint", "train"]
+
+LATEST, FINAL = "latest", "final"
+"""Checkpoint folder names under ``<run_dir>/checkpoints``."""
+PUSHED = "pushed."
+"""Prefix, in a full checkpoint's weights, of the weights the workers were last given."""
+
+
+@dataclass
+class Progress:
+    """Counters of a training run (saved in every checkpoint)."""
+
+    env_steps: int = 0
+    """Environment steps collected (transitions added)."""
+    updates: int = 0
+    """Learner updates done."""
+    episodes: int = 0
+    """Episodes finished (the next episode's index)."""
+    since_push: int = 0
+    """Updates since the workers last got weights."""
+
+
+def latest_checkpoint(path: str | Path) -> Path:
+    """A checkpoint folder, or a training run directory's ``checkpoints/latest``.
+
+    Raises:
+        ConfigError: Neither exists.
+
+    """
+    path = Path(path)
+    for candidate in (path, path / "checkpoints" / LATEST):
+        if (candidate / "checkpoint.json").is_file():
+            return candidate
+    raise ConfigError(f"train.resume_from = {str(path)!r} is neither a checkpoint folder nor a "
+                      "training run directory with checkpoints/latest")
+
+
+def _learner(settings: TrainConfig, policy_node: Mapping[str, Any]) -> Learner:
+    """The configured learner, or the one registered under the policy's name with its config."""
+    name = settings.learner or str(policy_node.get("name", ""))
+    node = {**policy_node, "name": name}
+    try:
+        return build(ComponentKind.LEARNER, node)
+    except ConfigError as error:
+        raise ConfigError(f"no learner for policy '{policy_node.get('name')}': {error}") from None
+
+
+def _task(sampler: TaskSampler, seed: int, index: int) -> TaskSpec:
+    """Training episode ``index``'s task: sampled from the stream (seed, index), or cycled."""
+    if isinstance(sampler, TaskSet) and len(sampler) > 0:
+        return sampler[index % len(sampler)]
+    return sampler.sample(seeded_rng(seed, index))
+
+
+def _mean(rows: list[Mapping[str, float]]) -> dict[str, float]:
+    keys = sorted({k for row in rows for k in row})
+    return {k: float(np.mean([row[k] for row in rows if k in row])) for k in keys}
+
+
+class _Log:
+    """``train_log.jsonl`` and, when tensorboard is installed and asked for, its scalars."""
+
+    def __init__(self, run_dir: Path, tensorboard: bool) -> None:
+        self.file = (run_dir / "train_log.jsonl").open("a")
+        self.writer: Any = None
+        if tensorboard:
+            try:
+                from torch.utils.tensorboard import SummaryWriter
+            except (ImportError, ModuleNotFoundError):
+                self.writer = None
+            else:
+                self.writer = SummaryWriter(str(run_dir / "tensorboard"))
+
+    def write(self, row: Mapping[str, Any]) -> None:
+        self.file.write(json.dumps(row) + "\n")
+        self.file.flush()
+        if self.writer is not None:
+            for key, value in row.items():
+                if isinstance(value, int | float) and key != "env_steps":
+                    self.writer.add_scalar(key, value, row["env_steps"])
+
+    def close(self) -> None:
+        self.file.close()
+        if self.writer is not None:
+            self.writer.close()
+
+
+def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
+    """Train the recipe's policy into ``run_dir``; returns the final counters and losses.
+
+    Raises:
+        ConfigError: The policy cannot be trained, or the resume point is missing.
+
+    """
+    prepare_run_dir(run_dir)
+    resolved = {str(k): v for k, v in dict(OmegaConf.to_container(cfg, resolve=True)).items()}  # type: ignore[arg-type]
+    seed, workers = int(cfg.seed), int(cfg.num_workers)
+    settings = TrainConfig(**resolved.get("train", {}))
+    provenance: dict[str, Any] = {"seed": seed, "versions": versions(), "git_revision": git_revision(),
+                                  "num_workers": workers, "kind": "train"}
+    write_status(run_dir, provenance, "running")
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    try:
+        summary = _train(resolved, run_dir, settings, seed, workers, str(cfg.ray_address))
+    except BaseException as error:
+        mark_failed(run_dir, provenance, error)
+        raise
+    mark_finished(run_dir, provenance)
+    return summary
+
+
+def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed: int,
+           workers: int, address: str) -> dict[str, Any]:
+    import torch
+
+    from garmentfw.learning.checkpoint import load_checkpoint, save_checkpoint
+
+    policy_node = dict(resolved["policy"])
+    learner = _learner(settings, policy_node)
+    rollout_config = {**resolved, "policy": {**policy_node, "explore": True}}
+    sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, resolved["task"])
+    buffer_dir = run_dir / "buffer" if settings.buffer_on_disk else None
+    buffer = ReplayBuffer(settings.buffer_capacity, directory=buffer_dir)
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 0x7B]))
+    progress, pushed = Progress(), {}
+    if settings.resume_from:
+        saved = load_checkpoint(latest_checkpoint(settings.resume_from), buffer_directory=buffer_dir)
+        learner.load_state(LearnerState(
+            weights={k: v for k, v in saved.learner.weights.items() if not k.startswith(PUSHED)},
+            optimizer=saved.learner.optimizer))
+        buffer = saved.buffer or buffer
+        rng = saved.numpy_rng()
+        if saved.torch_rng_state is not None:
+            torch.set_rng_state(saved.torch_rng_state)
+        progress = Progress(**saved.config["progress"])
+        pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
+                  if k.startswith(PUSHED)}
+    schedule = EpsilonSchedule(start=float(policy_node.get("epsilon_start", 1.0)),
+                               half_life_steps=float(policy_node.get("epsilon_half_life_steps", 5000)),
+                               floor=float(policy_node.get("epsilon_floor", 0.0)))
+    rollouts: LocalRollouts | RayRollouts = (
+        RayRollouts(rollout_config, run_dir, settings.record_share, workers, address=address)
+        if workers > 1 else LocalRollouts(rollout_config, run_dir, settings.record_share))
+    max_steps = int(resolved.get("max_steps", 10))
+    log = _Log(run_dir, settings.tensorboard)
+    weights = pushed if settings.resume_from and pushed else learner.policy_weights()
+    next_index, in_flight_steps = progress.episodes, 0
+    started = time.perf_counter()
+    last: dict[str, float] = {}
+
+    def checkpoint(name: str, *, full: bool) -> None:
+        config = {"progress": progress.__dict__, "run": resolved,
+                  "env_steps": progress.env_steps}
+        state = learner.state()
+        if full:  # the weights the workers run with, so a resumed run hands out the same
+            state = LearnerState(weights={**state.weights,
+                                          **{PUSHED + k: v for k, v in weights.items()}},
+                                 optimizer=state.optimizer)
+        save_checkpoint(run_dir / "checkpoints" / name, state, step=progress.updates,
+                        schedule=schedule, config=config, rng=rng if full else None,
+                        torch_rng=torch.default_generator if full else None,
+                        buffer=buffer if full else None, overwrite=True)
+
+    def submit() -> None:
+        nonlocal next_index, in_flight_steps
+        job = Job(index=next_index, task=_task(sampler, seed, next_index), seed=seed,
+                  env_steps=progress.env_steps)
+        rollouts.submit(job, weights)
+        next_index += 1
+        in_flight_steps += max_steps
+
+    try:
+        while rollouts.pending() < rollouts.slots and progress.env_steps + in_flight_steps < settings.env_steps:
+            submit()
+        with tqdm(total=settings.env_steps, initial=progress.env_steps, unit="step",
+                  desc="train", disable=None) as bar:
+            while rollouts.pending():
+                outcome: EpisodeOutcome = rollouts.next()
+                in_flight_steps -= max_steps
+                buffer.extend(outcome.transitions)
+                progress.env_steps += len(outcome.transitions)
+                progress.episodes += 1
+                losses = []
+                if len(buffer) >= max(settings.warmup_steps, settings.batch_size):
+                    due = math.floor(progress.env_steps * settings.updates_per_step) - progress.updates
+                    for _ in range(max(0, due)):
+                        losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
+                        progress.updates += 1
+                        progress.since_push += 1
+                if progress.since_push >= settings.push_every_updates:
+                    weights, progress.since_push = learner.policy_weights(), 0
+                last = _mean(losses) if losses else last
+                elapsed = time.perf_counter() - started
+                row = {"env_steps": progress.env_steps, "updates": progress.updates,
+                       "episode": outcome.index, "epsilon": schedule.value(progress.env_steps),
+                       "coverage_initial": outcome.initial.get("coverage", math.nan),
+                       "coverage_final": outcome.final.get("coverage", math.nan),
+                       "delta_r_cik": float(sum(t.reward_terms.get("delta_r_cik", 0.0)
+                                                for t in outcome.transitions)),
+                       "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
+                       "restarts": outcome.restarts, "wall_s": elapsed, **last}
+                log.write(row)
+                bar.update(len(outcome.transitions))
+                bar.set_postfix(updates=progress.updates, loss=f"{last.get('loss', math.nan):.4f}",
+                                eps=f"{row['epsilon']:.2f}", refresh=False)
+                if progress.episodes % settings.checkpoint_every_episodes == 0:
+                    checkpoint(LATEST, full=True)
+                while (rollouts.pending() < rollouts.slots
+                       and progress.env_steps + in_flight_steps < settings.env_steps):
+                    submit()
+        checkpoint(LATEST, full=True)
+        checkpoint(FINAL, full=False)
+    finally:
+        log.close()
+        rollouts.close()
+    return {"progress": progress.__dict__, "losses": last,
+            "checkpoint": str(run_dir / "checkpoints" / FINAL)}
