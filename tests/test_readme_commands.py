@@ -43,6 +43,9 @@ SAPIEN_RUNS = [  # tens of seconds each on the SAPIEN simulator: composed, then 
 ]
 SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw bench unfold --json",
+    ".venv/bin/garmentfw bench policy --no-paper",
+    ".venv/bin/garmentfw train",
+    ".venv/bin/garmentfw eval policy=apsnet policy.checkpoint=cpu num_workers=2",
     "make demo",
     "make test",
 ]

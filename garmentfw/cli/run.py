@@ -37,6 +37,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    return run_recipe_command(args.recipe, list(args.overrides), multirun=args.multirun)
+
+
+def run_recipe_command(recipe: str, overrides: list[str], *, multirun: bool = False) -> int:
+    """Check, then run the episodes of ``recipe`` with ``overrides`` (``garmentfw run``)."""
     from garmentfw.rollout.runner import run_recipe
 
     def job(cfg: DictConfig, run_dir: Path) -> None:
@@ -44,8 +49,8 @@ def _run(args: argparse.Namespace) -> int:
         finals = ", ".join(f"{k} {v['mean']:.3f}" for k, v in summary["final"].items())
         print(f"run directory: {run_dir}" + (f" (final: {finals})" if finals else ""))
 
-    check_before_running(args.recipe, args.overrides, multirun=args.multirun)
-    return hydra_job(args.recipe, args.overrides, job, multirun=args.multirun, prog="garmentfw run")
+    check_before_running(recipe, overrides, multirun=multirun)
+    return hydra_job(recipe, overrides, job, multirun=multirun, prog="garmentfw run")
 
 
 def hydra_job(recipe: str, overrides: list[str], job: Callable[[DictConfig, Path], None], *,

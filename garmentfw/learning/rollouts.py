@@ -14,6 +14,7 @@ dies is replaced and its episode run again from the start.
 from __future__ import annotations
 
 import contextlib
+import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,8 +23,9 @@ from typing import Any, Protocol, runtime_checkable
 from garmentfw.core import EpisodeSink
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.learning.transitions import Transition
-from garmentfw.rollout.workers import check_shared_sinks, thread_env
-from garmentfw.types import EpisodeMeta, Frame, StepRecord, TaskSpec
+from garmentfw.rollout.forwarding import ForwardingSink
+from garmentfw.rollout.workers import check_shared_sinks, start_ray
+from garmentfw.types import StepRecord, TaskSpec
 
 __all__ = ["EpisodeOutcome", "Job", "LocalRollouts", "RayRollouts", "RolloutWorker",
            "TrainablePolicy", "recorded"]
@@ -73,6 +75,8 @@ class EpisodeOutcome:
     """Seconds the episode took on its worker."""
     restarts: int = 0
     """Times its worker died and the episode was run again."""
+    error: str | None = None
+    """The one-line error that ended the episode early (its steps so far are kept), or None."""
 
 
 def recorded(index: int, share: float) -> bool:
@@ -83,29 +87,16 @@ def recorded(index: int, share: float) -> bool:
     return int((index + 1) * share) > int(index * share)
 
 
-class _Keep:
+class _Keep(ForwardingSink):
     """Keeps each step's transition and forwards the episode to ``inner`` (or nowhere)."""
 
     def __init__(self, inner: EpisodeSink | None) -> None:
-        self.inner = inner
+        super().__init__(inner)
         self.transitions: list[Transition] = []
-
-    def open(self, meta: EpisodeMeta, directory: Path) -> None:
-        self.transitions.clear()
-        if self.inner is not None:
-            self.inner.open(meta, directory)
-
-    def frame(self, frame: Frame) -> None:
-        if self.inner is not None:
-            self.inner.frame(frame)
 
     def write(self, step: StepRecord) -> None:
         self.transitions.append(Transition.from_step(step))
-        if self.inner is not None:
-            self.inner.write(step)
-
-    def close(self) -> Path | None:
-        return self.inner.close() if self.inner is not None else None
+        super().write(step)
 
 
 class RolloutWorker:
@@ -129,7 +120,13 @@ class RolloutWorker:
             self.policy.load_weights(weights)
         self.policy.env_steps = job.env_steps
         keep = _Keep(self.runner.sink if recorded(job.index, self.record_share) else None)
-        result = self.runner.run(job.index, job.task, job.seed, sink=keep)
+        started = time.perf_counter()
+        try:
+            result = self.runner.run(job.index, job.task, job.seed, sink=keep)
+        except GarmentfwError as error:  # e.g. the garment left the workspace: keep what was done
+            return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions), initial={},
+                                  final={}, recording=None,
+                                  wall_time_s=time.perf_counter() - started, error=str(error))
         final = result.step_metrics[-1] if result.step_metrics else result.initial_metrics
         return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions),
                               initial=dict(result.initial_metrics), final=dict(final),
@@ -182,14 +179,7 @@ class RayRollouts:
             raise ConfigError("num_workers > 1 needs Ray: pip install 'ray==2.60.0' (or use "
                               "num_workers=1)") from None
         self._ray = ray
-        self._started_here = not ray.is_initialized()
-        if self._started_here:
-            options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
-                                       "configure_logging": False}
-            if address:
-                ray.init(address=address, **options)
-            else:
-                ray.init(num_cpus=num_workers, runtime_env={"env_vars": thread_env()}, **options)
+        self._started_here = start_ray(num_workers, address)
         self._make: Callable[[], Any] = lambda: ray.remote(num_cpus=1, max_restarts=0)(worker).remote(
             dict(resolved), str(run_dir), record_share)
         self._idle: list[Any] = [self._make() for _ in range(num_workers)]

@@ -191,7 +191,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     log = _Log(run_dir, settings.tensorboard)
     weights = pushed if settings.resume_from and pushed else learner.policy_weights()
     next_index, in_flight_steps = progress.episodes, 0
-    started = time.perf_counter()
+    started, first_step = time.perf_counter(), progress.env_steps
     last: dict[str, float] = {}
 
     def checkpoint(name: str, *, full: bool) -> None:
@@ -244,11 +244,13 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                        "delta_r_cik": float(sum(t.reward_terms.get("delta_r_cik", 0.0)
                                                 for t in outcome.transitions)),
                        "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
-                       "restarts": outcome.restarts, "wall_s": elapsed, **last}
+                       "restarts": outcome.restarts, "error": outcome.error, "wall_s": elapsed,
+                       "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9), **last}
                 log.write(row)
                 bar.update(len(outcome.transitions))
                 bar.set_postfix(updates=progress.updates, loss=f"{last.get('loss', math.nan):.4f}",
-                                eps=f"{row['epsilon']:.2f}", refresh=False)
+                                eps=f"{row['epsilon']:.2f}", steps_s=f"{row['steps_per_s']:.2f}",
+                                refresh=False)
                 if progress.episodes % settings.checkpoint_every_episodes == 0:
                     checkpoint(LATEST, full=True)
                 while (rollouts.pending() < rollouts.slots

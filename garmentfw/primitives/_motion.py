@@ -110,6 +110,19 @@ def check_reach(sim: Simulator, paths: Mapping[str, np.ndarray], mode: OnUnreach
     return False
 
 
+def abandoned_result(sim: Simulator, arms: Sequence[str], log: FrameLog, error: UnreachableError,
+                     mode: OnUnreachable, *, settle_s: float) -> PrimitiveResult:
+    """The result of a move the simulator refused half-way (``flag``: let go, settle, flagged).
+
+    In ``error`` mode the error is raised again.
+    """
+    if mode is not OnUnreachable.FLAG:
+        raise error
+    sim.release(tuple(arms))
+    sim.settle(max_time_s=settle_s, on_frame=log)
+    return unreachable_result(sim, log, f"a move on the way: {error}")
+
+
 def unreachable_result(sim: Simulator, log: FrameLog, why: str) -> PrimitiveResult:
     """The unchanged observation, flagged unreachable."""
     return PrimitiveResult(observation=sim.observe(), frames=tuple(log.frames), reachable=False,

@@ -8,12 +8,15 @@ release and settle.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from garmentfw.core import FrameCallback, Simulator
-from garmentfw.errors import MalformedActionError
+from garmentfw.errors import MalformedActionError, UnreachableError
 from garmentfw.primitives._motion import (
     FrameLog,
+    abandoned_result,
     arm_bases,
     assign_arms,
     check_reach,
@@ -84,8 +87,20 @@ class Fling:
         if not check_reach(sim, plan, c.on_unreachable, "fling"):
             return unreachable_result(sim, log, "fling path")
         counts = grasp(sim, action, arms, {left: p_left, right: p_right})
-        sim.move({left: p_left + rise, right: p_right + rise}, speed_m_s=c.lift_speed_m_s,
-                 on_frame=log)
+        try:
+            return self._after_grasp(sim, (left, right), (p_left + rise, p_right + rise), lift,
+                                     width, counts, log)
+        except UnreachableError as error:
+            return abandoned_result(sim, (left, right), log, error, c.on_unreachable,
+                                    settle_s=c.settle_time_s)
+
+    def _after_grasp(self, sim: Simulator, arms: tuple[str, str], risen: tuple[np.ndarray, np.ndarray],
+                     lift: tuple[np.ndarray, np.ndarray], width: float, counts: Mapping[str, int],
+                     log: FrameLog) -> PrimitiveResult:
+        """Rise, lift, stretch, swing, lay down and release (the grasp is held), then observe."""
+        c = self.config
+        left, right = arms
+        sim.move({left: risen[0], right: risen[1]}, speed_m_s=c.lift_speed_m_s, on_frame=log)
         sim.move({left: lift[0], right: lift[1]}, speed_m_s=c.lift_speed_m_s, on_frame=log)
         width, reading = self._stretch(sim, left, right, width, log)
         hang = float(lift[0][2] - sim.state().particle_positions[:, 2].min())

@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 from garmentfw.core import FrameCallback, Simulator
-from garmentfw.errors import MalformedActionError
+from garmentfw.errors import MalformedActionError, UnreachableError
 from garmentfw.primitives._motion import (
     FrameLog,
+    abandoned_result,
     assign_arms,
     check_reach,
     grasp,
@@ -68,8 +69,12 @@ def carry(sim: Simulator, action: PrimitiveAction, config: CarryConfig, *, max_g
     speeds = [config.lift_speed_m_s, config.move_speed_m_s, config.lift_speed_m_s]
     if config.approach_m > 0:
         speeds.append(config.approach_speed_m_s)
-    for leg, speed in enumerate(speeds, start=1):
-        sim.move({arm: w[leg] for arm, w in waypoints.items()}, speed_m_s=speed, on_frame=log)
+    try:
+        for leg, speed in enumerate(speeds, start=1):
+            sim.move({arm: w[leg] for arm, w in waypoints.items()}, speed_m_s=speed, on_frame=log)
+    except UnreachableError as error:
+        return abandoned_result(sim, arms, log, error, config.on_unreachable,
+                                settle_s=config.settle_time_s)
     sim.release(tuple(arms))
     sim.settle(max_time_s=config.settle_time_s, on_frame=log)
     return PrimitiveResult(observation=sim.observe(), frames=tuple(log.frames),

@@ -8,7 +8,8 @@ import cv2
 import numpy as np
 
 from garmentfw.core import EpisodeSink
-from garmentfw.types import EpisodeMeta, Frame, StepRecord
+from garmentfw.rollout.forwarding import ForwardingSink
+from garmentfw.types import EpisodeMeta, StepRecord
 
 __all__ = ["SnapshotSink", "step_picture"]
 
@@ -39,11 +40,11 @@ def step_picture(step: StepRecord, *, scale: int = 3) -> np.ndarray:
     return picture
 
 
-class SnapshotSink:
+class SnapshotSink(ForwardingSink):
     """Writes ``<episode>_step<k>_<primitive>.png`` for each step, then forwards to ``inner``."""
 
     def __init__(self, inner: EpisodeSink | None, directory: Path) -> None:
-        self.inner = inner
+        super().__init__(inner)
         self.directory = directory
         self._episode = ""
 
@@ -51,21 +52,10 @@ class SnapshotSink:
         """Start an episode."""
         self._episode = meta.episode_id
         self.directory.mkdir(parents=True, exist_ok=True)
-        if self.inner is not None:
-            self.inner.open(meta, directory)
-
-    def frame(self, frame: Frame) -> None:
-        """Forward a dense frame."""
-        if self.inner is not None:
-            self.inner.frame(frame)
+        super().open(meta, directory)
 
     def write(self, step: StepRecord) -> None:
         """Write the step's picture and forward the step."""
         path = self.directory / f"{self._episode}_step{step.index:02d}_{step.action.kind}.png"
         cv2.imwrite(str(path), step_picture(step))
-        if self.inner is not None:
-            self.inner.write(step)
-
-    def close(self) -> Path | None:
-        """Close the inner sink."""
-        return self.inner.close() if self.inner is not None else None
+        super().write(step)

@@ -20,7 +20,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.rollout.episode import EpisodeResult
 from garmentfw.types import Direction, TaskSpec
 
-__all__ = ["check_shared_sinks", "run_on_workers", "thread_env"]
+__all__ = ["check_shared_sinks", "run_on_workers", "start_ray", "thread_env"]
 
 
 class _Worker:
@@ -73,14 +73,7 @@ def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskS
     except ModuleNotFoundError:
         raise ConfigError("num_workers > 1 needs Ray: pip install 'ray==2.60.0' (or use "
                           "num_workers=1)") from None
-    started_here = not ray.is_initialized()
-    if started_here:
-        options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
-                                   "configure_logging": False}
-        if address:
-            ray.init(address=address, **options)
-        else:
-            ray.init(num_cpus=num_workers, runtime_env={"env_vars": thread_env()}, **options)
+    started_here = start_ray(num_workers, address)
     remote: Any = ray.remote(num_cpus=1)(_Worker)
     count = min(num_workers, len(tasks))
     actors: list[Any] = [remote.remote(dict(resolved), str(run_dir)) for _ in range(count)]
@@ -100,6 +93,25 @@ def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskS
         if started_here:
             ray.shutdown()
     return [results[i] for i in range(len(tasks))], directions
+
+
+def start_ray(num_workers: int, address: str = "") -> bool:
+    """Connect to the cluster at ``address``, or start a local one with ``num_workers`` CPUs.
+
+    Returns whether this call started Ray (and so its caller shuts it down). Ray must be
+    importable.
+    """
+    import ray
+
+    if ray.is_initialized():
+        return False
+    options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
+                               "configure_logging": False}
+    if address:
+        ray.init(address=address, **options)
+    else:
+        ray.init(num_cpus=num_workers, runtime_env={"env_vars": thread_env()}, **options)
+    return True
 
 
 def thread_env() -> dict[str, str]:

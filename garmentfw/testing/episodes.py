@@ -20,10 +20,10 @@ from garmentfw.metrics import CoverageMetric, IoUMetric
 from garmentfw.primitives import Fling, PickPlace
 from garmentfw.rewards import CoverageReward
 from garmentfw.rollout import run_episode
+from garmentfw.rollout.forwarding import ForwardingSink
 from garmentfw.testing.fake_sim import FakeSimulator, FakeSimulatorConfig, FakeTaskSampler
 from garmentfw.types import (
     EpisodeMeta,
-    Frame,
     Observation,
     PrimitiveAction,
     PrimitiveKind,
@@ -84,28 +84,16 @@ class DemoPolicy:
         )
 
 
-class _Collect:
+class _Collect(ForwardingSink):
     """An EpisodeSink that keeps every step and passes everything on to ``inner``."""
 
     def __init__(self, inner: EpisodeSink | None) -> None:
-        self.inner = inner
+        super().__init__(inner)
         self.steps: list[StepRecord] = []
-
-    def open(self, meta: EpisodeMeta, directory: Path) -> None:
-        if self.inner is not None:
-            self.inner.open(meta, directory)
-
-    def frame(self, frame: Frame) -> None:
-        if self.inner is not None:
-            self.inner.frame(frame)
 
     def write(self, step: StepRecord) -> None:
         self.steps.append(step)
-        if self.inner is not None:
-            self.inner.write(step)
-
-    def close(self) -> Path | None:
-        return self.inner.close() if self.inner is not None else None
+        super().write(step)
 
 
 def scripted_episode(sim: Simulator, task: TaskSpec, *, steps: int = 4, seed: int = 0,

@@ -189,3 +189,35 @@ def test_carry_configs_share_their_fields_and_keep_their_defaults_and_keys():
                          path="primitives.fold_step")
     with pytest.raises(ConfigError, match=r"FoldStepConfig.move_speed_m_s = -1"):
         FoldStepConfig(move_speed_m_s=-1)
+
+
+class _RefusingFake(FakeSimulator):
+    """The fake whose second move is refused half-way (a path its reach check let through)."""
+
+    moves = 0
+
+    def move(self, targets, **kwargs):
+        self.moves += 1
+        if self.moves == 2:
+            raise UnreachableError("the left arm cannot follow the path within its joint limits")
+        return super().move(targets, **kwargs)
+
+
+def test_a_move_refused_half_way_lets_go_and_is_flagged():
+    for primitive, action in (
+        (Fling(), PrimitiveAction(kind=PrimitiveKind.FLING,
+                                  picks_world=np.array([[-0.1, 0.0, 0.0], [0.1, 0.0, 0.0]]))),
+        (PickPlace(), PrimitiveAction(kind=PrimitiveKind.PICK_PLACE,
+                                      picks_world=np.array([[-0.1, 0.0, 0.0]]),
+                                      places_world=np.array([[0.0, 0.1, 0.0]]))),
+    ):
+        sim = _RefusingFake()
+        sim.reset(TASK)
+        result = primitive.execute(sim, action)
+        assert not result.reachable and "joint limits" in result.info["unreachable"]
+        assert not sim._grasps  # let go
+        strict = type(primitive)(type(primitive.config)(on_unreachable=OnUnreachable.ERROR))
+        sim = _RefusingFake()
+        sim.reset(TASK)
+        with pytest.raises(UnreachableError, match="joint limits"):
+            strict.execute(sim, action)

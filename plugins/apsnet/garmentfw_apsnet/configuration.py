@@ -82,7 +82,8 @@ class APSNetConfig:
     explore: bool = False
     """Explore (training rollouts); evaluation acts greedily."""
     checkpoint: str | None = None
-    """Checkpoint folder to load the network weights from (``garmentfw train`` writes them)."""
+    """Checkpoint folder to load the network weights from (``garmentfw train`` writes
+    ``<run_dir>/checkpoints/final``), or the name of a shipped one (``cpu``)."""
     device: str = "auto"
     """Torch device: ``auto`` (CUDA when present), ``cpu`` or ``cuda``."""
     threads: int = field(default=0, metadata=at_least(0))

@@ -12,6 +12,7 @@ primitive is drawn at random and the action uniformly among its valid ones.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,6 +20,7 @@ import torch
 
 from garmentfw.camera import world_to_pixel
 from garmentfw.core import seeded_rng
+from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
 from garmentfw.spatial import (
     ActionMasks,
@@ -36,10 +38,32 @@ from garmentfw_apsnet.configuration import APSNetConfig
 from garmentfw_apsnet.modeling import build_network, on_device
 from garmentfw_apsnet.processor import APSNetProcessor
 
-__all__ = ["APSNetPolicy", "resolve_device"]
+__all__ = ["SHIPPED", "APSNetPolicy", "checkpoint_path", "resolve_device"]
 
 KIND_ORDER = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
 """Primitive of each decoder index of the network."""
+
+
+SHIPPED = Path(__file__).resolve().parent / "checkpoints"
+"""Checkpoints shipped with the package, by name (``policy.checkpoint=cpu``)."""
+
+
+def checkpoint_path(name: str) -> Path:
+    """A checkpoint folder: ``name`` itself when it exists, else a shipped checkpoint's.
+
+    Raises:
+        ConfigError: Neither exists.
+
+    """
+    path = Path(name).expanduser()
+    if path.exists():
+        return path
+    if (SHIPPED / name).is_dir():
+        return SHIPPED / name
+    shipped = sorted(p.name for p in SHIPPED.iterdir() if p.is_dir()) if SHIPPED.is_dir() else []
+    raise ConfigError(f"policy.checkpoint = {name!r} is neither a folder nor a shipped checkpoint "
+                      f"(shipped: {', '.join(shipped) or 'none'}); give the checkpoint folder "
+                      "garmentfw train wrote (<run_dir>/checkpoints/final)")
 
 
 def resolve_device(name: str) -> torch.device:
@@ -73,7 +97,7 @@ class APSNetPolicy:
         if self.config.checkpoint:
             from garmentfw.learning import load_checkpoint
 
-            state = load_checkpoint(self.config.checkpoint, load_buffer=False)
+            state = load_checkpoint(checkpoint_path(self.config.checkpoint), load_buffer=False)
             self.load_weights(state.learner.weights)
             self.env_steps = int(state.config.get("env_steps", 0)) if state.config else 0
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import torch
@@ -14,25 +12,18 @@ from garmentfw.metrics import CoverageMetric, IoUMetric
 from garmentfw.primitives import Fling, PickPlace
 from garmentfw.rewards import CIKReward
 from garmentfw.rollout import run_episode
+from garmentfw.rollout.forwarding import ForwardingSink
 from garmentfw.testing import FakeSimulator, FakeTaskSampler
-from garmentfw.types import EpisodeMeta, Frame, PrimitiveKind, StepRecord
+from garmentfw.types import EpisodeMeta, PrimitiveKind, StepRecord
 
 
-class _Collect:
+class _Collect(ForwardingSink):
     def __init__(self) -> None:
+        super().__init__(None)
         self.steps: list[StepRecord] = []
-
-    def open(self, meta: EpisodeMeta, directory: Path) -> None:
-        pass
-
-    def frame(self, frame: Frame) -> None:
-        pass
 
     def write(self, step: StepRecord) -> None:
         self.steps.append(step)
-
-    def close(self) -> None:
-        return None
 
 
 @pytest.fixture(scope="module")

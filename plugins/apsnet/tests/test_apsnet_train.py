@@ -24,7 +24,7 @@ def _train(tmp_path, name, *overrides):
 
 
 def test_a_short_run_learns_and_writes_its_checkpoints(tmp_path):
-    result, rows = _train(tmp_path, "run", "train.env_steps=96")
+    result, rows = _train(tmp_path, "run", "train.env_steps=96", "train.tensorboard=true")
     assert result["progress"]["env_steps"] >= 96 and result["progress"]["updates"] >= 40
     assert len(rows) == result["progress"]["episodes"]
     assert rows[-1]["epsilon"] < rows[0]["epsilon"] <= 1.0
@@ -36,6 +36,7 @@ def test_a_short_run_learns_and_writes_its_checkpoints(tmp_path):
     latest = load_checkpoint(tmp_path / "run" / "checkpoints" / "latest")
     assert latest.buffer is not None and len(latest.buffer) == rows[-1]["buffer_size"]
     assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "finished"
+    assert list((tmp_path / "run" / "tensorboard").glob("events.out.tfevents.*"))
 
 
 def test_a_resumed_run_continues_exactly(tmp_path):
@@ -44,7 +45,7 @@ def test_a_resumed_run_continues_exactly(tmp_path):
     _, second = _train(tmp_path, "second", "train.env_steps=48",
                        f"train.resume_from={tmp_path / 'first'}")
     def same(rows):
-        return [{k: v for k, v in row.items() if k != "wall_s"} for row in rows]
+        return [{k: v for k, v in row.items() if k not in ("wall_s", "steps_per_s")} for row in rows]
 
     assert 6 <= len(first) < len(straight)
     assert same(first + second) == same(straight)  # the same episodes, actions, losses

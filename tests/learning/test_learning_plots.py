@@ -1,0 +1,19 @@
+import json
+
+import cv2
+import pytest
+
+from garmentfw.learning.plots import plot_training
+
+
+def test_training_curves_are_drawn_from_the_log(tmp_path):
+    rows = [{"env_steps": 10 * (i + 1), "coverage_initial": 0.4, "coverage_final": 0.5 + 0.01 * i,
+             "epsilon": 0.5 ** (i / 10), **({"loss": 0.1 / (i + 1), "loss_coverage": 0.05} if i else {})}
+            for i in range(30)]
+    (tmp_path / "train_log.jsonl").write_text("\n".join(json.dumps(r) for r in rows))
+    out = plot_training(tmp_path, tmp_path / "curves.png")
+    image = cv2.imread(str(out))
+    assert image is not None and image.shape[1] > 2 * image.shape[0]  # three panels side by side
+    (tmp_path / "train_log.jsonl").write_text("")
+    with pytest.raises(ValueError, match="no episode"):
+        plot_training(tmp_path, tmp_path / "empty.png")
