@@ -105,3 +105,16 @@ def test_encoders_are_independent_networks():
     after = net(x)
     assert torch.equal(before[:, 0], after[:, 0]) and torch.equal(before[:, 2], after[:, 2])
     assert not torch.equal(before[:, 1], after[:, 1])
+
+
+def test_the_shipped_checkpoint_loads_by_name_and_a_wrong_name_says_what_is_shipped(shirt_obs):
+    from garmentfw_apsnet.policy import SHIPPED, checkpoint_path
+
+    assert checkpoint_path("cpu") == SHIPPED / "cpu"
+    trained, fresh = APSNetPolicy(APSNetConfig(checkpoint="cpu")), APSNetPolicy()
+    assert trained.env_steps == 3000
+    name = next(iter(fresh.network.state_dict()))
+    assert not torch.equal(trained.network.state_dict()[name], fresh.network.state_dict()[name])
+    assert trained.act(shirt_obs).kind in (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
+    with pytest.raises(ConfigError, match="shipped: cpu"):
+        checkpoint_path("no_such_checkpoint")
