@@ -156,6 +156,6 @@ train:
   push_every_updates: 10
   checkpoint_every_episodes: 20
   record_share: 1.0
-  resume_from: /work/runs_train/apsnet_cpu_a
+  resume_from: runs/train/apsnet_cpu_a
   learner: ''
   tensorboard: true
