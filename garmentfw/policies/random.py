@@ -2,19 +2,9 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from garmentfw.core import seeded_rng
 from garmentfw.policies.config import RandomPolicyConfig
-from garmentfw.spatial import (
-    ActionMasks,
-    NoValidActionError,
-    arms_for,
-    decode_action,
-    observation_masks,
-    pixels_to_world,
-    transform_set,
-)
+from garmentfw.spatial import ActionMasks, observation_masks, sample_valid_action, transform_set
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = ["RandomPolicy"]
@@ -62,25 +52,7 @@ class RandomPolicy:
         order = [PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE]
         if not wants_fling:
             order.reverse()
-        for kind in order:
-            valid = np.flatnonzero(masks.for_kind(kind))
-            if valid.size:
-                break
-        else:
-            raise NoValidActionError(
-                "no valid fling or pick-and-place: the garment mask is empty or out of reach"
-            )
-        flat = int(valid[self._rng.integers(valid.size)])
-        k, row, col = (int(i) for i in np.unravel_index(flat, masks.fling.shape))
-        pick_px = self.transforms.to_original(k, np.array([row, col], dtype=np.float64))
-        pick_world = pixels_to_world(observation.camera, pick_px[None])[0]
-        return decode_action(
-            self.transforms,
-            observation,
-            kind,
-            k,
-            row,
-            col,
-            arms=arms_for(kind, masks, k, row, col, pick_world, observation.arms),
+        return sample_valid_action(
+            self.transforms, observation, masks, order, self._rng,
             info={"policy": "random", "wanted_fling": bool(wants_fling)},
         )

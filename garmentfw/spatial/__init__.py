@@ -26,6 +26,7 @@ from garmentfw.spatial.masks import (
 from garmentfw.spatial.select import (
     NoValidActionError,
     arms_for,
+    sample_valid_action,
     select_action,
     value_map_to_observation,
 )
@@ -60,6 +61,7 @@ __all__ = [
     "pixels_to_world",
     "reach_map",
     "reach_maps_paper",
+    "sample_valid_action",
     "table_homography",
     "select_action",
     "shoulder_keypoints",

@@ -21,7 +21,8 @@ from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
 from garmentfw.types import ArmBase, Observation, PrimitiveAction, PrimitiveKind
 
-__all__ = ["NoValidActionError", "arms_for", "select_action", "value_map_to_observation"]
+__all__ = ["NoValidActionError", "arms_for", "sample_valid_action", "select_action",
+           "value_map_to_observation"]
 
 
 class NoValidActionError(GarmentfwError):
@@ -168,4 +169,39 @@ def select_action(
         value=float(chosen[k, row, col]),
         value_map=value_map_to_observation(transforms, k, chosen[k]),
         info=details,
+    )
+
+
+def sample_valid_action(
+    transforms: TransformSet,
+    observation: Observation,
+    masks: ActionMasks,
+    order: Sequence[PrimitiveKind],
+    rng: np.random.Generator,
+    *,
+    info: Mapping[str, Any] | None = None,
+) -> PrimitiveAction:
+    """A uniformly random valid action of the first primitive in ``order`` that has one.
+
+    One draw from ``rng`` (the flat index among that primitive's valid actions).
+
+    Raises:
+        NoValidActionError: No primitive in ``order`` has a valid action.
+
+    """
+    for kind in order:
+        valid = np.flatnonzero(masks.for_kind(kind))
+        if valid.size:
+            break
+    else:
+        raise NoValidActionError(
+            "no valid fling or pick-and-place: the garment mask is empty or out of reach"
+        )
+    flat = int(valid[rng.integers(valid.size)])
+    k, row, col = (int(i) for i in np.unravel_index(flat, masks.fling.shape))
+    pick_px = transforms.to_original(k, np.array([row, col], dtype=np.float64))
+    pick_world = pixels_to_world(observation.camera, pick_px[None])[0]
+    return decode_action(
+        transforms, observation, kind, k, row, col,
+        arms=arms_for(kind, masks, k, row, col, pick_world, observation.arms), info=info,
     )

@@ -24,11 +24,8 @@ from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
 from garmentfw.spatial import (
     ActionMasks,
-    NoValidActionError,
-    arms_for,
-    decode_action,
     observation_masks,
-    pixels_to_world,
+    sample_valid_action,
     select_action,
     shoulder_keypoints,
     transform_set,
@@ -157,17 +154,5 @@ class APSNetPolicy:
                  info: dict[str, Any]) -> PrimitiveAction:
         """A random primitive (the other when it has no valid action), a uniform valid action."""
         order = list(KIND_ORDER) if self._rng.random() < 0.5 else list(reversed(KIND_ORDER))
-        for kind in order:
-            valid = np.flatnonzero(masks.for_kind(kind))
-            if valid.size:
-                break
-        else:
-            raise NoValidActionError("no valid fling or pick-and-place: the garment mask is empty "
-                                     "or out of the arms' reach")
-        k, row, col = (int(i) for i in np.unravel_index(int(valid[self._rng.integers(valid.size)]),
-                                                        masks.fling.shape))
-        pick_px = self.transforms.to_original(k, np.array([row, col], dtype=np.float64))
-        pick_world = pixels_to_world(observation.camera, pick_px[None])[0]
-        return decode_action(self.transforms, observation, kind, k, row, col,
-                             arms=arms_for(kind, masks, k, row, col, pick_world, observation.arms),
-                             info={**info, "explored": True})
+        return sample_valid_action(self.transforms, observation, masks, order, self._rng,
+                                   info={**info, "explored": True})
