@@ -191,6 +191,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     log = _Log(run_dir, settings.tensorboard)
     weights = pushed if settings.resume_from and pushed else learner.policy_weights()
     next_index, in_flight_steps = progress.episodes, 0
+    written_at: int | None = None  # episodes done at the last full checkpoint of this run
     started, first_step = time.perf_counter(), progress.env_steps
     last: dict[str, float] = {}
 
@@ -253,10 +254,12 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                                 refresh=False)
                 if progress.episodes % settings.checkpoint_every_episodes == 0:
                     checkpoint(LATEST, full=True)
+                    written_at = progress.episodes
                 while (rollouts.pending() < rollouts.slots
                        and progress.env_steps + in_flight_steps < settings.env_steps):
                     submit()
-        checkpoint(LATEST, full=True)
+        if written_at != progress.episodes:  # not written after the last episode already
+            checkpoint(LATEST, full=True)
         checkpoint(FINAL, full=False)
     finally:
         log.close()
