@@ -19,11 +19,16 @@ __all__ = [
     "NEXT_DONE",
     "NEXT_REACHABLE",
     "NEXT_REWARD",
+    "NEXT_REWARD_TERMS",
     "NEXT_SUCCESS",
     "NEXT_TERMINATED",
     "NEXT_TRUNCATED",
+    "OBS_CAMERA_INTRINSICS",
+    "OBS_CAMERA_POSE",
+    "OBS_DECISION",
     "OBS_DEPTH",
     "OBS_IMAGE_TOP",
+    "OBS_MASK",
     "OBS_STATE",
     "PRIMITIVE_CODES",
     "RECORDING_PROFILE",
@@ -115,12 +120,24 @@ OBS_DEPTH: Final = "observation.depth"
 """(H, W, 1) depth image in LeRobot's depth convention (``info.is_depth_map``): float32 metres,
 stored losslessly (raw TIFF); ``LeRobotDataset`` returns (1, H, W) float32 millimetres by default,
 metres with ``depth_output_unit="m"``."""
+OBS_MASK: Final = "observation.mask"
+"""(H, W) bool garment mask of the observation acted on (a numeric feature, loaded exactly)."""
+OBS_CAMERA_INTRINSICS: Final = "observation.camera.intrinsics"
+"""(9,) float32 pinhole intrinsics K of the observation's camera, row-major 3x3, pixels."""
+OBS_CAMERA_POSE: Final = "observation.camera.world_from_camera"
+"""(16,) float32 pose of the observation's camera in the world, row-major 4x4, metres."""
+OBS_DECISION: Final = "observation.decision"
+"""(1,) bool, true on the frame of the observation the policy acted on, false on the dense
+frames that follow it."""
 OBS_STATE: Final = "observation.state"
 """float32 joint angles of every arm in sorted arm-name order, radians."""
 ACTION: Final = "action"
 """float32 primitive action vector, layout :data:`ACTION_NAMES`."""
 NEXT_REWARD: Final = "next.reward"
 """(1,) float32 reward of the step."""
+NEXT_REWARD_TERMS: Final = "next.reward_terms"
+"""(T,) float32 numeric raw reward terms of the step, in the sorted order of the feature's
+``names`` (fixed by the dataset's first step; ``["none"]`` and a 0 when it has none)."""
 NEXT_DONE: Final = "next.done"
 """(1,) bool, the episode ends after this frame: ``next.terminated or next.truncated``."""
 NEXT_TERMINATED: Final = "next.terminated"

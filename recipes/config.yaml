@@ -4,7 +4,7 @@ defaults:
   - garmentfw_run_schema
   - sim: sapien_cloth
   - task: crumpled
-  - policy: scripted
+  - policy: apsnet_cpu
   - reward: cik
   - recorder: mcap
   - primitive@primitives.fling: fling

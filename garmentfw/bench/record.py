@@ -108,7 +108,7 @@ def _peer(files: list[Path], root: Path) -> tuple[float, int]:
     from garmentfw.record import read_episode
 
     episodes = [read_episode(path, frames=False) for path in files]
-    layout = layout_of(episodes[0].steps[0].before)
+    layout = layout_of(episodes[0].steps[0])
     frames = [list(episode_frames(e.meta, e.steps, layout)) for e in episodes]
     del episodes
     gc.collect()

@@ -31,6 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--recipe", default=DEFAULT_RECIPE,
                         help="whole recipe to start from (default: the default recipe)")
+    parser.add_argument("-m", "--multirun", action="store_true",
+                        help="sweep over comma-separated values (one training run each)")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides KEY=VALUE")
     parser.set_defaults(func=_train)
 
@@ -54,5 +56,5 @@ def _train(args: argparse.Namespace) -> int:
         print(f"run directory: {run_dir} ({done['env_steps']} env steps, {done['updates']} "
               f"updates; checkpoint {result['checkpoint']})")
 
-    check_before_running(args.recipe, overrides)
-    return hydra_job(args.recipe, overrides, job, prog="garmentfw train")
+    check_before_running(args.recipe, overrides, multirun=args.multirun)
+    return hydra_job(args.recipe, overrides, job, multirun=args.multirun, prog="garmentfw train")

@@ -24,8 +24,8 @@ class SuccessConfig:
 class TrainConfig:
     """How ``garmentfw train`` trains the recipe's policy (docs/learning.md)."""
 
-    env_steps: int = field(default=100_000, metadata=at_least(1, "steps"))
-    """Environment steps (decisions) to collect in all."""
+    env_steps: int = field(default=100_000, metadata=at_least(0, "steps"))
+    """Environment steps (decisions) to collect in all (0: train on ``data`` only)."""
     batch_size: int = field(default=32, metadata=at_least(1))
     """Transitions per learner update."""
     updates_per_step: float = field(default=1.0, metadata=positive())
@@ -42,6 +42,15 @@ class TrainConfig:
     """Episodes between checkpoints (and one at the end)."""
     record_share: float = field(default=1.0, metadata=between(0, 1))
     """Share of the training episodes the recorder keeps (1: all; a training run is a dataset)."""
+    data: list[str] = field(default_factory=list)
+    """Recorded runs (MCAP run directories, folders or files) whose steps fill the replay buffer
+    before the first rollout; actions not chosen on the policy's transform set are encoded onto
+    it (:mod:`garmentfw.learning.offline`)."""
+    data_max_error_px: float = field(default=3.0, metadata=positive("px"))
+    """A recorded action is kept when its nearest action of the transform set lies within this
+    many observation pixels of it (3 px: about 3.5 cm on the stored 128 x 128 camera)."""
+    offline_updates: int = field(default=0, metadata=at_least(0))
+    """Learner updates on the ``data`` alone before the first rollout."""
     resume_from: str = ""
     """A checkpoint folder, or a training run directory (its latest checkpoint), to continue."""
     learner: str = ""

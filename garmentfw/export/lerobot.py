@@ -59,7 +59,7 @@ class DatasetBuilder:
         if not steps:
             return 0
         if self._dataset is None:
-            self.layout = layout_of(steps[0].before, use_videos=self.use_videos)
+            self.layout = layout_of(steps[0], use_videos=self.use_videos)
             self._dataset = self._create(self.layout)
         assert self.layout is not None
         count = 0

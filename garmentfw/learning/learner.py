@@ -19,8 +19,9 @@ if TYPE_CHECKING:
     import torch
 
     from garmentfw.learning.transitions import Batch
+    from garmentfw.spatial import TransformSet
 
-__all__ = ["Learner", "LearnerState"]
+__all__ = ["Learner", "LearnerState", "SpatialLearner"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,3 +55,11 @@ class Learner(Protocol):
     def policy_weights(self) -> Mapping[str, torch.Tensor]:
         """The weights a rollout worker's policy needs (CPU tensors; a subset of the state)."""
         ...
+
+
+@runtime_checkable
+class SpatialLearner(Learner, Protocol):
+    """A learner of a spatial-action-map policy: recorded actions are encoded on its transforms."""
+
+    transforms: TransformSet
+    """The transform set its policy chooses actions on (offline data, ``train.data``)."""

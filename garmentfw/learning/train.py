@@ -36,7 +36,7 @@ from garmentfw.config.schema import TrainConfig
 from garmentfw.core import TaskSampler, TaskSet, seeded_rng
 from garmentfw.errors import ConfigError
 from garmentfw.learning.buffer import ReplayBuffer
-from garmentfw.learning.learner import Learner, LearnerState
+from garmentfw.learning.learner import Learner, LearnerState, SpatialLearner
 from garmentfw.learning.rollouts import EpisodeOutcome, Job, LocalRollouts, RayRollouts
 from garmentfw.learning.schedule import EpsilonSchedule
 from garmentfw.registry import ComponentKind
@@ -64,6 +64,8 @@ class Progress:
     """Episodes finished (the next episode's index)."""
     since_push: int = 0
     """Updates since the workers last got weights."""
+    offline_updates: int = 0
+    """Updates made on ``train.data`` alone before the first rollout (part of ``updates``)."""
 
 
 def latest_checkpoint(path: str | Path) -> Path:
@@ -89,6 +91,29 @@ def _learner(settings: TrainConfig, policy_node: Mapping[str, Any]) -> Learner:
         return build(ComponentKind.LEARNER, node)
     except ConfigError as error:
         raise ConfigError(f"no learner for policy '{policy_node.get('name')}': {error}") from None
+
+
+def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
+               rng: np.random.Generator, progress: Progress) -> dict[str, Any]:
+    """Fill the buffer from ``train.data`` and make the offline updates; returns the log row."""
+    if not settings.data:
+        return {}
+    from garmentfw.learning.offline import load_offline
+
+    transforms = learner.transforms if isinstance(learner, SpatialLearner) else None
+    data = load_offline(settings.data, transforms, max_error_px=settings.data_max_error_px)
+    if len(data.transitions) > buffer.capacity:
+        raise ConfigError(
+            f"train.data holds {len(data.transitions)} transitions, more than "
+            f"train.buffer_capacity={buffer.capacity}; raise the capacity or give fewer runs")
+    buffer.extend(data.transitions)
+    losses = []
+    for _ in tqdm(range(settings.offline_updates), desc="offline", unit="update", disable=None):
+        losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
+        progress.updates += 1
+        progress.offline_updates += 1
+        progress.since_push += 1
+    return {**data.summary(), **_mean(losses)}
 
 
 def _task(sampler: TaskSampler, seed: int, index: int) -> TaskSpec:
@@ -181,14 +206,20 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         progress = Progress(**saved.config["progress"])
         pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
                   if k.startswith(PUSHED)}
+    offline = {} if settings.resume_from else _load_data(settings, learner, buffer, rng, progress)
     schedule = EpsilonSchedule(start=float(policy_node.get("epsilon_start", 1.0)),
                                half_life_steps=float(policy_node.get("epsilon_half_life_steps", 5000)),
                                floor=float(policy_node.get("epsilon_floor", 0.0)))
-    rollouts: LocalRollouts | RayRollouts = (
-        RayRollouts(rollout_config, run_dir, settings.record_share, workers, address=address)
-        if workers > 1 else LocalRollouts(rollout_config, run_dir, settings.record_share))
+    rollouts: LocalRollouts | RayRollouts | None = None
+    if progress.env_steps < settings.env_steps:
+        rollouts = (RayRollouts(rollout_config, run_dir, settings.record_share, workers, address=address)
+                    if workers > 1 else LocalRollouts(rollout_config, run_dir, settings.record_share))
     max_steps = int(resolved.get("max_steps", 10))
     log = _Log(run_dir, settings.tensorboard)
+    if offline:
+        log.write({"env_steps": 0, "updates": progress.updates, "phase": "offline",
+                   "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
+                   **offline})
     weights = pushed if settings.resume_from and pushed else learner.policy_weights()
     next_index, in_flight_steps = progress.episodes, 0
     written_at: int | None = None  # episodes done at the last full checkpoint of this run
@@ -210,6 +241,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
 
     def submit() -> None:
         nonlocal next_index, in_flight_steps
+        assert rollouts is not None
         job = Job(index=next_index, task=_task(sampler, seed, next_index), seed=seed,
                   env_steps=progress.env_steps)
         rollouts.submit(job, weights)
@@ -217,11 +249,12 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         in_flight_steps += max_steps
 
     try:
-        while rollouts.pending() < rollouts.slots and progress.env_steps + in_flight_steps < settings.env_steps:
+        while (rollouts is not None and rollouts.pending() < rollouts.slots
+               and progress.env_steps + in_flight_steps < settings.env_steps):
             submit()
         with tqdm(total=settings.env_steps, initial=progress.env_steps, unit="step",
                   desc="train", disable=None) as bar:
-            while rollouts.pending():
+            while rollouts is not None and rollouts.pending():
                 outcome: EpisodeOutcome = rollouts.next()
                 in_flight_steps -= max_steps
                 buffer.extend(outcome.transitions)
@@ -229,7 +262,8 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                 progress.episodes += 1
                 losses = []
                 if len(buffer) >= max(settings.warmup_steps, settings.batch_size):
-                    due = math.floor(progress.env_steps * settings.updates_per_step) - progress.updates
+                    online = progress.updates - progress.offline_updates
+                    due = math.floor(progress.env_steps * settings.updates_per_step) - online
                     for _ in range(max(0, due)):
                         losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
                         progress.updates += 1
@@ -263,6 +297,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         checkpoint(FINAL, full=False)
     finally:
         log.close()
-        rollouts.close()
+        if rollouts is not None:
+            rollouts.close()
     return {"progress": progress.__dict__, "losses": last,
             "checkpoint": str(run_dir / "checkpoints" / FINAL)}

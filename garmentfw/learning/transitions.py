@@ -138,14 +138,19 @@ class Transition:
         object.__setattr__(self, "reward_terms", MappingProxyType(_numeric_terms(self.reward_terms)))
 
     @classmethod
-    def from_step(cls, step: StepRecord) -> Transition:
+    def from_step(cls, step: StepRecord, *,
+                  choice: tuple[int, int, int] | None = None) -> Transition:
         """The transition of an episode step (its ``before`` images, choice, terms and flags).
 
+        ``choice`` ``(k, row, col)`` replaces the action's own transformed pixel (an action
+        encoded on the learner's transform set, :func:`garmentfw.spatial.encode_action`).
+
         Raises:
-            NotATrainingStepError: The action has no spatial choice, or no transformed pixel.
+            NotATrainingStepError: No ``choice``, and the action has no spatial choice or no
+                transformed pixel.
 
         """
-        k, row, col = _transformed_pixel(step)
+        k, row, col = choice if choice is not None else _transformed_pixel(step)
         before = step.before
         return cls(
             episode_id=step.episode_id, step_index=step.index, rgb=before.rgb, depth=before.depth,

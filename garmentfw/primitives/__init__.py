@@ -14,7 +14,7 @@ from garmentfw.primitives.config import (
     OnUnreachable,
     PickPlaceConfig,
 )
-from garmentfw.primitives.fling import Fling, fling_waypoints
+from garmentfw.primitives.fling import Fling, fling_plan, fling_waypoints
 from garmentfw.primitives.pick_place import FoldStep, PickPlace
 from garmentfw.primitives.protocols import PrivilegedGrasp, ReachabilityAware, TautnessSensor
 
@@ -30,5 +30,6 @@ __all__ = [
     "PrivilegedGrasp",
     "ReachabilityAware",
     "TautnessSensor",
+    "fling_plan",
     "fling_waypoints",
 ]

@@ -28,7 +28,10 @@ from garmentfw.primitives._motion import (
 from garmentfw.primitives.config import FlingConfig
 from garmentfw.types import PrimitiveAction, PrimitiveKind, PrimitiveResult
 
-__all__ = ["Fling", "fling_waypoints"]
+__all__ = ["RISE_M", "Fling", "fling_plan", "fling_waypoints"]
+
+RISE_M = 0.1
+"""Height the pickers first rise straight up from the grasp, metres."""
 
 
 def fling_waypoints(config: FlingConfig, width_m: float, forward_m: float,
@@ -39,6 +42,25 @@ def fling_waypoints(config: FlingConfig, width_m: float, forward_m: float,
     h_l, h_p = config.lift_height_m, config.place_height_m
     path = [(0.0, h_l), (forward_m, h_l), (forward_m - backward_m, h_l), (forward_m, h_p)]
     return [(np.array([cx - half, cy + y, z]), np.array([cx + half, cy + y, z])) for y, z in path]
+
+
+def fling_plan(config: FlingConfig, p_left: np.ndarray,
+               p_right: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The (K, 3) paths, metres, each picker must be able to follow before a fling starts.
+
+    Grasp, rise :data:`RISE_M`, go to the lift point above the fling centre, then the swing of
+    the widest stretch (``max_width_m``) with the forward and backward distances a hang of
+    ``lift_height_m`` would give. The swing actually flown is checked again after the stretch.
+    """
+    c = config
+    width = min(float(np.linalg.norm(p_right[:2] - p_left[:2])), c.max_width_m)
+    f_guess = c.forward_m if c.forward_m is not None else c.amplitude_factor * c.lift_height_m
+    b_guess = c.backward_m if c.backward_m is not None else c.backward_factor * f_guess
+    worst = fling_waypoints(c, c.max_width_m, f_guess, b_guess)
+    lift = fling_waypoints(c, width, 0.0, 0.0)[0]
+    rise = np.array([0.0, 0.0, RISE_M])
+    return (np.stack([p_left, p_left + rise, lift[0], *(w[0] for w in worst)]),
+            np.stack([p_right, p_right + rise, lift[1], *(w[1] for w in worst)]))
 
 
 class Fling:
@@ -77,13 +99,9 @@ class Fling:
         left, right = arms[first], arms[1 - first]
         p_left, p_right = picks[first], picks[1 - first]
         width = min(float(np.linalg.norm(p_right[:2] - p_left[:2])), c.max_width_m)
-        f_guess = c.forward_m if c.forward_m is not None else c.amplitude_factor * c.lift_height_m
-        b_guess = c.backward_m if c.backward_m is not None else c.backward_factor * f_guess
-        worst = fling_waypoints(c, c.max_width_m, f_guess, b_guess)
         lift = fling_waypoints(c, width, 0.0, 0.0)[0]
-        rise = np.array([0.0, 0.0, 0.1])
-        plan = {left: np.stack([p_left, p_left + rise, lift[0], *(w[0] for w in worst)]),
-                right: np.stack([p_right, p_right + rise, lift[1], *(w[1] for w in worst)])}
+        rise = np.array([0.0, 0.0, RISE_M])
+        plan = dict(zip((left, right), fling_plan(c, p_left, p_right), strict=True))
         if not check_reach(sim, plan, c.on_unreachable, "fling"):
             return unreachable_result(sim, log, "fling path")
         counts = grasp(sim, action, arms, {left: p_left, right: p_right})

@@ -6,8 +6,10 @@ NumPy only at import; torch is loaded by the functions that take tensors.
 """
 
 from garmentfw.spatial.actions import (
+    EncodedAction,
     action_offsets_px,
     decode_action,
+    encode_action,
     fling_arms,
     nearest_arm,
     pixels_to_world,
@@ -40,6 +42,8 @@ from garmentfw.spatial.warp import (
 )
 
 __all__ = [
+    "EncodedAction",
+    "encode_action",
     "AOM_THRESHOLD_PX",
     "PRESETS",
     "ActionMasks",

@@ -18,11 +18,12 @@ where the simulator reports them.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from garmentfw.camera import pixel_to_world
+from garmentfw.camera import pixel_to_world, world_to_pixel
 from garmentfw.errors import GarmentfwError
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
@@ -36,8 +37,10 @@ from garmentfw.types import (
 )
 
 __all__ = [
+    "EncodedAction",
     "action_offsets_px",
     "decode_action",
+    "encode_action",
     "fling_arms",
     "nearest_arm",
     "pixels_to_world",
@@ -185,3 +188,69 @@ def decode_action(
         choice=choice,
         info=details,
     )
+
+
+@dataclass(frozen=True)
+class EncodedAction:
+    """The action of a transform set nearest to a given action (:func:`encode_action`)."""
+
+    transform_index: int
+    """Transform ``k``."""
+    pixel: tuple[int, int]
+    """(row, col) in transformed image ``k``, pixels."""
+    error_px: float
+    """Largest distance between a point of the given action and the same point decoded from
+    ``(k, row, col)``, observation pixels."""
+
+
+def encode_action(transforms: TransformSet, action: PrimitiveAction,
+                  camera: CameraModel | None = None) -> EncodedAction:
+    """The ``(k, row, col)`` of ``transforms`` whose decoded points lie nearest the action's.
+
+    The inverse of :func:`decode_action`, for actions not chosen on this transform set (a
+    scripted policy, another policy's transform set, a human demonstration): every transform
+    is tried (flings only those :attr:`TransformSet.fling_allowed`, with either grasp first),
+    the pixel is the rounded least-squares fit, and the transform with the smallest largest
+    point error wins. Pixels are the action's ``picks_pixel`` / ``places_pixel``, else its
+    world points projected through ``camera``.
+
+    Raises:
+        ValueError: Not a fling or a pick-and-place, or no pixels and no camera.
+
+    """
+    points = _action_pixels(action, camera)
+    offsets = action_offsets_px(transforms, action.kind)
+    candidates = [points, points[::-1]] if action.kind is PrimitiveKind.FLING else [points]
+    allowed = (transforms.fling_allowed if action.kind is PrimitiveKind.FLING
+               else np.ones(len(transforms), bool))
+    height, width = transforms.image_size
+    best = EncodedAction(0, (0, 0), np.inf)
+    for k in np.flatnonzero(allowed):
+        for target in candidates:
+            centre = np.rint((transforms.to_transformed(int(k), target) - offsets).mean(0))
+            centre = np.clip(centre, 0, [height - 1, width - 1])
+            decoded = transforms.to_original(int(k), centre + offsets)
+            error = float(np.linalg.norm(decoded - target, axis=1).max())
+            if error < best.error_px:
+                best = EncodedAction(int(k), (int(centre[0]), int(centre[1])), error)
+    return best
+
+
+def _action_pixels(action: PrimitiveAction, camera: CameraModel | None) -> np.ndarray:
+    """(2, 2) observation pixels of a fling's grasps, or of a pick-and-place's pick and place."""
+    if action.kind not in (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE):
+        raise ValueError(f"spatial action maps encode fling and pick_place, not {action.kind}")
+    pixels = [action.picks_pixel, action.places_pixel]
+    worlds = [action.picks_world, action.places_world]
+    parts = []
+    for pixel, world in zip(pixels, worlds, strict=True):
+        if pixel is not None:
+            parts.append(np.asarray(pixel, np.float64).reshape(-1, 2))
+        elif world is not None:
+            if camera is None:
+                raise ValueError("the action has no pixels; give the camera to project its points")
+            parts.append(world_to_pixel(camera, np.asarray(world, np.float64)).reshape(-1, 2))
+    points = np.concatenate(parts) if parts else np.zeros((0, 2))
+    if points.shape != (2, 2):
+        raise ValueError(f"a {action.kind} encodes from 2 points, the action has {len(points)}")
+    return points

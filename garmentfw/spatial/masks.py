@@ -24,6 +24,7 @@ scratch (the oracle of the tests and the peer of ``garmentfw bench masks``).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -92,6 +93,14 @@ class ActionMasks:
         if kind is PrimitiveKind.PICK_PLACE:
             return self.pick_place
         raise ValueError(f"no spatial action mask for {kind}")
+
+    def excluding(self, kind: PrimitiveKind, index: tuple[int, int, int]) -> ActionMasks:
+        """These masks with one action, ``(transform, row, col)`` of ``kind``, made invalid."""
+        mask = self.for_kind(kind).copy()
+        mask[index] = False
+        if kind is PrimitiveKind.FLING:
+            return dataclasses.replace(self, fling=mask)
+        return dataclasses.replace(self, pick_place=mask)
 
 
 def paper_reach_radius_px(image_size: int, reach_m: float, *, table_width_m: float) -> int:

@@ -20,11 +20,16 @@ from garmentfw.keys import (
     NEXT_DONE,
     NEXT_REACHABLE,
     NEXT_REWARD,
+    NEXT_REWARD_TERMS,
     NEXT_SUCCESS,
     NEXT_TERMINATED,
     NEXT_TRUNCATED,
+    OBS_CAMERA_INTRINSICS,
+    OBS_CAMERA_POSE,
+    OBS_DECISION,
     OBS_DEPTH,
     OBS_IMAGE_TOP,
+    OBS_MASK,
     OBS_STATE,
 )
 from garmentfw.record.reader import read_episode
@@ -33,6 +38,15 @@ from garmentfw.testing.episodes import demo_episode
 from garmentfw.types import PrimitiveAction, PrimitiveKind, SpatialChoice
 
 REPO = "garmentfw/test_demo"
+TERMS = ["coverage", "coverage_before", "delta_coverage"]  # CoverageReward's, sorted
+FEATURES = {  # feature -> (dtype, shape) of a 128 px dataset of two UR5 arms
+    OBS_IMAGE_TOP: ("image", [128, 128, 3]), OBS_DEPTH: ("image", [128, 128, 1]),
+    OBS_MASK: ("bool", [128, 128]), OBS_CAMERA_INTRINSICS: ("float32", [9]),
+    OBS_CAMERA_POSE: ("float32", [16]), OBS_DECISION: ("bool", [1]), OBS_STATE: ("float32", [12]),
+    ACTION: ("float32", [26]), NEXT_REWARD: ("float32", [1]), NEXT_REWARD_TERMS: ("float32", [3]),
+    **{key: ("bool", [1]) for key in (NEXT_DONE, NEXT_TERMINATED, NEXT_TRUNCATED, NEXT_REACHABLE,
+                                      NEXT_SUCCESS)},
+}
 
 
 @pytest.fixture(autouse=True)
@@ -89,6 +103,9 @@ def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, c
     assert (info["codebase_version"], info["fps"], info["total_episodes"],
             info["total_frames"]) == ("v3.0", 1, 2, 7)
     assert info["features"][ACTION]["names"] == ACTION_NAMES
+    ours = {key: (f["dtype"], f["shape"]) for key, f in info["features"].items() if key in FEATURES}
+    assert ours == FEATURES
+    assert info["features"][NEXT_REWARD_TERMS]["names"] == TERMS
     assert info["features"][OBS_DEPTH]["dtype"] == "image"
     assert info["features"][OBS_DEPTH]["info"] == {"is_depth_map": True, "depth_unit": "m"}
     assert [p.name for p in tmp_path.glob(".*")] == []  # no partial folder left
@@ -108,6 +125,16 @@ def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, c
             assert np.array_equal(depth[0], step.before.depth)  # metres, bit for bit
             depth_mm = millimetres[index][OBS_DEPTH].numpy()[0]
             assert np.abs(depth_mm - 1000.0 * step.before.depth).max() < 1e-3
+            assert np.array_equal(item[OBS_MASK].numpy(), step.before.mask)  # exactly
+            assert item[OBS_MASK].numpy().dtype == bool
+            camera = step.before.camera
+            assert np.array_equal(item[OBS_CAMERA_INTRINSICS].numpy(),
+                                  camera.intrinsics.astype(np.float32).ravel())
+            assert np.array_equal(item[OBS_CAMERA_POSE].numpy(),
+                                  camera.world_from_camera.astype(np.float32).ravel())
+            assert np.array_equal(item[NEXT_REWARD_TERMS].numpy(),
+                                  np.array([step.reward_terms[n] for n in TERMS], np.float32))
+            assert _flag(item, OBS_DECISION)  # one frame per primitive: all decisions
             assert np.array_equal(item[OBS_STATE].numpy(), np.zeros(12, np.float32))
             assert np.array_equal(item[ACTION].numpy(), action_vector(step.action))
             assert float(item[NEXT_REWARD]) == np.float32(step.reward)
@@ -187,6 +214,15 @@ def test_dense_frames_and_videos(tmp_path):
     assert rewards[3] == pytest.approx(steps[0].reward)
     assert [_flag(dataset[i], NEXT_DONE) for i in range(8)] == [False] * 7 + [True]
     assert [_flag(dataset[i], NEXT_TRUNCATED) for i in range(8)] == [False] * 7 + [True]
+    assert [_flag(dataset[i], OBS_DECISION) for i in range(8)] == [True, False, False, False] * 2
+    for i, step in ((3, steps[0]), (7, steps[1])):  # the terms on the primitive's last frame
+        assert np.array_equal(dataset[i][NEXT_REWARD_TERMS].numpy(),
+                              np.array([step.reward_terms[n] for n in TERMS], np.float32))
+    assert not dataset[5][NEXT_REWARD_TERMS].numpy().any()  # and 0 on its earlier frames
+    for i, step in ((1, steps[0]), (6, steps[1])):  # dense frames: the decision's mask and camera
+        assert np.array_equal(dataset[i][OBS_MASK].numpy(), step.before.mask)
+        assert np.array_equal(dataset[i][OBS_CAMERA_POSE].numpy(),
+                              step.before.camera.world_from_camera.astype(np.float32).ravel())
     # the unreachable first primitive: every one of its frames says so
     assert [_flag(dataset[i], NEXT_REACHABLE) for i in range(8)] == [False] * 4 + [True] * 4
     info_depth = info["features"][OBS_DEPTH]
@@ -219,10 +255,35 @@ def test_lerobot_recorder_writes_the_dataset_during_the_run(tmp_path):
 
 
 def test_layout_of_a_robot_without_joint_angles():
-    observation = demo_episode(steps=1, dense=False).steps[0].before
-    layout = layout_of(dataclasses.replace(observation, joint_positions={}))
+    step = demo_episode(steps=1, dense=False).steps[0]
+    bare = dataclasses.replace(step.before, joint_positions={})
+    layout = layout_of(dataclasses.replace(step, before=bare))
     assert layout.features()[OBS_STATE]["shape"] == (1,)
-    full = layout_of(observation)
+    full = layout_of(step)
     assert full.features()[OBS_STATE]["names"][:2] == ["left.joint_0.rad", "left.joint_1.rad"]
     with pytest.raises(RecordingError, match="has 3 joints"):
         full.state({"left": np.zeros(3), "right": np.zeros(6)})
+
+
+def test_reward_terms_are_fixed_by_the_first_step(tmp_path):
+    steps = demo_episode(steps=2, dense=False).steps
+    layout = layout_of(steps[0])
+    assert layout.term_names == tuple(TERMS)
+    assert layout.features()[NEXT_REWARD_TERMS]["names"] == TERMS
+    assert np.array_equal(layout.terms(dataclasses.replace(steps[0], reward_terms={
+        "delta_coverage": 0.25, "coverage": 1.0, "coverage_before": 0.75, "note": "text"})),
+        np.array([1.0, 0.75, 0.25], np.float32))  # sorted names; a non-numeric term is no term
+    other = dataclasses.replace(steps[1], reward_terms={"r_c": 0.5})
+    with pytest.raises(RecordingError, match=r"reward terms \['r_c'\].*separate datasets") as e:
+        layout.terms(other)
+    assert "\n" not in str(e.value)
+    none = layout_of(dataclasses.replace(steps[0], reward_terms={}))
+    spec = none.features()[NEXT_REWARD_TERMS]
+    assert (spec["shape"], spec["names"]) == ((1,), ["none"])
+    assert np.array_equal(none.terms(dataclasses.replace(steps[0], reward_terms={})), np.zeros(1))
+    builder = DatasetBuilder(tmp_path / REPO, REPO)
+    episode = demo_episode(steps=2, dense=False)
+    with pytest.raises(RecordingError, match="separate datasets"):
+        builder.add_episode(episode.meta, (episode.steps[0], other))
+    builder.abort()
+    assert not (tmp_path / "garmentfw").exists()

@@ -14,8 +14,11 @@ caches filled, the kernels chosen):
 - ``decision_ms_paper_preset``: one decision of the ``paper`` preset on ``paper_device`` (CUDA
   when present; on this CPU about half a minute, ``--no-paper`` skips it);
 - ``update_ms``: one learner step of the cpu preset on a batch of 32 stored transitions;
-- ``env_steps_per_h``: environment steps per hour with two rollout workers (null: measured by
-  ``garmentfw train`` once the workers exist).
+- ``env_steps_per_h``: environment steps per hour of ``--rollout-workers`` Ray rollout workers
+  (default 2) running ``--rollout-episodes`` training episodes (default 4, 10 steps each) of
+  ``recipes/train/apsnet_cpu.yaml`` on the SAPIEN simulator with the shipped ``cpu`` weights,
+  greedy, not recorded; timed from the first submitted episode (worker start-up included), so
+  a short measurement reads low. ``--rollout-episodes 0`` skips it (null).
 """
 
 from __future__ import annotations
@@ -23,8 +26,10 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -123,7 +128,46 @@ def _update_ms(rounds: int) -> float:
     return ms
 
 
-def measure(*, rounds: int = 5, paper: bool = True) -> dict[str, Any]:
+def env_steps_per_h(episodes: int, workers: int) -> float:
+    """Environment steps per hour of ``workers`` Ray rollout workers over ``episodes`` episodes."""
+    from omegaconf import OmegaConf
+
+    from garmentfw.config import build
+    from garmentfw.config.recipes import compose_recipe
+    from garmentfw.core import seeded_rng
+    from garmentfw.learning.rollouts import Job, LocalRollouts, RayRollouts
+    from garmentfw.registry import ComponentKind
+
+    cfg = compose_recipe("config", ["+train=apsnet_cpu", "recorder=none", "policy.checkpoint=cpu",
+                                    f"num_workers={workers}"])
+    resolved = {str(k): v for k, v in dict(OmegaConf.to_container(cfg, resolve=True)).items()}  # type: ignore[arg-type]
+    resolved["policy"] = {**resolved["policy"], "explore": True}
+    sampler = build(ComponentKind.TASK_SAMPLER, cfg.task)
+    weights = APSNetPolicy(APSNetConfig(preset="cpu", checkpoint="cpu")).network.state_dict()
+    with tempfile.TemporaryDirectory(prefix="garmentfw-bench-") as folder:
+        rollouts = (RayRollouts(resolved, Path(folder), 0.0, workers) if workers > 1
+                    else LocalRollouts(resolved, Path(folder), 0.0))
+        def submit(index: int) -> None:  # greedy: past the exploration schedule
+            rollouts.submit(Job(index=index, task=sampler.sample(seeded_rng(0, index)), seed=0,
+                                env_steps=10**9), weights)
+
+        try:
+            started, steps, submitted = time.perf_counter(), 0, 0
+            while submitted < min(episodes, rollouts.slots):
+                submit(submitted)
+                submitted += 1
+            while rollouts.pending():
+                steps += len(rollouts.next().transitions)
+                if submitted < episodes:
+                    submit(submitted)
+                    submitted += 1
+            return steps / (time.perf_counter() - started) * 3600.0
+        finally:
+            rollouts.close()
+
+
+def measure(*, rounds: int = 5, paper: bool = True, rollout_episodes: int = 4,
+            rollout_workers: int = 2) -> dict[str, Any]:
     """The benchmark's fields (see the module docstring)."""
     observation = garment_observation("long_sleeve", rotation_rad=0.4, shift_m=(0.05, 0.02))
     policy = APSNetPolicy(APSNetConfig(preset="cpu"))
@@ -141,7 +185,9 @@ def measure(*, rounds: int = 5, paper: bool = True) -> dict[str, Any]:
         "decision_ms_paper_preset": None,
         "paper_device": None,
         "update_ms": _update_ms(rounds),
-        "env_steps_per_h": None,
+        "env_steps_per_h": (env_steps_per_h(rollout_episodes, rollout_workers)
+                            if rollout_episodes else None),
+        "rollout_workers": rollout_workers if rollout_episodes else None,
         "threads": torch.get_num_threads(),
     }
     if paper:
@@ -159,8 +205,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--rounds", type=int, default=5, help="timed repetitions (median)")
     parser.add_argument("--no-paper", action="store_true", help="skip the paper-size preset")
+    parser.add_argument("--rollout-episodes", type=int, default=4,
+                        help="episodes timed for env_steps_per_h (0 skips it)")
+    parser.add_argument("--rollout-workers", type=int, default=2, help="rollout workers for it")
     args = parser.parse_args(argv)
-    result = measure(rounds=max(1, args.rounds), paper=not args.no_paper)
+    result = measure(rounds=max(1, args.rounds), paper=not args.no_paper,
+                     rollout_episodes=max(0, args.rollout_episodes),
+                     rollout_workers=max(1, args.rollout_workers))
     if args.json:
         print(json.dumps(result))
         return 0

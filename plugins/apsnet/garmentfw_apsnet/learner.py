@@ -47,7 +47,9 @@ class APSNetLearner:
     def __init__(self, config: APSNetConfig | None = None) -> None:
         self.config = config or APSNetConfig()
         self.device = resolve_device(self.config.device)
-        self.processor = APSNetProcessor(transform_set(self.config.transforms),
+        self.transforms = transform_set(self.config.transforms)
+        """The transform set the policy acts on (:class:`garmentfw.learning.SpatialLearner`)."""
+        self.processor = APSNetProcessor(self.transforms,
                                          coordinate_channels=self.config.coordinate_channels)
         self.network = on_device(build_network(self.config), self.device)
         self.network.train()

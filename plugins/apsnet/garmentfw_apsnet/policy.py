@@ -7,10 +7,15 @@ set invalid pixels to -inf, the primitive with the larger maximum wins and its a
 transform decode to the action (:func:`garmentfw.spatial.select_action`), fling grasps snapped
 to the shoulders by the AOM. While exploring (training rollouts), with probability epsilon the
 primitive is drawn at random and the action uniformly among its valid ones.
+
+An action after which the observation did not change (the arms could not follow it, or the
+grasp missed) is not chosen again for that observation: a greedy policy would otherwise repeat
+it until the episode ends.
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -91,6 +96,8 @@ class APSNetPolicy:
         self.env_steps = 0
         """Environment steps taken so far in training (sets epsilon); workers set it."""
         self._rng = seeded_rng(0)
+        self._seen = b""
+        self._tried: list[tuple[PrimitiveKind, tuple[int, int, int]]] = []
         if self.config.checkpoint:
             from garmentfw.learning import load_checkpoint
 
@@ -101,6 +108,7 @@ class APSNetPolicy:
     def reset(self, *, seed: int) -> None:
         """Start an episode: its exploration draws derive from ``seed``."""
         self._rng = seeded_rng(seed)
+        self._seen, self._tried = b"", []
 
     def load_weights(self, weights: Mapping[str, torch.Tensor]) -> None:
         """Load network weights (``state_dict`` names, with or without the ``value.`` prefix)."""
@@ -137,7 +145,25 @@ class APSNetPolicy:
 
     def act(self, observation: Observation) -> PrimitiveAction:
         """The greedy action, or while exploring with probability epsilon a random valid one."""
+        action = self._decide(observation, self._untried(observation))
+        index = action.info.get("transformed_pixel")
+        if index is not None:
+            self._tried.append((action.kind, (int(index[0]), int(index[1]), int(index[2]))))
+        return action
+
+    def _untried(self, observation: Observation) -> ActionMasks:
+        """The masks without the actions already chosen for this same observation."""
+        seen = hashlib.blake2b(np.ascontiguousarray(observation.rgb).tobytes()
+                               + np.ascontiguousarray(observation.depth).tobytes(),
+                               digest_size=16).digest()
+        if seen != self._seen:
+            self._seen, self._tried = seen, []
         masks = self.masks(observation)
+        for kind, index in self._tried:
+            masks = masks.excluding(kind, index)
+        return masks
+
+    def _decide(self, observation: Observation, masks: ActionMasks) -> PrimitiveAction:
         epsilon = self.epsilon()
         info: dict[str, Any] = {"policy": "apsnet", "epsilon": epsilon}
         if self.config.explore:

@@ -52,6 +52,23 @@ def test_greedy_action_is_the_masked_argmax_of_the_weighted_maps(shirt_obs):
     assert action.info["explored"] is False and action.info["epsilon"] == 0.0
 
 
+def test_an_action_that_changed_nothing_is_not_chosen_again(shirt_obs, fake_obs):
+    policy = APSNetPolicy()
+    policy.reset(seed=0)
+    first = policy.act(shirt_obs)
+    second = policy.act(shirt_obs)  # the same observation: the first action had no effect
+    third = policy.act(shirt_obs)
+    chosen = [tuple(a.info["transformed_pixel"]) for a in (first, second, third)]
+    assert len(set(chosen)) == 3
+    masks = policy.masks(shirt_obs).excluding(first.kind, chosen[0])
+    assert not masks.for_kind(first.kind)[chosen[0]]
+    assert policy.masks(shirt_obs).for_kind(first.kind)[chosen[0]]  # the policy's own are intact
+    policy.act(fake_obs)  # a new observation forgets the tried actions
+    assert tuple(policy.act(shirt_obs).info["transformed_pixel"]) == chosen[0]
+    policy.reset(seed=0)
+    assert tuple(policy.act(shirt_obs).info["transformed_pixel"]) == chosen[0]
+
+
 def test_exploration_follows_the_half_life(shirt_obs):
     policy = APSNetPolicy(APSNetConfig(explore=True))
     policy.reset(seed=1)

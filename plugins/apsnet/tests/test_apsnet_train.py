@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 import torch
 
@@ -108,3 +109,57 @@ def test_a_dead_ray_worker_is_replaced_and_its_episode_rerun(tmp_path):
         rollouts.close()
     assert (tmp_path / "died").exists()
     assert outcome.restarts == 1 and len(outcome.transitions) == 3
+
+
+def test_training_on_recorded_runs_alone_and_then_online(tmp_path):
+    from garmentfw.rollout.runner import run_recipe
+
+    recorded = tmp_path / "scripted"
+    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=scripted", "episodes=3",
+                                         "max_steps=3", "num_workers=1", "snapshots=false"]),
+               recorded)
+    result, rows = _train(tmp_path, "offline", "train.env_steps=0", f"train.data=[{recorded}]",
+                          "train.offline_updates=12")
+    assert result["progress"] == {"env_steps": 0, "updates": 12, "episodes": 0, "since_push": 12,
+                                  "offline_updates": 12}
+    (row,) = rows
+    assert row["phase"] == "offline" and row["offline_episodes"] == 3
+    assert row["offline_transitions"] == row["buffer_size"] >= 3
+    assert row["offline_encoded"] == row["offline_transitions"]  # scripted acts off the grid
+    assert row["loss"] >= 0.0
+    both, rows = _train(tmp_path, "both", "train.env_steps=24", f"train.data=[{recorded}]",
+                        "train.offline_updates=4", "train.updates_per_step=0.5")
+    assert both["progress"]["updates"] == 4 + 12  # the online updates are not delayed
+    assert rows[-1]["buffer_size"] == rows[0]["buffer_size"] + 24
+
+
+def test_training_on_an_exported_lerobot_dataset_matches_its_mcap(tmp_path, monkeypatch):
+    from garmentfw.export import export_lerobot
+    from garmentfw.learning import load_offline
+    from garmentfw.rollout.runner import run_recipe
+    from garmentfw.spatial import transform_set
+
+    monkeypatch.setenv("HF_HUB_OFFLINE", "1")
+    recorded = tmp_path / "random"
+    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=random", "episodes=2",
+                                         "max_steps=3", "num_workers=1", "snapshots=false"]),
+               recorded)
+    export_lerobot(recorded, tmp_path / "lerobot", "me/random")
+    dataset = tmp_path / "lerobot" / "me" / "random"
+    mcap = load_offline([recorded], transform_set("apsnet")).transitions
+    lerobot = load_offline([dataset], transform_set("apsnet")).transitions
+    assert len(lerobot) == len(mcap) >= 2
+    for a, b in zip(mcap, lerobot, strict=True):
+        assert (a.kind, a.transform_index, a.pixel) == (b.kind, b.transform_index, b.pixel)
+        assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.mask, b.mask)
+    result, rows = _train(tmp_path, "offline", "train.env_steps=0",
+                          f"train.data=[{recorded},{dataset}]", "train.offline_updates=3")
+    assert rows[0]["offline_transitions"] == 2 * len(mcap) and result["progress"]["updates"] == 3
+
+
+def test_training_data_that_is_not_a_recording_is_refused(tmp_path):
+    from garmentfw.errors import ConfigError
+
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(ConfigError, match=r"train\.data"):
+        _train(tmp_path, "run", "train.env_steps=0", f"train.data=[{tmp_path / 'empty'}]")

@@ -111,6 +111,10 @@ class SapienClothConfig:
     hold, metres: a pixel is reachable when it is at every height (grasp, rise, pick-and-place
     lift), so a masked action can follow its whole vertical path. Each arm's ``reach_m`` in
     ``Observation.arms`` is the largest distance from its base reached at every height."""
+    reach_margin_m: float = field(default=0.03, metadata=non_negative("m"))
+    """The reachability maps and each arm's ``reach_m`` stop this far inside the reach found by
+    inverse kinematics, metres. Paths are solved from the arm's current joints, and within about
+    2 cm of that boundary some of them fail where the outward sweep of the map succeeded."""
     frame_interval_s: float = field(default=1.0 / 30.0, metadata=positive("s"))
     """Simulated time between dense frames reported while moving, seconds."""
     settle_speed_m_s: float = field(default=0.05, metadata=positive("m/s"))

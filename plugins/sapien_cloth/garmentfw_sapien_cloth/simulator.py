@@ -187,13 +187,14 @@ class SapienClothSimulator:
         """The arms' bases (from ``arms.base_x_m``, ``base_z_m``) and reach (computed once).
 
         An arm's ``reach_m`` is the largest horizontal distance from its base that its picker
-        reaches at every height of ``reach_map_heights_m`` (inverse kinematics).
+        reaches at every height of ``reach_map_heights_m`` (inverse kinematics), less
+        ``reach_margin_m``.
         """
         if self._arm_bases is None:
             heights = self.config.reach_map_heights_m
             self._arm_bases = tuple(
                 dataclasses.replace(arm, reach_m=min(self.reach_interval(arm.name, h)[1]
-                                                     for h in heights))
+                                                     for h in heights) - self.config.reach_margin_m)
                 for arm in self._mounts
             )
         return self._arm_bases
@@ -249,14 +250,16 @@ class SapienClothSimulator:
         """(H, W) bool map of the observation pixels whose table point ``arm`` can reach.
 
         A pixel is reachable when the picker can be at its table point raised to ``height_m``
-        with the tool pointing down (IK within joint limits).
+        with the tool pointing down (IK within joint limits), ``reach_margin_m`` inside the
+        boundary.
         """
         rows, cols = np.mgrid[0: self.camera.height, 0: self.camera.width]
         world = pixel_to_world(self.camera, np.stack([rows, cols], -1).astype(float))
         base = self.kinematics[arm].base.translation
         distance = np.linalg.norm(world[..., :2] - base[:2], axis=-1)
         r_min, r_max = self.reach_interval(arm, height_m)
-        return (distance >= r_min) & (distance <= r_max)
+        margin = self.config.reach_margin_m
+        return (distance >= r_min + margin) & (distance <= r_max - margin)
 
     def reachable(self, paths: Mapping[str, np.ndarray]) -> dict[str, bool]:
         """Whether each arm can follow its polyline path (K, 3) metres within joint limits."""

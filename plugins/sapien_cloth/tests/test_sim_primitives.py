@@ -161,3 +161,26 @@ def test_registering_imports_nothing_heavy():
             "if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_arms_can_follow_the_actions_the_masks_allow(sim):
+    # the reach maps stop reach_margin_m inside the IK boundary, so that the whole path of a
+    # masked action (not only its grasp points) is within the arms' joint limits
+    from garmentfw.primitives import FlingConfig, fling_plan
+    from garmentfw.primitives.pick_place import carry_paths
+    from garmentfw.spatial import observation_masks, sample_valid_action, transform_set
+
+    observation = sim.reset(make_task("long_sleeve", "train", 4))
+    transforms, rng = transform_set("apsnet"), np.random.default_rng(0)
+    masks = observation_masks(transforms, observation)
+    failed = {PrimitiveKind.FLING: 0, PrimitiveKind.PICK_PLACE: 0}
+    for kind in failed:
+        for _ in range(30):
+            action = sample_valid_action(transforms, observation, masks, [kind], rng)
+            if kind is PrimitiveKind.FLING:
+                paths = fling_plan(FlingConfig(), *action.picks_world)
+            else:
+                paths = carry_paths(action.picks_world, action.places_world, PickPlaceConfig())
+            ok = sim.reachable(dict(zip(action.arms, paths, strict=True)))
+            failed[kind] += not all(ok.values())
+    assert failed[PrimitiveKind.PICK_PLACE] == 0 and failed[PrimitiveKind.FLING] <= 1, failed

@@ -150,20 +150,23 @@ def test_reachability_map_matches_ik(sim):
     table = pixel_to_world(sim.camera, np.stack([rows, cols], -1).astype(float))
     central = np.linalg.norm(table[..., :2], axis=-1) < 0.4
     assert (left | right)[central].all()  # together they cover the middle of the table
-    assert (left & right)[central].mean() > 0.3  # where a fling can use both
+    assert (left & right)[central].mean() > 0.2  # where a fling can use both
     assert np.array_equal(left, right[:, ::-1])  # mirror-symmetric rig
     rng = np.random.default_rng(0)
     pixels = rng.integers(0, 128, (25, 2))
     arm = sim.kinematics["right"]
     base = arm.base.translation[:2]
     r_min, r_max = sim.reach_interval("right", height)
+    margin = sim.config.reach_margin_m
     for row, col in pixels:
         point = pixel_to_world(sim.camera, np.array([row, col], float))
         distance = np.linalg.norm(point[:2] - base)
-        if min(abs(distance - r_min), abs(distance - r_max)) < 0.015:
-            continue  # within the sweep's resolution of the boundary
         point[2] = height
-        assert arm.solve(point, None, iterations=150).ok == right[row, col], (row, col)
+        if right[row, col]:  # the map holds only points the arm reaches
+            assert arm.solve(point, None, iterations=150).ok, (row, col)
+        if min(abs(distance - r_min - margin), abs(distance - r_max + margin)) < 0.015:
+            continue  # within the sweep's resolution of the map's boundary
+        assert right[row, col] == (r_min + margin <= distance <= r_max - margin), (row, col)
 
 
 def test_observation_reports_the_configured_arms(sim):
@@ -180,7 +183,8 @@ def test_observation_reports_the_configured_arms(sim):
             np.testing.assert_allclose(moved.kinematics[arm.name].base.homogeneous,
                                        arm.world_from_base(), atol=1e-12)
             outer = [moved.reach_interval(arm.name, h)[1] for h in moved.config.reach_map_heights_m]
-            assert arm.reach_m == min(outer) and 0.7 < arm.reach_m < 1.0
+            assert arm.reach_m == min(outer) - moved.config.reach_margin_m
+            assert 0.7 < arm.reach_m < 1.0
         # the reach disc the masks fall back on holds the exact reach map (its outer radius)
         discs = reach_map(moved.camera, observation.arms)
         for name, exact in observation.reach_maps.items():

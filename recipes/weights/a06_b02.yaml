@@ -1,0 +1,8 @@
+# @package _global_
+# The paper's Table 3 cell alpha=0.6, beta=0.2: the policy's value-map weights and the reward's.
+policy:
+  alpha: 0.6
+  beta: 0.2
+reward:
+  alpha: 0.6
+  beta: 0.2
