@@ -128,8 +128,11 @@ def _update_ms(rounds: int) -> float:
     return ms
 
 
-def env_steps_per_h(episodes: int, workers: int) -> float:
-    """Environment steps per hour of ``workers`` Ray rollout workers over ``episodes`` episodes."""
+def env_steps_per_h(episodes: int, workers: int, overrides: tuple[str, ...] = ()) -> float:
+    """Environment steps per hour of ``workers`` rollout workers over ``episodes`` episodes.
+
+    ``overrides`` change the training recipe (e.g. ``sim=fake`` for a quick check).
+    """
     from omegaconf import OmegaConf
 
     from garmentfw.config import build
@@ -139,7 +142,7 @@ def env_steps_per_h(episodes: int, workers: int) -> float:
     from garmentfw.registry import ComponentKind
 
     cfg = compose_recipe("config", ["+train=apsnet_cpu", "recorder=none", "policy.checkpoint=cpu",
-                                    f"num_workers={workers}"])
+                                    f"num_workers={workers}", *overrides])
     resolved = {str(k): v for k, v in dict(OmegaConf.to_container(cfg, resolve=True)).items()}  # type: ignore[arg-type]
     resolved["policy"] = {**resolved["policy"], "explore": True}
     sampler = build(ComponentKind.TASK_SAMPLER, cfg.task)

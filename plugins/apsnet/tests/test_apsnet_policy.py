@@ -129,7 +129,7 @@ def test_the_shipped_checkpoint_loads_by_name_and_a_wrong_name_says_what_is_ship
 
     assert checkpoint_path("cpu") == SHIPPED / "cpu"
     trained, fresh = APSNetPolicy(APSNetConfig(checkpoint="cpu")), APSNetPolicy()
-    assert trained.env_steps == 3000
+    assert trained.env_steps == 4508
     name = next(iter(fresh.network.state_dict()))
     assert not torch.equal(trained.network.state_dict()[name], fresh.network.state_dict()[name])
     assert trained.act(shirt_obs).kind in (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)

@@ -61,6 +61,7 @@ sim:
   - 0.03
   - 0.13
   - 0.25
+  reach_margin_m: 0.03
   frame_interval_s: 0.03333333333333333
   settle_speed_m_s: 0.05
   max_speed_m_s: 3.0
@@ -147,15 +148,19 @@ primitives:
     on_unreachable: FLAG
     record_frames: false
 train:
-  env_steps: 3000
+  env_steps: 4500
   batch_size: 32
   updates_per_step: 0.5
   warmup_steps: 100
-  buffer_capacity: 3000
+  buffer_capacity: 6000
   buffer_on_disk: false
   push_every_updates: 10
   checkpoint_every_episodes: 20
   record_share: 1.0
-  resume_from: runs/train/apsnet_cpu_a
+  data:
+  - runs/data/scripted
+  data_max_error_px: 3.0
+  offline_updates: 1000
+  resume_from: ''
   learner: ''
   tensorboard: true
