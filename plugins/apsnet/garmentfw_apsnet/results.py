@@ -52,11 +52,17 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", metavar="NAME=RUN_DIR")
     args = parser.parse_args(argv)
-    print("| policy | episodes | coverage | IoU | kd (m) | R_CIK |")
-    print("|---|---|---|---|---|---|")
+    rows = []
     for item in args.runs:
         name, _, path = item.partition("=")
-        print(row(name, path))
+        if not (Path(path) / "metrics.json").is_file():
+            print(f"error: {path!r} has no metrics.json; give NAME=RUN_DIR of a finished "
+                  "garmentfw eval run (NAME without '=')", file=sys.stderr)
+            return 2
+        rows.append(row(name, path))
+    print("| policy | episodes | coverage | IoU | kd (m) | R_CIK |")
+    print("|---|---|---|---|---|---|")
+    print("\n".join(rows))
     return 0
 
 
