@@ -5,7 +5,6 @@ Pure NumPy (no torch, no lerobot), so the layout can be tested and documented on
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -35,18 +34,13 @@ from garmentfw.keys import (
     PRIMITIVE_CODES,
     TASK_STRINGS,
 )
+from garmentfw.rewards import numeric_terms
 from garmentfw.types import EpisodeMeta, PrimitiveAction, StepRecord
 
 __all__ = ["Layout", "action_vector", "episode_frames", "layout_of", "task_string"]
 
 _NO_NAMES = ["none"]
 """``names`` of a vector feature that has nothing to hold (a single 0)."""
-
-
-def _reward_term_names(terms: Mapping[str, Any]) -> tuple[str, ...]:
-    """Sorted names of the numeric reward terms (real numbers and bools; others are dropped)."""
-    return tuple(sorted(str(name) for name, value in terms.items()
-                        if isinstance(value, numbers.Real | np.bool_)))
 
 
 def _matrix_names(prefix: str, size: int) -> list[str]:
@@ -117,7 +111,8 @@ class Layout:
             RecordingError: The step's term names differ from the dataset's.
 
         """
-        names = _reward_term_names(step.reward_terms)
+        values = numeric_terms(step.reward_terms)
+        names = tuple(values)
         if names != self.term_names:
             raise RecordingError(
                 f"step {step.index} of episode {step.episode_id!r} has reward terms "
@@ -125,7 +120,7 @@ class Layout:
                 f"recorded with different rewards into separate datasets")
         if not names:
             return np.zeros(1, np.float32)
-        return np.array([float(step.reward_terms[name]) for name in names], np.float32)
+        return np.array(list(values.values()), np.float32)
 
 
 def layout_of(step: StepRecord, *, use_videos: bool = False) -> Layout:
@@ -134,7 +129,7 @@ def layout_of(step: StepRecord, *, use_videos: bool = False) -> Layout:
     height, width = observation.rgb.shape[:2]
     arms = tuple((arm, int(np.size(q))) for arm, q in sorted(observation.joint_positions.items()))
     return Layout(height=height, width=width, arms=arms, use_videos=use_videos,
-                  term_names=_reward_term_names(step.reward_terms))
+                  term_names=tuple(numeric_terms(step.reward_terms)))
 
 
 def task_string(meta: EpisodeMeta) -> str:

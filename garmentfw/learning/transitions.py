@@ -11,7 +11,6 @@ the fixed dtypes of :meth:`TransitionSchema.columns`; the replay buffer stores a
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -20,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from garmentfw.errors import GarmentfwError
+from garmentfw.rewards import numeric_terms
 from garmentfw.types import PrimitiveKind, StepRecord
 
 __all__ = [
@@ -50,12 +50,6 @@ transform but not the pixel."""
 
 class NotATrainingStepError(GarmentfwError, ValueError):
     """A step whose action was not chosen on a transform set cannot train a spatial policy."""
-
-
-def _numeric_terms(terms: Mapping[str, Any]) -> dict[str, float]:
-    """Every term whose value is a real number (bools count as 0/1), as floats, sorted by name."""
-    return {str(k): float(v) for k, v in sorted(terms.items())
-            if isinstance(v, numbers.Real | np.bool_)}
 
 
 def _transformed_pixel(step: StepRecord) -> tuple[int, int, int]:
@@ -135,7 +129,7 @@ class Transition:
         object.__setattr__(self, "step_index", int(self.step_index))
         object.__setattr__(self, "transform_index", int(self.transform_index))
         object.__setattr__(self, "pixel", (int(self.pixel[0]), int(self.pixel[1])))
-        object.__setattr__(self, "reward_terms", MappingProxyType(_numeric_terms(self.reward_terms)))
+        object.__setattr__(self, "reward_terms", MappingProxyType(numeric_terms(self.reward_terms)))
 
     @classmethod
     def from_step(cls, step: StepRecord, *,

@@ -6,7 +6,7 @@ Every reward returns its weighted value and every raw term beside it (logged in
 
 from garmentfw.rewards.config import CIKRewardConfig, CoverageRewardConfig, FunnelsRewardConfig
 from garmentfw.rewards.rewards import CIKReward, CoverageReward, FunnelsReward, NoReward
-from garmentfw.rewards.terms import cik_terms, keypoint_term
+from garmentfw.rewards.terms import cik_terms, keypoint_term, numeric_terms
 
 __all__ = [
     "CIKReward",
@@ -18,4 +18,5 @@ __all__ = [
     "NoReward",
     "cik_terms",
     "keypoint_term",
+    "numeric_terms",
 ]

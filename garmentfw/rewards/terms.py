@@ -13,6 +13,11 @@
 from __future__ import annotations
 
 import math
+import numbers
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
 
 from garmentfw.metrics import (
     CoverageMetric,
@@ -24,7 +29,7 @@ from garmentfw.metrics import (
 )
 from garmentfw.types import Observation, TaskSpec
 
-__all__ = ["cik_terms", "keypoint_term"]
+__all__ = ["cik_terms", "keypoint_term", "numeric_terms"]
 
 _COVERAGE, _IOU = CoverageMetric(), IoUMetric()
 
@@ -73,3 +78,12 @@ def cik_terms(
         )
     terms["r_cik"] = alpha * terms["r_c"] + beta * terms["r_i"] + gamma * terms["r_k"]
     return terms
+
+
+def numeric_terms(terms: Mapping[str, Any]) -> dict[str, float]:
+    """The terms whose value is a real number (bools count as 0/1), as floats, sorted by name.
+
+    What a learner stores and a dataset exports of :attr:`StepRecord.reward_terms`.
+    """
+    return {str(k): float(v) for k, v in sorted(terms.items(), key=lambda kv: str(kv[0]))
+            if isinstance(v, numbers.Real | np.bool_)}
