@@ -98,16 +98,14 @@ class Fling:
         first = 0 if arms[0] == fling_arms(bases)[0] else 1
         left, right = arms[first], arms[1 - first]
         p_left, p_right = picks[first], picks[1 - first]
-        width = min(float(np.linalg.norm(p_right[:2] - p_left[:2])), c.max_width_m)
-        lift = fling_waypoints(c, width, 0.0, 0.0)[0]
-        rise = np.array([0.0, 0.0, RISE_M])
-        plan = dict(zip((left, right), fling_plan(c, p_left, p_right), strict=True))
-        if not check_reach(sim, plan, c.on_unreachable, "fling"):
+        path_left, path_right = fling_plan(c, p_left, p_right)  # grasp, risen, lift, swing...
+        if not check_reach(sim, {left: path_left, right: path_right}, c.on_unreachable, "fling"):
             return unreachable_result(sim, log, "fling path")
         counts = grasp(sim, action, arms, {left: p_left, right: p_right})
+        width = min(float(np.linalg.norm(p_right[:2] - p_left[:2])), c.max_width_m)
         try:
-            return self._after_grasp(sim, (left, right), (p_left + rise, p_right + rise), lift,
-                                     width, counts, log)
+            return self._after_grasp(sim, (left, right), (path_left[1], path_right[1]),
+                                     (path_left[2], path_right[2]), width, counts, log)
         except UnreachableError as error:
             return abandoned_result(sim, (left, right), log, error, c.on_unreachable,
                                     settle_s=c.settle_time_s)
