@@ -10,6 +10,7 @@ __all__ = [
     "ConfigError",
     "GarmentfwError",
     "MalformedActionError",
+    "NoValidActionError",
     "PluginConflictError",
     "PluginLoadError",
     "RecordingError",
@@ -72,3 +73,7 @@ class UnreachableError(GarmentfwError):
     a simulator asked to grasp or move along a path its arm cannot follow. Choose points inside
     the arms' reach (``Observation.reach_maps``, ``Observation.arms``).
     """
+
+
+class NoValidActionError(GarmentfwError):
+    """Every action of every primitive is masked out (e.g. the garment left the workspace)."""

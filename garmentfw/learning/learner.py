@@ -20,6 +20,7 @@ if TYPE_CHECKING:
 
     from garmentfw.learning.transitions import Batch
     from garmentfw.spatial import TransformSet
+    from garmentfw.types import PrimitiveKind
 
 __all__ = ["Learner", "LearnerState", "SpatialLearner"]
 
@@ -63,3 +64,5 @@ class SpatialLearner(Learner, Protocol):
 
     transforms: TransformSet
     """The transform set its policy chooses actions on (offline data, ``train.data``)."""
+    kinds: tuple[PrimitiveKind, ...]
+    """The primitives its policy chooses: recorded steps of others are not trained on."""

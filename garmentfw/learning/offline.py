@@ -12,8 +12,8 @@ learner's set (:func:`garmentfw.spatial.encode_action`) and kept when that lies 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
-from dataclasses import dataclass
+from collections.abc import Collection, Iterable
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -22,6 +22,7 @@ from garmentfw.learning.transitions import NotATrainingStepError, Transition
 from garmentfw.types import PrimitiveKind, StepRecord
 
 if TYPE_CHECKING:
+    from garmentfw.core import Reward
     from garmentfw.spatial import TransformSet
 
 __all__ = ["OfflineData", "load_offline"]
@@ -43,12 +44,15 @@ class OfflineData:
     """Steps left out: their nearest action of the set was more than ``max_error_px`` away."""
     not_spatial: int
     """Steps left out: a primitive that spatial action maps do not choose (e.g. a fold)."""
+    other_primitive: int = 0
+    """Steps left out: a primitive the learner's policy does not choose (p&p-only, fling-only)."""
 
     def summary(self) -> dict[str, int]:
         """The counts, for the training log."""
         return {"offline_episodes": self.episodes, "offline_transitions": len(self.transitions),
                 "offline_encoded": self.encoded, "offline_too_far": self.too_far,
-                "offline_not_spatial": self.not_spatial}
+                "offline_not_spatial": self.not_spatial,
+                "offline_other_primitive": self.other_primitive}
 
 
 def _same_transform(step: StepRecord, transforms: TransformSet) -> bool:
@@ -66,7 +70,9 @@ def _same_transform(step: StepRecord, transforms: TransformSet) -> bool:
 
 
 def load_offline(sources: Iterable[str | Path], transforms: TransformSet | None, *,
-                 max_error_px: float = 3.0) -> OfflineData:
+                 max_error_px: float = 3.0,
+                 kinds: Collection[PrimitiveKind] = _SPATIAL,
+                 reward: Reward | None = None) -> OfflineData:
     """Every usable step of the recorded runs ``sources``, source by source.
 
     Args:
@@ -76,6 +82,11 @@ def load_offline(sources: Iterable[str | Path], transforms: TransformSet | None,
             MCAP steps that carry a transformed pixel (a LeRobot dataset then cannot be read).
         max_error_px: Largest distance, observation pixels, between an encoded action's points
             and the recorded ones.
+        kinds: The primitives the learner's policy chooses; steps of others are left out.
+        reward: Re-score each MCAP step with this reward (the training run's), from the
+            recorded task and privileged states, so that recorded and new transitions share
+            one reward; None keeps the recorded terms. LeRobot datasets keep theirs (they
+            hold no privileged state).
 
     Raises:
         ConfigError: In one line: a source is missing or not a recording, or nothing in it
@@ -85,27 +96,36 @@ def load_offline(sources: Iterable[str | Path], transforms: TransformSet | None,
     from garmentfw.learning.lerobot_data import is_lerobot_dataset, lerobot_transitions
 
     names = [str(s) for s in sources]
-    parts = [lerobot_transitions(name, transforms, max_error_px=max_error_px)
-             if is_lerobot_dataset(name) else _mcap(name, transforms, max_error_px)
+    parts = [_only(lerobot_transitions(name, transforms, max_error_px=max_error_px), kinds)
+             if is_lerobot_dataset(name) else _mcap(name, transforms, max_error_px, reward, kinds)
              for name in names]
     data = OfflineData(tuple(t for part in parts for t in part.transitions),
-                       *(sum(getattr(part, key) for part in parts)
-                         for key in ("episodes", "encoded", "too_far", "not_spatial")))
+                       *(sum(getattr(part, key) for part in parts) for key in
+                         ("episodes", "encoded", "too_far", "not_spatial", "other_primitive")))
     if not data.transitions:
         raise ConfigError(
             f"train.data ({', '.join(names)}): none of the {data.episodes} episodes has a step to "
             f"train on ({data.too_far} actions farther than {max_error_px} px from the transform "
-            f"set, {data.not_spatial} not a fling or pick-and-place)")
+            f"set, {data.not_spatial} not a fling or pick-and-place, {data.other_primitive} of a "
+            f"primitive the policy does not choose)")
     return data
 
 
-def _mcap(source: str, transforms: TransformSet | None, max_error_px: float) -> OfflineData:
+def _only(data: OfflineData, kinds: Collection[PrimitiveKind]) -> OfflineData:
+    """``data`` without the transitions of primitives not in ``kinds``."""
+    kept = tuple(t for t in data.transitions if t.kind in kinds)
+    return replace(data, transitions=kept,
+                   other_primitive=data.other_primitive + len(data.transitions) - len(kept))
+
+
+def _mcap(source: str, transforms: TransformSet | None, max_error_px: float,
+          reward: Reward | None, kinds: Collection[PrimitiveKind]) -> OfflineData:
     """The usable steps of one MCAP run directory, folder or file."""
     from garmentfw.record import iter_episodes
     from garmentfw.spatial import encode_action
 
     kept: list[Transition] = []
-    episodes = encoded = too_far = not_spatial = 0
+    episodes = encoded = too_far = not_spatial = other = 0
     try:
         for episode in iter_episodes(source, allow_incomplete=True, frames=False):
             episodes += 1
@@ -113,6 +133,12 @@ def _mcap(source: str, transforms: TransformSet | None, max_error_px: float) -> 
                 if step.action.kind not in _SPATIAL:
                     not_spatial += 1
                     continue
+                if step.action.kind not in kinds:
+                    other += 1
+                    continue
+                if reward is not None:
+                    value, terms = reward(episode.meta.task, step.before, step.after)
+                    step = replace(step, reward=float(value), reward_terms=dict(terms))
                 if transforms is None or _same_transform(step, transforms):
                     kept.append(Transition.from_step(step))
                     continue
@@ -128,4 +154,4 @@ def _mcap(source: str, transforms: TransformSet | None, max_error_px: float) -> 
     except GarmentfwError as error:
         raise ConfigError(f"train.data: {error}; give MCAP run directories (recorder=mcap) or "
                           "LeRobot datasets (garmentfw export lerobot)") from None
-    return OfflineData(tuple(kept), episodes, encoded, too_far, not_spatial)
+    return OfflineData(tuple(kept), episodes, encoded, too_far, not_spatial, other)

@@ -33,7 +33,7 @@ from tqdm import tqdm
 
 from garmentfw.config import build
 from garmentfw.config.schema import TrainConfig
-from garmentfw.core import TaskSampler, TaskSet, seeded_rng
+from garmentfw.core import Reward, TaskSampler, TaskSet, seeded_rng
 from garmentfw.errors import ConfigError
 from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.learner import Learner, LearnerState, SpatialLearner
@@ -94,14 +94,18 @@ def _learner(settings: TrainConfig, policy_node: Mapping[str, Any]) -> Learner:
 
 
 def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
-               rng: np.random.Generator, progress: Progress) -> dict[str, Any]:
+               rng: np.random.Generator, progress: Progress, reward: Reward) -> dict[str, Any]:
     """Fill the buffer from ``train.data`` and make the offline updates; returns the log row."""
     if not settings.data:
         return {}
     from garmentfw.learning.offline import load_offline
 
-    transforms = learner.transforms if isinstance(learner, SpatialLearner) else None
-    data = load_offline(settings.data, transforms, max_error_px=settings.data_max_error_px)
+    if isinstance(learner, SpatialLearner):
+        data = load_offline(settings.data, learner.transforms, kinds=learner.kinds,
+                            max_error_px=settings.data_max_error_px, reward=reward)
+    else:
+        data = load_offline(settings.data, None, max_error_px=settings.data_max_error_px,
+                            reward=reward)
     if len(data.transitions) > buffer.capacity:
         raise ConfigError(
             f"train.data holds {len(data.transitions)} transitions, more than "
@@ -194,6 +198,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     buffer = ReplayBuffer(settings.buffer_capacity, directory=buffer_dir)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 0x7B]))
     progress, pushed = Progress(), {}
+    last: dict[str, float] = {}  # the latest update's losses, logged with every episode
     if settings.resume_from:
         saved = load_checkpoint(latest_checkpoint(settings.resume_from), buffer_directory=buffer_dir)
         learner.load_state(LearnerState(
@@ -204,9 +209,12 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         if saved.torch_rng_state is not None:
             torch.set_rng_state(saved.torch_rng_state)
         progress = Progress(**saved.config["progress"])
+        last = dict(saved.config.get("losses", {}))  # logged until the resumed run's first update
         pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
                   if k.startswith(PUSHED)}
-    offline = {} if settings.resume_from else _load_data(settings, learner, buffer, rng, progress)
+    offline = ({} if settings.resume_from else
+               _load_data(settings, learner, buffer, rng, progress,
+                          build(ComponentKind.REWARD, resolved["reward"])))
     schedule = EpsilonSchedule(start=float(policy_node.get("epsilon_start", 1.0)),
                                half_life_steps=float(policy_node.get("epsilon_half_life_steps", 5000)),
                                floor=float(policy_node.get("epsilon_floor", 0.0)))
@@ -224,11 +232,10 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     next_index, in_flight_steps = progress.episodes, 0
     written_at: int | None = None  # episodes done at the last full checkpoint of this run
     started, first_step = time.perf_counter(), progress.env_steps
-    last: dict[str, float] = {}
 
     def checkpoint(name: str, *, full: bool) -> None:
         config = {"progress": progress.__dict__, "run": resolved,
-                  "env_steps": progress.env_steps}
+                  "env_steps": progress.env_steps, "losses": last}
         state = learner.state()
         if full:  # the weights the workers run with, so a resumed run hands out the same
             state = LearnerState(weights={**state.weights,

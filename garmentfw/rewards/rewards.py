@@ -69,14 +69,17 @@ class FunnelsReward:
     """Cloth Funnels' reward: the decrease of ``w d_deformable + (1 - w) d_rigid``.
 
     The distances are the ``deformable_distance`` metric's (configured by ``config.distance``).
-    Terms: ``deformable``, ``rigid``, ``weighted`` after the action, ``weighted_before``.
+    Terms: ``deformable``, ``rigid``, ``weighted`` after the action, the same with ``_before``,
+    and ``deformable_decrease``, ``rigid_decrease`` (before minus after: what Cloth Funnels'
+    deformable and rigid encoders regress).
     """
 
     def __init__(self, config: FunnelsRewardConfig | None = None) -> None:
         self.config = config or FunnelsRewardConfig()
         self.metric = DeformableDistanceMetric(self.config.distance)
 
-    def _weighted(self, task: TaskSpec, observation: Observation) -> tuple[float, float, float]:
+    def distances(self, task: TaskSpec, observation: Observation) -> tuple[float, float, float]:
+        """(deformable, rigid, weighted) distance of one state (dimensionless)."""
         values = self.metric(task, observation)
         deform, rigid = values["deformable_distance"], values["rigid_distance"]
         w = self.config.deformable_weight
@@ -86,13 +89,17 @@ class FunnelsReward:
         self, task: TaskSpec, before: Observation, after: Observation
     ) -> tuple[float, Mapping[str, float]]:
         """Return the reward of ``before -> after`` and its raw terms."""
-        deform, rigid, weighted = self._weighted(task, after)
-        weighted_before = self._weighted(task, before)[2]
+        deform, rigid, weighted = self.distances(task, after)
+        deform_before, rigid_before, weighted_before = self.distances(task, before)
         terms = {
             "deformable": deform,
             "rigid": rigid,
             "weighted": weighted,
+            "deformable_before": deform_before,
+            "rigid_before": rigid_before,
             "weighted_before": weighted_before,
+            "deformable_decrease": deform_before - deform,
+            "rigid_decrease": rigid_before - rigid,
         }
         return weighted_before - weighted, terms
 

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from garmentfw.core import EpisodeSink, Metric, Policy, Primitive, Reward, Simulator
-from garmentfw.errors import ConfigError
+from garmentfw.errors import ConfigError, NoValidActionError
 from garmentfw.types import (
     Direction,
     EpisodeMeta,
@@ -54,6 +54,9 @@ class EpisodeResult:
     """The success condition ended the episode (before or at the step limit)."""
     reachable: tuple[bool, ...] = ()
     """Per step: the arms followed the whole trajectory."""
+    stopped: str | None = None
+    """Why the episode ended before its step limit without success (the policy had no valid
+    action, e.g. a fling-only policy on a garment too small to fling), else None."""
 
 
 def plain(value: Any) -> Any:
@@ -116,6 +119,7 @@ def run_episode(
     initial = measure(metrics, meta.task, observation)
     step_metrics, rewards, kinds, reachable = [], [], [], []
     terminated = False
+    stopped: str | None = None
     frames: list[Frame] = []
 
     def on_frame(frame: Frame) -> None:
@@ -128,7 +132,11 @@ def run_episode(
     try:
         for index in range(max_steps):
             step_started = time.perf_counter()
-            action = policy.act(observation)
+            try:
+                action = policy.act(observation)
+            except NoValidActionError as error:  # nothing the policy may do: the episode ends here
+                stopped = str(error)
+                break
             if action.kind not in primitives:
                 known = ", ".join(str(k) for k in primitives) or "none"
                 raise ConfigError(f"policy chose '{action.kind}' but the recipe's primitives are: "
@@ -164,5 +172,5 @@ def run_episode(
         meta=meta, initial_metrics=initial, step_metrics=tuple(step_metrics), rewards=tuple(rewards),
         primitives=tuple(kinds), wall_time_s=time.perf_counter() - started,
         recording=str(recording) if recording else None, terminated=terminated,
-        reachable=tuple(reachable),
+        reachable=tuple(reachable), stopped=stopped,
     )

@@ -72,7 +72,7 @@ def _episode(r: EpisodeResult, directions: Mapping[str, Direction]) -> dict[str,
         "per_step": [dict(m) for m in r.step_metrics], "rewards": list(r.rewards),
         "primitives": list(r.primitives), "reachable": list(r.reachable),
         "steps": len(r.step_metrics), "terminated": r.terminated,
-        "truncated": not r.terminated and bool(r.step_metrics),
+        "truncated": not r.terminated and bool(r.step_metrics), "stopped": r.stopped,
         f"{_REACHED_KEY}_step": _reached_step(r), "wall_time_s": r.wall_time_s,
         "recording": r.recording,
     }

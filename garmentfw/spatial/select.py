@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from garmentfw.errors import GarmentfwError
+from garmentfw.errors import NoValidActionError
 from garmentfw.spatial.actions import decode_action, fling_arms, nearest_arm, pixels_to_world
 from garmentfw.spatial.aom import AOM_THRESHOLD_PX, optimize_fling_points
 from garmentfw.spatial.masks import ActionMasks, apply_mask
@@ -23,10 +23,6 @@ from garmentfw.types import ArmBase, Observation, PrimitiveAction, PrimitiveKind
 
 __all__ = ["NoValidActionError", "arms_for", "sample_valid_action", "select_action",
            "value_map_to_observation"]
-
-
-class NoValidActionError(GarmentfwError):
-    """Every action of every primitive is masked out (e.g. the garment left the workspace)."""
 
 
 def _numpy(values: Any) -> np.ndarray:

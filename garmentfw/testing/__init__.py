@@ -15,8 +15,10 @@ from garmentfw.testing.fake_sim import (
     FakeTaskSampler,
     FakeTaskSamplerConfig,
 )
+from garmentfw.testing.training import FAKE_TRAINING, check_training, fake_transitions
 
 __all__ = [
+    "FAKE_TRAINING",
     "CheckFailure",
     "ConformanceError",
     "FakeSimulator",
@@ -28,4 +30,6 @@ __all__ = [
     "check_primitive",
     "check_simulator",
     "check_sink",
+    "check_training",
+    "fake_transitions",
 ]

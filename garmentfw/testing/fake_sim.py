@@ -71,7 +71,7 @@ class FakeSimulatorConfig:
 class FakeSimulator:
     """Implements :class:`garmentfw.core.Simulator` on a particle grid."""
 
-    arms = ("left", "right")
+    arms: tuple[str, ...] = ("left", "right")
 
     def __init__(self, config: FakeSimulatorConfig | None = None) -> None:
         self.config = config or FakeSimulatorConfig()

@@ -1,4 +1,4 @@
-"""APS-Net for garmentfw: configuration, networks, processor, policy (see docs/apsnet.md).
+"""APS-Net for garmentfw: configuration, network, policy, learner (see docs/apsnet.md).
 
 Importing the package is light; torch loads with :mod:`garmentfw_apsnet.modeling` and the
 policy.
@@ -11,10 +11,9 @@ from garmentfw.lazy import lazy_exports
 _EXPORTS = {
     "APSNetConfig": "garmentfw_apsnet.configuration",
     "PRESETS": "garmentfw_apsnet.configuration",
-    "NetworkPreset": "garmentfw_apsnet.configuration",
-    "FactorizedValueNet": "garmentfw_apsnet.modeling",
+    "KIND_ORDER": "garmentfw_apsnet.modeling",
+    "build_inputs": "garmentfw_apsnet.modeling",
     "build_network": "garmentfw_apsnet.modeling",
-    "APSNetProcessor": "garmentfw_apsnet.processor",
     "APSNetPolicy": "garmentfw_apsnet.policy",
     "APSNetLearner": "garmentfw_apsnet.learner",
 }

@@ -1,109 +1,34 @@
-"""The factorized value network: E encoders, each with one decoder per primitive (pure torch).
+"""APS-Net's network: three factorized UNets (coverage, IoU, keypoint), two decoders each.
 
-One UNet per encoder (the reward it predicts: coverage, IoU, keypoints) and, on each encoder's
-features, one decoder per primitive (fling, pick-and-place) that outputs a one-channel value
-map. All encoders run as one grouped convolution stack (``groups = E``) and all decoders as one
-(``groups = E x P``): the independent networks of the paper in one pass over the batch of
-transformed images, which is what makes the CPU preset fast (``garmentfw bench policy``).
+The network is :class:`garmentfw.valuemaps.FactorizedUNet` with the enabled encoders of the
+configuration and one decoder per primitive (fling, pick-and-place); this module only picks
+its preset, input channels and initial weights.
 """
 
 from __future__ import annotations
 
-import torch
-import torch.nn.functional as F
-from torch import nn
+from garmentfw.spatial import transform_set
+from garmentfw.types import PrimitiveKind
+from garmentfw.valuemaps import FactorizedUNet, ValueMapInputs, seeded
+from garmentfw_apsnet.configuration import APSNetConfig
 
-from garmentfw_apsnet.configuration import APSNetConfig, NetworkPreset
+__all__ = ["KIND_ORDER", "build_inputs", "build_network"]
 
-__all__ = ["FactorizedValueNet", "build_network", "on_device"]
-
-PRIMITIVES = 2
-"""Decoders per encoder: fling (0) and pick-and-place (1)."""
-
-
-def _conv(cin: int, cout: int, groups: int, *, stride: int = 1) -> nn.Sequential:
-    """3x3 grouped convolution, group norm (one group per network), ReLU."""
-    return nn.Sequential(
-        nn.Conv2d(cin * groups, cout * groups, 3, stride, 1, groups=groups, bias=False),
-        nn.GroupNorm(groups, cout * groups),
-        nn.ReLU(inplace=True),
-    )
+KIND_ORDER = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
+"""Primitive of each decoder index of the network."""
 
 
-def _interleave(parts: list[torch.Tensor], groups: int) -> torch.Tensor:
-    """Concatenate per-group channel blocks so that each group's channels stay contiguous."""
-    b, _, h, w = parts[0].shape
-    return torch.cat([p.reshape(b, groups, -1, h, w) for p in parts], 2).reshape(b, -1, h, w)
-
-
-class FactorizedValueNet(nn.Module):
-    """Value maps of ``encoders`` x :data:`PRIMITIVES` networks for a batch of images.
-
-    Input (B, C, H, W) float; output (B, encoders, 2, H, W), the predicted reward change of each
-    encoder's term for each primitive at each pixel (dimensionless). H and W must be divisible
-    by ``stem_stride * 2 ** (levels - 1)``.
-    """
-
-    def __init__(self, in_channels: int, preset: NetworkPreset, *, encoders: int = 3) -> None:
-        super().__init__()
-        widths = preset.widths
-        if len(widths) < 2:
-            raise ValueError(f"a UNet needs at least two levels, got widths {widths}")
-        self.encoders, self.stem_stride = encoders, preset.stem_stride
-        decoders = encoders * PRIMITIVES
-        self.stem = nn.Sequential(
-            nn.Conv2d(in_channels, widths[0] * encoders, 3, preset.stem_stride, 1, bias=False),
-            nn.GroupNorm(encoders, widths[0] * encoders),
-            nn.ReLU(inplace=True),
-        )
-        self.down = nn.ModuleList(
-            _conv(widths[i], widths[i + 1], encoders, stride=2) for i in range(len(widths) - 1)
-        )
-        self.up = nn.ModuleList(
-            _conv(widths[i + 1] + widths[i], widths[i], decoders)
-            for i in reversed(range(len(widths) - 1))
-        )
-        self.head = nn.Conv2d(widths[0] * decoders, decoders, 1, groups=decoders)
-
-    def _per_decoder(self, features: torch.Tensor) -> torch.Tensor:
-        """Repeat each encoder's channel block once per primitive (decoder group order e, p)."""
-        b, c, h, w = features.shape
-        per = c // self.encoders
-        block = features.reshape(b, self.encoders, 1, per, h, w)
-        return block.expand(b, self.encoders, PRIMITIVES, per, h, w).reshape(b, -1, h, w)
-
-    def forward(self, images: torch.Tensor) -> torch.Tensor:
-        """(B, C, H, W) -> (B, encoders, 2, H, W) value maps."""
-        height, width = images.shape[-2:]
-        skips = [self.stem(images)]
-        for layer in self.down:
-            skips.append(layer(skips[-1]))
-        decoders = self.encoders * PRIMITIVES
-        x = self._per_decoder(skips.pop())
-        for layer in self.up:
-            skip = self._per_decoder(skips.pop())
-            x = F.interpolate(x, size=skip.shape[-2:], mode="bilinear", align_corners=False)
-            x = layer(_interleave([x, skip], decoders))
-        values = self.head(x)
-        if values.shape[-2:] != (height, width):
-            values = F.interpolate(values, size=(height, width), mode="bilinear",
-                                   align_corners=False)
-        return values.reshape(images.shape[0], self.encoders, PRIMITIVES, height, width)
-
-
-def build_network(config: APSNetConfig) -> FactorizedValueNet:
+def build_network(config: APSNetConfig) -> FactorizedUNet:
     """The network of ``config`` (its preset, input channels and enabled encoders), seeded.
 
-    The initial weights depend only on ``config.init_seed`` (torch's global RNG is left as it
-    was).
+    The initial weights depend only on ``config.init_seed``.
     """
     encoders = len(config.active_encoders())
-    with torch.random.fork_rng(devices=[]):
-        torch.manual_seed(config.init_seed)
-        return FactorizedValueNet(config.in_channels, config.network, encoders=encoders)
+    return seeded(lambda: FactorizedUNet(config.in_channels, config.network, encoders=encoders,
+                                         primitives=len(KIND_ORDER)), config.init_seed)
 
 
-def on_device(network: FactorizedValueNet, device: torch.device) -> FactorizedValueNet:
-    """Move the network to ``device`` with channels-last weights (faster 3x3 convs on CPUs)."""
-    network.to(device)
-    return network.to(memory_format=torch.channels_last)  # type: ignore[call-overload]
+def build_inputs(config: APSNetConfig) -> ValueMapInputs:
+    """Masked RGB-D (height above the table) under the configured transform set."""
+    return ValueMapInputs(transform_set(config.transforms), height=True,
+                          coordinate_channels=config.coordinate_channels)

@@ -25,13 +25,3 @@ def garmentfw_register_learners() -> dict[str, ComponentFactory]:
             target="garmentfw_apsnet.learner:APSNetLearner", config=APSNetConfig,
             summary="APS-Net: each encoder's head of the executed primitive regresses its reward change"),
     }
-
-
-@hookimpl
-def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench policy``."""
-    return {
-        "policy": ComponentFactory(
-            target="garmentfw_apsnet.bench:main",
-            summary="ms per APS-Net decision (80 transforms) and per learner step, vs a plain UNet"),
-    }

@@ -7,39 +7,19 @@ import pytest
 import torch
 from garmentfw_apsnet import APSNetConfig, APSNetLearner, APSNetPolicy
 
-from garmentfw.learning import Transition, load_checkpoint, save_checkpoint, stack_transitions
-from garmentfw.metrics import CoverageMetric, IoUMetric
+from garmentfw.learning import load_checkpoint, save_checkpoint
 from garmentfw.primitives import Fling, PickPlace
 from garmentfw.rewards import CIKReward
-from garmentfw.rollout import run_episode
-from garmentfw.rollout.forwarding import ForwardingSink
-from garmentfw.testing import FakeSimulator, FakeTaskSampler
-from garmentfw.types import EpisodeMeta, PrimitiveKind, StepRecord
-
-
-class _Collect(ForwardingSink):
-    def __init__(self) -> None:
-        super().__init__(None)
-        self.steps: list[StepRecord] = []
-
-    def write(self, step: StepRecord) -> None:
-        self.steps.append(step)
+from garmentfw.testing import fake_transitions
+from garmentfw.types import PrimitiveKind
 
 
 @pytest.fixture(scope="module")
 def batch():
     """Six exploring APS-Net steps (two episodes) on the fake simulator, as one batch."""
-    transitions = []
-    for episode in range(2):
-        sink = _Collect()
-        task = FakeTaskSampler().sample(np.random.default_rng(episode))
-        run_episode(sim=FakeSimulator(), policy=APSNetPolicy(APSNetConfig(explore=True)),
-                    primitives={PrimitiveKind.FLING: Fling(), PrimitiveKind.PICK_PLACE: PickPlace()},
-                    meta=EpisodeMeta(episode_id=f"aps-{episode}", task=task, seed=episode),
-                    metrics=[CoverageMetric(), IoUMetric()], reward=CIKReward(), sink=sink,
-                    max_steps=3)
-        transitions += [Transition.from_step(step) for step in sink.steps]
-    return stack_transitions(transitions)
+    return fake_transitions(lambda: APSNetPolicy(APSNetConfig(explore=True)),
+                            {PrimitiveKind.FLING: Fling(), PrimitiveKind.PICK_PLACE: PickPlace()},
+                            CIKReward())
 
 
 def test_targets_are_each_encoders_reward_change(batch):

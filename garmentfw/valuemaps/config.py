@@ -1,0 +1,70 @@
+"""The settings every value-map policy shares (a plain dataclass; light import, no torch)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+from garmentfw.errors import ConfigError
+from garmentfw.types import PrimitiveKind
+from garmentfw.validation import at_least, between, positive, validate
+
+__all__ = ["PRIMITIVE_NAMES", "TARGETS", "ValueMapConfig", "check_choice"]
+
+PRIMITIVE_NAMES = {"fling": PrimitiveKind.FLING, "pick_place": PrimitiveKind.PICK_PLACE}
+"""Names of the primitives a value-map policy can choose (``policy.primitives``)."""
+TARGETS = ("per_encoder", "weighted")
+"""What the executed primitive's maps regress (:class:`garmentfw.valuemaps.ValueMapFitter`)."""
+
+
+def check_choice(key: str, value: str, choices: Iterable[str]) -> None:
+    """Raise a one-line :class:`ConfigError` when ``value`` of ``policy.<key>`` is not a choice."""
+    known = list(choices)
+    if value not in known:
+        raise ConfigError(f"policy.{key} = {value!r} is unknown; choose one of {known}")
+
+
+@dataclass
+class ValueMapConfig:
+    """Policy and learner settings common to the value-map methods (each method adds its own)."""
+
+    transforms: str = "apsnet"
+    """Transform set preset (:data:`garmentfw.spatial.PRESETS`)."""
+    primitives: tuple[str, ...] = ("fling", "pick_place")
+    """Primitives the policy may choose (``fling``, ``pick_place``); the others are masked out
+    and their recorded transitions are not trained on."""
+    fling_assignments: str = "both"
+    """Fling workspace mask: ``both`` arm assignments (the union) or ``ordered``."""
+    epsilon_start: float = field(default=1.0, metadata=between(0, 1))
+    """Exploration rate at step 0 (epsilon-greedy over the primitive choice)."""
+    epsilon_half_life_steps: float = field(default=5000.0, metadata=positive("steps"))
+    """Environment steps over which epsilon halves."""
+    epsilon_floor: float = field(default=0.0, metadata=between(0, 1))
+    """Lowest exploration rate."""
+    explore: bool = False
+    """Explore (training rollouts); evaluation acts greedily."""
+    checkpoint: str | None = None
+    """Checkpoint folder to load the network weights from (``garmentfw train`` writes
+    ``<run_dir>/checkpoints/final``), or the name of one the plugin ships (``cpu``)."""
+    device: str = "auto"
+    """Torch device: ``auto`` (CUDA when present), ``cpu`` or ``cuda``."""
+    threads: int = field(default=0, metadata=at_least(0))
+    """Torch intra-op threads on the CPU (0: torch's default)."""
+    init_seed: int = 0
+    """Seed of the network's initial weights."""
+    learning_rate: float = field(default=1e-3, metadata=positive("1"))
+    """Adam learning rate."""
+
+    def __post_init__(self) -> None:
+        validate(self)
+        unknown = [p for p in self.primitives if p not in PRIMITIVE_NAMES]
+        if unknown or not self.primitives:
+            raise ConfigError(f"policy.primitives = {list(self.primitives)}: choose one or both of "
+                              f"{list(PRIMITIVE_NAMES)}")
+        if self.device not in ("auto", "cpu", "cuda"):
+            raise ConfigError(f"policy.device = {self.device!r}; use auto, cpu or cuda")
+
+    @property
+    def allowed_kinds(self) -> tuple[PrimitiveKind, ...]:
+        """The primitives the policy may choose, in :data:`PRIMITIVE_NAMES` order."""
+        return tuple(kind for name, kind in PRIMITIVE_NAMES.items() if name in self.primitives)

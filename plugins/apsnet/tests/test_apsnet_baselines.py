@@ -1,0 +1,29 @@
+"""The paper's p&p and S-fling baselines: APS-Net with one primitive, as one-word recipes."""
+
+from __future__ import annotations
+
+import pytest
+
+from garmentfw.config import build
+from garmentfw.config.recipes import compose_recipe
+from garmentfw.registry import ComponentKind
+from garmentfw.spatial.demo import garment_observation
+from garmentfw.testing import check_policy, check_training
+from garmentfw.types import PrimitiveKind
+
+
+@pytest.mark.parametrize(("name", "only"), [("pp", PrimitiveKind.PICK_PLACE),
+                                            ("sfling", PrimitiveKind.FLING)])
+def test_a_baseline_chooses_its_one_primitive_and_trains(name, only, tmp_path):
+    shirt = garment_observation("long_sleeve", rotation_rad=0.4, shift_m=(0.05, 0.02))
+    node = compose_recipe("config", [f"policy={name}"]).policy
+    assert node.name == "apsnet"
+
+    def make():
+        return build(ComponentKind.POLICY, node)
+
+    check_policy(make, shirt, seed=3)
+    explorer = build(ComponentKind.POLICY, {**node, "explore": True})
+    explorer.reset(seed=0)
+    assert {explorer.act(shirt).kind for _ in range(6)} | {make().act(shirt).kind} == {only}
+    check_training([f"+train={name}_cpu"], tmp_path, env_steps=30)

@@ -1,0 +1,27 @@
+"""``garmentfw bench policy``: its fields for every value-map policy, on a quick setting."""
+
+from __future__ import annotations
+
+import pytest
+
+from garmentfw.bench.policy import env_steps_per_h, measure, value_map_policies
+from garmentfw.errors import ConfigError
+
+
+def test_the_benchmark_reports_every_value_map_policy():
+    names = set(value_map_policies())
+    assert {"apsnet", "flingbot", "cloth_funnels"} <= names
+    assert "random" not in names and "scripted" not in names  # no learner, no value maps
+    result = measure(rounds=1, paper=False, rollout_episodes=0, policies=["flingbot"])
+    (row,) = result["policies"].values()
+    assert row["decision_ms"] > 0 and row["update_ms"] > 0 and row["transforms"] == 85
+    assert set(row["breakdown_ms"]) == {"masks", "inputs", "network", "select"}
+    assert row["network_ratio"] > 0 and result["baseline_unet_ms"] > 0
+    assert row["env_steps_per_h"] is None and row["decision_ms_paper_preset"] is None
+    with pytest.raises(ConfigError, match="known: apsnet"):
+        measure(rounds=1, paper=False, rollout_episodes=0, policies=["random"])
+
+
+def test_rollout_throughput_counts_the_steps_of_the_episodes():
+    rate = env_steps_per_h("apsnet", 2, 1, ("sim=fake", "task=fake", "max_steps=2"))
+    assert 0 < rate < 3600 * 1000

@@ -1,0 +1,109 @@
+"""The value-map machinery: allowed primitives, the fitter's decoders, offline data per method."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from garmentfw.config.recipes import compose_recipe
+from garmentfw.errors import ConfigError
+from garmentfw.learning import KINDS, load_offline
+from garmentfw.rewards import CoverageReward
+from garmentfw.spatial import transform_set
+from garmentfw.spatial.demo import garment_observation
+from garmentfw.types import PrimitiveKind
+from garmentfw.valuemaps import (
+    FactorizedUNet,
+    UNetPreset,
+    ValueMapConfig,
+    ValueMapFitter,
+    ValueMapInputs,
+    ValueMapPolicy,
+    seeded,
+)
+
+TINY = UNetPreset(widths=(4, 8), stem_stride=4)
+BOTH = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
+
+
+def _policy(**config):
+    inputs = ValueMapInputs(transform_set("apsnet"))
+    network = seeded(lambda: FactorizedUNet(inputs.channels, TINY, encoders=2), 0)
+    return ValueMapPolicy(ValueMapConfig(**config), network, inputs, [0.5, 0.5], BOTH, name="tiny")
+
+
+@pytest.fixture(scope="module")
+def shirt():
+    return garment_observation("long_sleeve", rotation_rad=0.4, shift_m=(0.05, 0.02))
+
+
+@pytest.mark.parametrize("only", [PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE])
+def test_a_restricted_policy_only_chooses_its_primitive(shirt, only):
+    greedy = _policy(primitives=(only.value,))
+    assert set(greedy.combine(greedy.value_maps(shirt))) == {only}
+    explorer = _policy(primitives=(only.value,), explore=True)
+    explorer.reset(seed=2)
+    kinds = {greedy.act(shirt).kind} | {explorer.act(shirt).kind for _ in range(8)}
+    assert kinds == {only}
+    free = _policy(explore=True)
+    free.reset(seed=2)
+    assert {free.act(shirt).kind for _ in range(12)} == set(BOTH)  # epsilon 1: both primitives
+
+
+def test_unknown_or_missing_primitives_fail_in_one_line():
+    with pytest.raises(ConfigError, match="choose one or both"):
+        ValueMapConfig(primitives=("fold",))
+    with pytest.raises(ConfigError, match="choose one or both"):
+        ValueMapConfig(primitives=())
+    inputs = ValueMapInputs(transform_set("apsnet"))
+    net = FactorizedUNet(inputs.channels, TINY, encoders=1, primitives=1)
+    with pytest.raises(ConfigError, match="decoders for"):
+        ValueMapPolicy(ValueMapConfig(primitives=("pick_place",)), net, inputs, [1.0],
+                        (PrimitiveKind.FLING,), name="fling-only")
+
+
+def test_the_fitter_reads_the_executed_primitives_decoder():
+    inputs = ValueMapInputs(transform_set("apsnet"), height=False)
+    net = FactorizedUNet(inputs.channels, TINY, encoders=1)
+    fitter = ValueMapFitter(ValueMapConfig(primitives=("fling",)), net, inputs,
+                            [("coverage", "delta_coverage", 1.0)], BOTH)
+    assert fitter.kinds == (PrimitiveKind.FLING,)
+    size = 128
+    batch = {"rgb": np.zeros((2, size, size, 3), np.uint8), "depth": np.ones((2, size, size)),
+             "mask": np.ones((2, size, size), bool),
+             "intrinsics": np.repeat(np.eye(3)[None], 2, 0),
+             "world_from_camera": np.repeat(np.eye(4)[None], 2, 0),
+             "kind": np.array([KINDS.index(k) for k in BOTH], np.int8),
+             "transform_index": np.array([3, 3], np.int32),
+             "pixel": np.array([[40, 50], [40, 50]], np.int32),
+             "term.delta_coverage": np.array([0.1, -0.1], np.float32)}
+    maps = net(inputs.training_batch(inputs.batch_images(batch), batch["transform_index"],
+                                     torch.device("cpu")))
+    predicted = fitter.predictions(batch)
+    assert torch.allclose(predicted[:, 0], torch.stack([maps[0, 0, 0, 40, 50], maps[1, 0, 1, 40, 50]]))
+
+
+def test_offline_data_keeps_the_policys_primitives_and_takes_the_runs_reward(tmp_path):
+    from garmentfw.record import iter_episodes
+    from garmentfw.rollout.runner import run_recipe
+
+    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=scripted", "episodes=3",
+                                         "max_steps=4", "num_workers=1", "snapshots=false"]),
+               tmp_path / "scripted")
+    recorded = [step for episode in iter_episodes(tmp_path / "scripted", frames=False)
+                for step in episode.steps]
+    flings = sum(step.action.kind is PrimitiveKind.FLING for step in recorded)
+    assert 0 < flings < len(recorded)
+    transforms = transform_set("apsnet")
+    data = load_offline([tmp_path / "scripted"], transforms, kinds=(PrimitiveKind.PICK_PLACE,),
+                        reward=CoverageReward())
+    assert data.other_primitive == flings
+    assert len(data.transitions) == len(recorded) - flings - data.too_far
+    assert {t.kind for t in data.transitions} == {PrimitiveKind.PICK_PLACE}
+    for transition in data.transitions:
+        terms = transition.reward_terms
+        assert set(terms) == {"coverage", "coverage_before", "delta_coverage"}  # re-scored
+        assert terms["delta_coverage"] == pytest.approx(terms["coverage"] - terms["coverage_before"])
+    recorded_terms = load_offline([tmp_path / "scripted"], transforms).transitions[0].reward_terms
+    assert "delta_r_cik" in recorded_terms  # no reward given: the recorded (CIK) terms
