@@ -45,7 +45,9 @@ SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw bench unfold --json",
     ".venv/bin/garmentfw bench policy --no-paper",
     ".venv/bin/garmentfw train",
-    ".venv/bin/garmentfw eval policy=apsnet policy.checkpoint=cpu num_workers=2",
+    ".venv/bin/garmentfw eval policy=apsnet policy.checkpoint=cpu num_workers=2 hydra.run.dir=runs/eval/apsnet",
+    ".venv/bin/garmentfw train train=flingbot_cpu",
+    ".venv/bin/garmentfw results --paper apsnet=runs/eval/apsnet",
     "make demo",
     "make test",
 ]

@@ -1,8 +1,12 @@
-"""Training curves of a ``garmentfw train`` run: ``python -m garmentfw.learning.plots RUN_DIR OUT.png``.
+"""Training curves of ``garmentfw train`` runs, from their ``train_log.jsonl``.
 
-Three panels over environment steps, from ``train_log.jsonl``: the final coverage of each
-training episode (dots) with its moving mean, the mean loss of each episode's updates (per
-encoder when the learner reports them), and epsilon.
+``python -m garmentfw.learning.plots RUN_DIR OUT.png``: three panels over environment steps,
+the final coverage of each training episode (dots) with its moving mean, the mean loss of each
+episode's updates (per encoder when the learner reports them), and epsilon.
+
+``python -m garmentfw.learning.plots --compare NAME=RUN_DIR[,RESUMED_DIR] ... OUT.png``: one
+panel, the moving mean of the training episodes' final coverage of each named run (a run and
+the runs that resumed it, in order), over environment steps.
 """
 
 from __future__ import annotations
@@ -10,11 +14,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["main", "plot_training", "read_log"]
+__all__ = ["main", "plot_comparison", "plot_training", "read_log"]
 
 
 def read_log(run_dir: str | Path) -> list[dict]:
@@ -68,14 +73,49 @@ def plot_training(run_dir: str | Path, out: str | Path, *, window: int = 20) -> 
     return out
 
 
+def plot_comparison(runs: Mapping[str, Sequence[str | Path]], out: str | Path, *,
+                    window: int = 40) -> Path:
+    """Write the moving mean of each named run's training-episode final coverage as a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for name, parts in runs.items():
+        rows = [r for part in parts for r in read_log(part) if "coverage_final" in r]
+        if len(rows) < 2:
+            raise ValueError(f"{name}: fewer than two training episodes in {list(parts)}")
+        steps = np.array([r["env_steps"] for r in rows], float)
+        mean = _moving(np.array([r["coverage_final"] for r in rows], float), window)
+        ax.plot(steps[len(steps) - len(mean):], mean, label=name)
+    ax.set(xlabel="environment steps", ylabel=f"final coverage, mean of {window} episodes",
+           title="training episodes (exploring)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Command-line entry point."""
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("run_dir")
-    parser.add_argument("out")
-    parser.add_argument("--window", type=int, default=20, help="episodes in the moving mean")
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("runs", nargs="+", help="RUN_DIR OUT.png, or with --compare NAME=RUN_DIR... OUT.png")
+    parser.add_argument("--compare", action="store_true", help="one curve per NAME=RUN_DIR")
+    parser.add_argument("--window", type=int, default=None, help="episodes in the moving mean")
     args = parser.parse_args(argv)
-    print(plot_training(args.run_dir, args.out, window=args.window))
+    *inputs, out = args.runs
+    if args.compare:
+        named = {item.partition("=")[0]: item.partition("=")[2].split(",") for item in inputs}
+        print(plot_comparison(named, out, window=args.window or 40))
+        return 0
+    if len(inputs) != 1:
+        parser.error("give RUN_DIR OUT.png (or --compare NAME=RUN_DIR ... OUT.png)")
+    print(plot_training(inputs[0], out, window=args.window or 20))
     return 0
 
 

@@ -26,7 +26,7 @@ _EXPORTS = {
     "TARGETS": "garmentfw.valuemaps.config",
     "ValueMapConfig": "garmentfw.valuemaps.config",
     "FactorizedUNet": "garmentfw.valuemaps.network",
-    "UNetPreset": "garmentfw.valuemaps.network",
+    "UNetPreset": "garmentfw.valuemaps.config",
     "on_device": "garmentfw.valuemaps.network",
     "seeded": "garmentfw.valuemaps.network",
     "HEIGHT_SCALE_M": "garmentfw.valuemaps.inputs",

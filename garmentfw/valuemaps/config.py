@@ -9,12 +9,23 @@ from garmentfw.errors import ConfigError
 from garmentfw.types import PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 
-__all__ = ["PRIMITIVE_NAMES", "TARGETS", "ValueMapConfig", "check_choice"]
+__all__ = ["PRIMITIVE_NAMES", "TARGETS", "UNetPreset", "ValueMapConfig", "check_choice"]
 
 PRIMITIVE_NAMES = {"fling": PrimitiveKind.FLING, "pick_place": PrimitiveKind.PICK_PLACE}
 """Names of the primitives a value-map policy can choose (``policy.primitives``)."""
 TARGETS = ("per_encoder", "weighted")
 """What the executed primitive's maps regress (:class:`garmentfw.valuemaps.ValueMapFitter`)."""
+
+
+@dataclass(frozen=True)
+class UNetPreset:
+    """Shape of a factorized UNet (:class:`garmentfw.valuemaps.FactorizedUNet`)."""
+
+    widths: tuple[int, ...]
+    """Channels per encoder at each UNet level, from the stem down (>= 2 levels)."""
+    stem_stride: int
+    """Downsampling of the first convolution (1: full resolution; 4: the value maps are
+    computed at a quarter of the resolution and upsampled bilinearly)."""
 
 
 def check_choice(key: str, value: str, choices: Iterable[str]) -> None:

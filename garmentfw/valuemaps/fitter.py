@@ -17,8 +17,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from garmentfw.learning.learner import LearnerState
-from garmentfw.learning.transitions import KINDS, TERM_PREFIX, Batch
+from garmentfw.learning import KINDS, TERM_PREFIX, Batch, LearnerState
 from garmentfw.types import PrimitiveKind
 from garmentfw.valuemaps.config import TARGETS, ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs

@@ -16,7 +16,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from garmentfw.learning.transitions import Batch
+from garmentfw.learning import Batch
 from garmentfw.spatial import TransformSet, transform_images_torch
 from garmentfw.types import Observation
 

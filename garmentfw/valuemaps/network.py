@@ -10,24 +10,14 @@ images, which is what makes the CPU presets fast (``garmentfw bench policy``).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import torch
 import torch.nn.functional as F
 from torch import nn
 
-__all__ = ["FactorizedUNet", "UNetPreset", "on_device", "seeded"]
+from garmentfw.valuemaps.config import UNetPreset
 
-@dataclass(frozen=True)
-class UNetPreset:
-    """Shape of a factorized UNet."""
-
-    widths: tuple[int, ...]
-    """Channels per encoder at each UNet level, from the stem down (>= 2 levels)."""
-    stem_stride: int
-    """Downsampling of the first convolution (1: full resolution; 4: the value maps are
-    computed at a quarter of the resolution and upsampled bilinearly)."""
-
+__all__ = ["FactorizedUNet", "on_device", "seeded"]
 
 def _conv(cin: int, cout: int, groups: int, *, stride: int = 1) -> nn.Sequential:
     """3x3 grouped convolution, group norm (one group per network), ReLU."""

@@ -26,9 +26,14 @@ from torch import nn
 
 from garmentfw.core import seeded_rng
 from garmentfw.errors import ConfigError
-from garmentfw.learning.schedule import EpsilonSchedule
-from garmentfw.spatial import ActionMasks, observation_masks, sample_valid_action, select_action
-from garmentfw.spatial.aom import AOM_THRESHOLD_PX
+from garmentfw.learning import EpsilonSchedule
+from garmentfw.spatial import (
+    AOM_THRESHOLD_PX,
+    ActionMasks,
+    observation_masks,
+    sample_valid_action,
+    select_action,
+)
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 from garmentfw.valuemaps.config import ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs

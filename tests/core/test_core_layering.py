@@ -23,6 +23,7 @@ LAYERS = [  # bottom first; a package may import only packages of lower layers
     {"export"},
     {"rollout"},
     {"learning"},
+    {"valuemaps"},
     {"testing", "bench"},
     {"cli", "builtin"},
 ]

@@ -17,3 +17,22 @@ def test_training_curves_are_drawn_from_the_log(tmp_path):
     (tmp_path / "train_log.jsonl").write_text("")
     with pytest.raises(ValueError, match="no episode"):
         plot_training(tmp_path, tmp_path / "empty.png")
+
+
+def test_runs_compare_as_one_curve_each_and_a_resumed_run_continues_its_curve(tmp_path):
+    from garmentfw.learning.plots import main
+
+    for name, start in (("a", 0), ("a_r1", 30), ("b", 0)):
+        folder = tmp_path / name
+        folder.mkdir()
+        rows = [{"env_steps": 10 * (start + i + 1), "coverage_final": 0.5} for i in range(30)]
+        (folder / "train_log.jsonl").write_text("\n".join(json.dumps(r) for r in rows))
+    out = tmp_path / "compare.png"
+    assert main(["--compare", f"A={tmp_path / 'a'},{tmp_path / 'a_r1'}", f"B={tmp_path / 'b'}",
+                 str(out), "--window", "5"]) == 0
+    image = cv2.imread(str(out))
+    assert image is not None and image.shape[0] > 200
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "empty" / "train_log.jsonl").write_text("")
+    with pytest.raises(ValueError, match="fewer than two"):
+        main(["--compare", f"C={tmp_path / 'empty'}", str(tmp_path / "x.png")])

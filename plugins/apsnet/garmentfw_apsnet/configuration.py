@@ -11,8 +11,7 @@ from dataclasses import dataclass, field
 
 from garmentfw.errors import ConfigError
 from garmentfw.validation import between, non_negative
-from garmentfw.valuemaps.config import TARGETS, ValueMapConfig, check_choice
-from garmentfw.valuemaps.network import UNetPreset
+from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
 
 __all__ = ["ENCODERS", "PRESETS", "TARGETS", "APSNetConfig"]
 

@@ -12,8 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from garmentfw.validation import between
-from garmentfw.valuemaps.config import TARGETS, ValueMapConfig, check_choice
-from garmentfw.valuemaps.network import UNetPreset
+from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
 
 __all__ = ["ENCODERS", "PRESETS", "ClothFunnelsConfig"]
 
