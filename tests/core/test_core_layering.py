@@ -18,7 +18,7 @@ LAYERS = [  # bottom first; a package may import only packages of lower layers
     {"garments", "metrics"},
     {"tasks", "rewards", "spatial"},
     {"primitives"},
-    {"policies"},
+    {"policies", "folding"},
     {"record", "config"},
     {"export"},
     {"rollout"},
