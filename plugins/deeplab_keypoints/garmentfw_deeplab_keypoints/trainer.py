@@ -1,0 +1,78 @@
+"""Training steps of the keypoint network: augmented images, Gaussian targets, per-pixel BCE.
+
+Each sample is rotated and scaled (:mod:`.augmentation`, the labels moved with the image), its
+labels become Gaussian heatmaps (:mod:`.heatmaps`), and the loss is the mean over pixels,
+keypoints and the batch of the binary cross-entropy between the sigmoid of the logits and the
+targets (the paper's), minimised by Adam.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+
+from garmentfw.types import GarmentCategory
+from garmentfw.valuemaps import resolve_device
+from garmentfw_deeplab_keypoints.augmentation import augment
+from garmentfw_deeplab_keypoints.configuration import KEYPOINTS, DeepLabKeypointsConfig
+from garmentfw_deeplab_keypoints.heatmaps import gaussian_heatmaps
+from garmentfw_deeplab_keypoints.modeling import build_network
+
+__all__ = ["KeypointTrainer"]
+
+
+class KeypointTrainer:
+    """One category's network and its Adam optimizer.
+
+    Args:
+        config: Preset, sigma, augmentation ranges, learning rate, device.
+        category: The garment category (its keypoints are the output channels).
+
+    """
+
+    def __init__(self, config: DeepLabKeypointsConfig, category: GarmentCategory) -> None:
+        self.config, self.category = config, category
+        self.names = KEYPOINTS[category]
+        self.device = resolve_device(config.device)
+        self.network = build_network(config, len(self.names)).to(self.device)
+        self.optimizer = torch.optim.Adam(self.network.parameters(), lr=config.learning_rate)
+
+    def batch(self, images: np.ndarray, keypoints_px: np.ndarray, rng: np.random.Generator | None
+              ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, 3, H, W) inputs and (B, K, H, W) targets; augmented when ``rng`` is given."""
+        inputs, targets = [], []
+        low, high = self.config.scale_range
+        for image, labels in zip(images, keypoints_px, strict=True):
+            if rng is not None:
+                image, labels = augment(image, labels,
+                                        float(rng.uniform(-1, 1) * self.config.max_rotation_rad),
+                                        float(rng.uniform(low, high)))
+            inputs.append(np.asarray(image, np.float32).transpose(2, 0, 1) / 255.0)
+            targets.append(gaussian_heatmaps(labels, image.shape[:2], self.config.sigma_px))
+        return (torch.as_tensor(np.stack(inputs), device=self.device),
+                torch.as_tensor(np.stack(targets), device=self.device))
+
+    def loss(self, inputs: torch.Tensor, targets: torch.Tensor) -> torch.Tensor:
+        """Mean per-pixel binary cross-entropy of the heatmap logits."""
+        return F.binary_cross_entropy_with_logits(self.network(inputs), targets)
+
+    def update(self, images: np.ndarray, keypoints_px: np.ndarray,
+               rng: np.random.Generator | None) -> Mapping[str, float]:
+        """One Adam step on (B, H, W, 3) uint8 images and their (B, K, 2) labels (row, col)."""
+        self.network.train()
+        loss = self.loss(*self.batch(images, keypoints_px, rng))
+        self.optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        self.optimizer.step()
+        return {"loss": float(loss.detach())}
+
+    @torch.inference_mode()
+    def heatmaps(self, images: np.ndarray) -> np.ndarray:
+        """(B, K, H, W) predicted maps (0-1) of (B, H, W, 3) uint8 images."""
+        self.network.eval()
+        inputs = torch.as_tensor(np.asarray(images, np.float32).transpose(0, 3, 1, 2) / 255.0,
+                                 device=self.device)
+        return torch.sigmoid(self.network(inputs)).cpu().numpy()
