@@ -20,7 +20,7 @@ LAYERS = [  # bottom first; a package may import only packages of lower layers
     {"primitives"},
     {"policies", "folding"},
     {"record", "config"},
-    {"export"},
+    {"export", "keypoints"},
     {"rollout"},
     {"learning"},
     {"valuemaps"},

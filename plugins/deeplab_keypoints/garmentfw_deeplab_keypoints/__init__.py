@@ -14,7 +14,6 @@ _EXPORTS = {
     "gaussian_heatmaps": "garmentfw_deeplab_keypoints.heatmaps",
     "heatmap_peaks": "garmentfw_deeplab_keypoints.heatmaps",
     "augment": "garmentfw_deeplab_keypoints.augmentation",
-    "name_by_side": "garmentfw_deeplab_keypoints.sides",
     "build_network": "garmentfw_deeplab_keypoints.modeling",
     "KeypointTrainer": "garmentfw_deeplab_keypoints.trainer",
     "DeepLabKeypointDetector": "garmentfw_deeplab_keypoints.detector",

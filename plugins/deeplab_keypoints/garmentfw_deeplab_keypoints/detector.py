@@ -2,7 +2,7 @@
 
 ``detect``: the observation's RGB, masked to the garment, through the category's network;
 each heatmap's sub-pixel peak (:func:`.heatmaps.heatmap_peaks`) above ``min_confidence``;
-left and right named by the garment's shape as it lies (:func:`.sides.name_by_side`, on the
+left and right named by the garment's shape as it lies (:func:`garmentfw.keypoints.name_by_side`, on the
 world points). ``detect_world`` gives the same keypoints in world metres, from the depth at
 each peak through the camera model (:func:`garmentfw.camera.pixel_to_world`).
 """
@@ -16,10 +16,10 @@ import numpy as np
 
 from garmentfw.camera import pixel_to_world, world_to_pixel
 from garmentfw.errors import ConfigError
+from garmentfw.keypoints import name_by_side
 from garmentfw.types import GarmentCategory, Observation
 from garmentfw_deeplab_keypoints.configuration import KEYPOINTS, DeepLabKeypointsConfig
 from garmentfw_deeplab_keypoints.heatmaps import heatmap_peaks
-from garmentfw_deeplab_keypoints.sides import name_by_side
 from garmentfw_deeplab_keypoints.trainer import KeypointTrainer
 
 __all__ = ["SHIPPED", "DeepLabKeypointDetector", "masked_rgb"]

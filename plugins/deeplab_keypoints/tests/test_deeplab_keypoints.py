@@ -11,11 +11,11 @@ from garmentfw_deeplab_keypoints import (
     augment,
     gaussian_heatmaps,
     heatmap_peaks,
-    name_by_side,
 )
 
 from garmentfw import registry
 from garmentfw.errors import ConfigError
+from garmentfw.keypoints import name_by_side
 from garmentfw.registry import ComponentKind
 from garmentfw.spatial.demo import garment_observation
 from garmentfw.types import GarmentCategory
