@@ -22,15 +22,20 @@ from garmentfw_deeplab_keypoints.configuration import KEYPOINTS, DeepLabKeypoint
 from garmentfw_deeplab_keypoints.heatmaps import heatmap_peaks
 from garmentfw_deeplab_keypoints.trainer import KeypointTrainer
 
-__all__ = ["SHIPPED", "DeepLabKeypointDetector", "masked_rgb"]
+__all__ = ["SHIPPED", "DeepLabKeypointDetector", "masked_rgb", "masked_rgb_array"]
 
 SHIPPED = Path(__file__).resolve().parent / "checkpoints"
 """Checkpoints shipped with the package, by name (``keypoints.checkpoint=cpu``)."""
 
 
+def masked_rgb_array(rgb: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """(..., H, W, 3) uint8 RGB with everything but the garment (``mask``) set to 0."""
+    return np.asarray(rgb, np.uint8) * np.asarray(mask, bool)[..., None]
+
+
 def masked_rgb(observation: Observation) -> np.ndarray:
-    """(H, W, 3) uint8 RGB with everything but the garment set to 0 (the network's input)."""
-    return np.asarray(observation.rgb, np.uint8) * np.asarray(observation.mask, bool)[..., None]
+    """(H, W, 3) uint8 RGB of an observation masked to its garment (the network's input)."""
+    return masked_rgb_array(observation.rgb, observation.mask)
 
 
 def _depth_at(depth: np.ndarray, pixel: np.ndarray) -> float:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from garmentfw_deeplab_keypoints import (
@@ -81,3 +83,46 @@ def test_a_few_training_steps_fit_one_batch_and_the_detector_reads_the_peaks():
     assert set(found) <= set(KeypointTrainer(config, GarmentCategory.LONG_SLEEVE).names)
     with pytest.raises(ConfigError, match="no keypoint detector for towel"):
         detector.detect(obs, GarmentCategory.TOWEL)
+
+
+def _dataset(path):
+    from garmentfw.camera import world_to_pixel
+
+    rgb, mask, labels, episodes = [], [], [], []
+    for i, angle in enumerate((0.0, 0.3, -0.3, 0.6, 1.0, -1.0)):
+        obs = garment_observation("long_sleeve", rotation_rad=angle, shift_m=(0.02 * i, 0.0))
+        names = KeypointTrainer(DeepLabKeypointsConfig(), GarmentCategory.LONG_SLEEVE).names
+        world = np.stack([obs.state.keypoints[n] for n in names])
+        rgb.append(obs.rgb), mask.append(obs.mask), episodes.append(f"e{i // 2}")
+        labels.append(world_to_pixel(obs.camera, world))
+    np.savez_compressed(path, rgb=np.stack(rgb), mask=np.stack(mask),
+                        keypoints_px=np.stack(labels).astype(np.float32), names=np.array(names),
+                        episode_ids=np.array(episodes), step_index=np.zeros(6, np.int32),
+                        coverage=np.ones(6, np.float32))
+    return path
+
+
+def test_training_logs_each_epoch_and_its_checkpoint_loads_into_the_detector(tmp_path):
+    from garmentfw_deeplab_keypoints.train import split_by_episode, train_keypoints
+
+    data = _dataset(tmp_path / "long_sleeve.npz")
+    train, held = split_by_episode(np.array(["e0", "e0", "e1", "e1", "e2", "e2"]), 3)
+    assert list(held) == [4, 5] and list(train) == [0, 1, 2, 3]
+    config = DeepLabKeypointsConfig(epochs=2, batch_size=2)
+    result = train_keypoints(data, tmp_path / "run", config, holdout_every=3)
+    rows = [json.loads(line) for line in (tmp_path / "run" / "train_log.jsonl").read_text().splitlines()]
+    assert [r["epoch"] for r in rows] == [1, 2] and rows[-1]["train_images"] == 4
+    assert result["images"] == 2 and set(result["error_px"]) == set(config_names())
+    assert 0.0 <= result["within_5px"] <= 1.0 and result["mean_error_px"] >= 0.0
+    detector = DeepLabKeypointDetector(DeepLabKeypointsConfig(
+        checkpoint=str(tmp_path / "run" / "checkpoints" / "final")))
+    trained = detector.trainer(GarmentCategory.LONG_SLEEVE).network.state_dict()
+    saved = KeypointTrainer(config, GarmentCategory.LONG_SLEEVE)  # fresh: differs from trained
+    name = next(k for k in trained if k.endswith("weight"))
+    assert not np.allclose(trained[name].numpy(), saved.network.state_dict()[name].numpy())
+
+
+def config_names():
+    from garmentfw_deeplab_keypoints import KEYPOINTS
+
+    return KEYPOINTS[GarmentCategory.LONG_SLEEVE]
