@@ -16,6 +16,7 @@ import json
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -31,6 +32,18 @@ def read_log(run_dir: str | Path) -> list[dict]:
 def _moving(values: np.ndarray, window: int) -> np.ndarray:
     kernel = np.ones(min(window, len(values))) / min(window, len(values))
     return np.convolve(values, kernel, mode="valid")
+
+
+def _save(fig: Any, out: str | Path) -> Path:
+    """Write a figure as a PNG at ``out`` (folders made) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=90)
+    plt.close(fig)
+    return out
 
 
 def plot_training(run_dir: str | Path, out: str | Path, *, window: int = 20) -> Path:
@@ -65,12 +78,7 @@ def plot_training(run_dir: str | Path, out: str | Path, *, window: int = 20) -> 
         axes[1].legend(fontsize=8)
     axes[2].plot(steps, [r.get("epsilon", np.nan) for r in rows])
     axes[2].set(xlabel="environment steps", ylabel="epsilon", title="exploration")
-    fig.tight_layout()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=90)
-    plt.close(fig)
-    return out
+    return _save(fig, out)
 
 
 def plot_comparison(runs: Mapping[str, Sequence[str | Path]], out: str | Path, *,
@@ -92,12 +100,7 @@ def plot_comparison(runs: Mapping[str, Sequence[str | Path]], out: str | Path, *
     ax.set(xlabel="environment steps", ylabel=f"final coverage, mean of {window} episodes",
            title="training episodes (exploring)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=90)
-    plt.close(fig)
-    return out
+    return _save(fig, out)
 
 
 def main(argv: list[str] | None = None) -> int:
