@@ -9,6 +9,13 @@ from garmentfw.folding.heuristics import (
     fold_long_sleeve,
     fold_lower_body,
 )
+from garmentfw.folding.target import (
+    FOLD_SUCCESS_M,
+    FoldOutcome,
+    fold,
+    fold_success,
+    folded_target,
+)
 
-__all__ = ["PLANS", "HeuristicFolder", "HeuristicFolderConfig", "fold_long_sleeve",
-           "fold_lower_body"]
+__all__ = ["FOLD_SUCCESS_M", "PLANS", "FoldOutcome", "HeuristicFolder", "HeuristicFolderConfig",
+           "fold", "fold_long_sleeve", "fold_lower_body", "fold_success", "folded_target"]
