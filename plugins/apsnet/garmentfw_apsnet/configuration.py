@@ -60,8 +60,10 @@ class APSNetConfig(ValueMapConfig):
     aom_threshold_px: float = field(default=5.0, metadata=non_negative("px"))
     """AOM ``delta``, pixels of the observation image (the paper: 5)."""
     keypoint_source: str = "privileged"
-    """Where the AOM's shoulders come from: ``privileged`` (the simulator's keypoints, until a
-    keypoint detector is configured)."""
+    """Where the AOM's shoulders come from: ``privileged`` (the simulator's keypoints) or the
+    name of a registered keypoint detector (``deeplab``), run on each observation."""
+    keypoint_checkpoint: str | None = "cpu"
+    """The detector's checkpoint (its ``checkpoint`` field) when ``keypoint_source`` names one."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -69,9 +71,6 @@ class APSNetConfig(ValueMapConfig):
         check_choice("target", self.target, TARGETS)
         if self.alpha + self.beta > 1.0:
             raise ConfigError(f"policy.alpha + policy.beta = {self.alpha + self.beta} must be <= 1")
-        if self.keypoint_source != "privileged":
-            raise ConfigError(f"policy.keypoint_source = {self.keypoint_source!r}: only "
-                              "'privileged' exists until a keypoint detector is registered")
         if not any(self.encoder_weights()):
             raise ConfigError("every encoder has weight 0: set alpha or enable a reward")
 

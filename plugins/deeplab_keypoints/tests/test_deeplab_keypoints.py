@@ -126,3 +126,24 @@ def config_names():
     from garmentfw_deeplab_keypoints import KEYPOINTS
 
     return KEYPOINTS[GarmentCategory.LONG_SLEEVE]
+
+
+def test_apsnet_aom_takes_its_shoulders_from_the_detector_with_one_override(tmp_path):
+    from garmentfw_deeplab_keypoints.train import train_keypoints
+
+    from garmentfw.config import build
+    from garmentfw.config.recipes import compose_recipe
+    from garmentfw.spatial import shoulder_keypoints
+
+    train_keypoints(_dataset(tmp_path / "long_sleeve.npz"), tmp_path / "run",
+                    DeepLabKeypointsConfig(epochs=1, batch_size=3), holdout_every=3)
+    final = tmp_path / "run" / "checkpoints" / "final"
+    node = compose_recipe("config", ["policy=apsnet", "policy.keypoint_source=deeplab",
+                                     f"policy.keypoint_checkpoint={final}"]).policy
+    policy = build(ComponentKind.POLICY, node)
+    obs = garment_observation("long_sleeve", rotation_rad=0.4, shift_m=(0.05, 0.02))
+    detector = DeepLabKeypointDetector(DeepLabKeypointsConfig(checkpoint=str(final)))
+    expected = shoulder_keypoints(detector.detect(obs, GarmentCategory.LONG_SLEEVE))
+    got = policy.shoulders_px(obs)
+    assert (got is None and expected is None) or np.allclose(got, expected)
+    assert policy.act(obs).kind is not None
