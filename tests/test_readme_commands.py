@@ -48,6 +48,7 @@ SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw eval policy=apsnet policy.checkpoint=cpu num_workers=2 hydra.run.dir=runs/eval/apsnet",
     ".venv/bin/garmentfw train train=flingbot_cpu",
     ".venv/bin/garmentfw results --paper apsnet=runs/eval/apsnet",
+    ".venv/bin/garmentfw keypoints dataset runs/train/apsnet_cpu out/keypoints",
     "make demo",
     "make test",
 ]
