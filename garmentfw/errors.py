@@ -15,6 +15,7 @@ __all__ = [
     "PluginLoadError",
     "RecordingError",
     "SimulationError",
+    "StopEpisode",
     "UnknownComponentError",
     "UnreachableError",
 ]
@@ -75,5 +76,12 @@ class UnreachableError(GarmentfwError):
     """
 
 
-class NoValidActionError(GarmentfwError):
+class StopEpisode(GarmentfwError):
+    """A policy ends its episode where it is: it has nothing (more) to do.
+
+    The episode loop records the reason in ``EpisodeResult.stopped``.
+    """
+
+
+class NoValidActionError(StopEpisode):
     """Every action of every primitive is masked out (e.g. the garment left the workspace)."""

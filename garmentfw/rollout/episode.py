@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from garmentfw.core import EpisodeSink, Metric, Policy, Primitive, Reward, Simulator
-from garmentfw.errors import ConfigError, NoValidActionError
+from garmentfw.errors import ConfigError, StopEpisode
 from garmentfw.types import (
     Direction,
     EpisodeMeta,
@@ -55,8 +55,10 @@ class EpisodeResult:
     reachable: tuple[bool, ...] = ()
     """Per step: the arms followed the whole trajectory."""
     stopped: str | None = None
-    """Why the episode ended before its step limit without success (the policy had no valid
-    action, e.g. a fling-only policy on a garment too small to fling), else None."""
+    """Why the policy ended the episode early (:class:`garmentfw.errors.StopEpisode`), else None.
+
+    No valid action (a fling-only policy on a garment too small to fling), or its task done.
+    """
 
 
 def plain(value: Any) -> Any:
@@ -134,7 +136,7 @@ def run_episode(
             step_started = time.perf_counter()
             try:
                 action = policy.act(observation)
-            except NoValidActionError as error:  # nothing the policy may do: the episode ends here
+            except StopEpisode as error:  # no valid action, or the policy's task is done
                 stopped = str(error)
                 break
             if action.kind not in primitives:

@@ -20,7 +20,7 @@ LAYERS = [  # bottom first; a package may import only packages of lower layers
     {"primitives"},
     {"policies", "folding"},
     {"record", "config"},
-    {"export", "keypoints"},
+    {"export", "keypoints", "pipelines"},
     {"rollout"},
     {"learning"},
     {"valuemaps"},

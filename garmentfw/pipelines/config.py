@@ -1,0 +1,37 @@
+"""Settings of the unfold-then-fold policy (a plain dataclass; light import)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from garmentfw.validation import at_least, between, validate
+
+__all__ = ["PRIVILEGED", "UnfoldThenFoldConfig"]
+
+PRIVILEGED = "privileged"
+"""``keypoints.name`` that takes the simulator's own keypoints instead of a detector's."""
+
+
+@dataclass
+class UnfoldThenFoldConfig:
+    """Which components unfold, find the keypoints and fold, and when folding starts."""
+
+    unfold: Any = None
+    """The unfolding policy's node (a registered policy and its fields); the recipe
+    ``unfold_fold`` sets it from the policy group (``policy@policy.unfold=apsnet_cpu``)."""
+    keypoints: Any = field(default_factory=lambda: {"name": PRIVILEGED})
+    """``{name: privileged}`` (the simulator's keypoints) or a registered keypoint detector's
+    node, e.g. ``{name: deeplab, checkpoint: cpu}``."""
+    folder: Any = field(default_factory=lambda: {"name": "heuristic"})
+    """The folder's node."""
+    category: str = "long_sleeve"
+    """The garment category to detect and fold (the recipe sets it from ``task.category``)."""
+    coverage_threshold: float = field(default=0.85, metadata=between(0, 1))
+    """Folding starts once the garment's coverage (its mask against the flat area of the
+    observation's target) reaches this, or after ``max_unfold_steps``."""
+    max_unfold_steps: int = field(default=10, metadata=at_least(0))
+    """Unfolding decisions at most."""
+
+    def __post_init__(self) -> None:
+        validate(self)

@@ -1,0 +1,59 @@
+"""The unfold-then-fold policy on the fake simulator: unfolding, the hand-over, the fold steps."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from garmentfw import registry
+from garmentfw.config.recipes import compose_recipe
+from garmentfw.hooks import hookimpl, manager
+from garmentfw.registry import ComponentFactory
+from garmentfw.rollout.runner import run_recipe
+from garmentfw.types import PrimitiveAction, PrimitiveKind
+
+FAKE = ["sim=fake", "task=fake", "episodes=2", "num_workers=1", "recorder=none",
+        "policy.category=towel", "policy@policy.unfold=random", "policy.folder={name: corners}"]
+
+
+class CornerFolder:
+    """Folds a towel's top edge onto its bottom edge (a test folder)."""
+
+    def plan(self, observation, keypoints_world, category):
+        picks = np.stack([keypoints_world["top_left"], keypoints_world["top_right"]])
+        places = np.stack([keypoints_world["bottom_left"], keypoints_world["bottom_right"]])
+        return [PrimitiveAction(kind=PrimitiveKind.FOLD_STEP, picks_world=picks, places_world=places,
+                                info={"step": "top_to_bottom"})]
+
+
+class ThirdParty:
+    @hookimpl
+    def garmentfw_register_folders(self):
+        return {"corners": ComponentFactory(target=CornerFolder, summary="towel top onto bottom")}
+
+
+@pytest.fixture(autouse=True)
+def _corners():
+    manager.plugin_manager().register(ThirdParty(), name="gfw_tests_corners")
+    registry.reset()
+    yield
+
+
+def _episodes(tmp_path, *overrides):
+    run_recipe(compose_recipe("unfold_fold", [*FAKE, *overrides]), tmp_path)
+    return json.loads((tmp_path / "metrics.json").read_text())["episodes"]
+
+
+def test_it_unfolds_for_its_step_budget_then_folds_once_and_stops(tmp_path):
+    episodes = _episodes(tmp_path / "run", "policy.max_unfold_steps=2", "policy.coverage_threshold=1.0")
+    for episode in episodes:
+        assert episode["primitives"][:2] != ["fold_step", "fold_step"]
+        assert episode["primitives"][2:] == ["fold_step"]  # 2 unfolding decisions, then the plan
+        assert episode["stopped"].startswith("folded")
+
+
+def test_a_flat_enough_garment_is_folded_at_once(tmp_path):
+    (episode, _) = _episodes(tmp_path / "run", "policy.coverage_threshold=0.0")
+    assert episode["primitives"] == ["fold_step"] and episode["steps"] == 1
