@@ -39,6 +39,9 @@ class StoredTasksConfig:
     """Difficulty of the stored set: ``hard`` or ``easy``."""
     path: str = ""
     """Task set file; empty: the shipped ``datasets/<category>_test_<difficulty>.npz``."""
+    flat: bool = False
+    """Start every task's garment flat in its canonical pose instead of its stored crumpled
+    state (the same garments, masses and stiffnesses): folding "from a flat garment"."""
 
 
 @dataclass

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -66,6 +67,11 @@ class StoredTaskSampler:
         path = Path(c.path) if c.path else dataset_dir() / set_name(c.category, Split.TEST,
                                                                      c.difficulty)
         self.tasks: list[TaskSpec] = load_task_set(path)
+        if c.flat:
+            from garmentfw.garments import build_mesh
+
+            self.tasks = [dataclasses.replace(t, initial_positions=build_mesh(t.garment).rest_positions)
+                          for t in self.tasks]
 
     def sample(self, rng: np.random.Generator) -> TaskSpec:
         """Draw one of the stored tasks uniformly."""

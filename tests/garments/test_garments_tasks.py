@@ -95,6 +95,17 @@ def test_garments_stored_test_sets(category: str) -> None:
     assert sampler.sample(np.random.default_rng(0)) in sampler.tasks
 
 
+def test_garments_stored_set_flat_starts_every_garment_in_its_canonical_pose() -> None:
+    crumpled = StoredTaskSampler(StoredTasksConfig(category="pants"))
+    flat = StoredTaskSampler(StoredTasksConfig(category="pants", flat=True))
+    assert [t.task_id for t in flat.tasks] == [t.task_id for t in crumpled.tasks]
+    for a, b in zip(crumpled.tasks[:5], flat.tasks[:5], strict=True):
+        assert a.garment == b.garment and a.mass_kg == b.mass_kg
+        assert b.initial_positions is not None
+        assert np.array_equal(b.initial_positions, build_mesh(b.garment).rest_positions)
+        assert not np.allclose(a.initial_positions, b.initial_positions)
+
+
 def test_garments_stored_set_checksum_mismatch(tmp_path: Path) -> None:
     src = dataset_dir() / set_name("towel")
     shutil.copy(src, tmp_path / src.name)
