@@ -60,18 +60,30 @@ def fold(sim: Simulator, observation: Observation, keypoints_world: Mapping[str,
     return FoldOutcome(observation, steps, tuple(reachable))
 
 
-def folded_target(sim: Simulator, task: TaskSpec, folder: Folder, primitive: Primitive) -> FoldOutcome:
+def folded_target(sim: Simulator, task: TaskSpec, folder: Folder, primitive: Primitive, *,
+                  flat_positions: np.ndarray | None = None) -> FoldOutcome:
     """The task's garment folded from its canonical flat pose with its privileged keypoints.
+
+    Args:
+        sim: Any simulator with privileged state (left holding the folded garment).
+        task: The task (its garment, mass and stiffness; its initial state is not used).
+        folder: The folder whose plan makes the target.
+        primitive: The ``fold_step`` primitive.
+        flat_positions: (N, 3) canonical flat pose, metres (the garment's rest positions);
+            None: read from the observation's target after one reset of ``task``.
 
     Raises:
         ConfigError: The simulator reports no target or no privileged state.
 
     """
-    target = sim.reset(task).target
-    if target is None:
-        raise ConfigError("the simulator reports no garment target: no canonical flat pose to fold")
-    flat = sim.reset(dataclasses.replace(task, initial_positions=np.asarray(
-        target.particle_positions, np.float32)))
+    if flat_positions is None:
+        target = sim.reset(task).target
+        if target is None:
+            raise ConfigError("the simulator reports no garment target: no canonical flat pose "
+                              "to fold")
+        flat_positions = target.particle_positions
+    flat = sim.reset(dataclasses.replace(task, initial_positions=np.asarray(flat_positions,
+                                                                            np.float32)))
     if flat.state is None:
         raise ConfigError("the simulator reports no privileged state: no keypoints to fold with")
     category = GarmentCategory(task.garment.category)

@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["Interval", "mean_interval"]
+__all__ = ["Interval", "mean_interval", "proportion_interval"]
 
 
 @dataclass(frozen=True)
@@ -48,3 +48,22 @@ def mean_interval(values: Sequence[float], *, seed: int = 0, level: float = 0.95
     tail = 0.5 * (1.0 - level)
     low, high = np.quantile(means, [tail, 1.0 - tail])
     return Interval(mean, std, float(low), float(high), int(v.size), level)
+
+
+def proportion_interval(successes: int, n: int, *, level: float = 0.95) -> Interval:
+    """A success rate with its Wilson score interval (sound at 0 % and 100 %, unlike a bootstrap).
+
+    Raises:
+        ValueError: ``n`` is 0 or ``successes`` is outside [0, n].
+
+    """
+    if n <= 0 or not 0 <= successes <= n:
+        raise ValueError(f"{successes} successes of {n} trials")
+    from statistics import NormalDist
+
+    z = NormalDist().inv_cdf(0.5 + level / 2.0)
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return Interval(mean=p, std=float(np.sqrt(p * (1 - p))), low=float(max(0.0, centre - half)),
+                    high=float(min(1.0, centre + half)), n=n, level=level)

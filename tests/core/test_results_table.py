@@ -34,3 +34,14 @@ def test_the_paper_column_and_a_run_without_metrics(tmp_path, capsys):
     assert lines[2].endswith("| 100 | 80.1 / 60.9 / 2.084 |") and lines[3].endswith("| 100 |  |")
     assert main(["results", f"x={tmp_path / 'missing'}"]) != 0
     assert "has no metrics.json" in capsys.readouterr().err
+
+
+def test_a_success_rate_has_its_wilson_interval():
+    from garmentfw.metrics.stats import proportion_interval
+
+    assert proportion_interval(50, 50).low == pytest.approx(0.9287, abs=1e-4)
+    assert proportion_interval(0, 50).high == pytest.approx(0.0713, abs=1e-4)
+    half = proportion_interval(25, 50)
+    assert half.mean == 0.5 and half.low == pytest.approx(1 - half.high)
+    with pytest.raises(ValueError):
+        proportion_interval(3, 2)

@@ -57,3 +57,26 @@ def test_it_unfolds_for_its_step_budget_then_folds_once_and_stops(tmp_path):
 def test_a_flat_enough_garment_is_folded_at_once(tmp_path):
     (episode, _) = _episodes(tmp_path / "run", "policy.coverage_threshold=0.0")
     assert episode["primitives"] == ["fold_step"] and episode["steps"] == 1
+
+
+def test_fold_eval_compares_each_final_state_with_its_folded_target(tmp_path):
+    from garmentfw.cli.main import main
+    from garmentfw.folding import FOLD_SUCCESS_M, folded_target
+    from garmentfw.metrics import particle_distance
+    from garmentfw.pipelines.fold_eval import evaluate_folds
+    from garmentfw.primitives import FoldStep
+    from garmentfw.record import iter_episodes
+    from garmentfw.testing import FakeSimulator
+
+    _episodes(tmp_path / "run", "policy.coverage_threshold=0.0", "recorder=mcap")
+    (result,) = evaluate_folds([f"corners={tmp_path / 'run'}"])
+    assert result.episodes == 2 and len(result.per_episode) == 2
+    for episode, (task_id, distance, ok) in zip(iter_episodes(tmp_path / "run", frames=False),
+                                                result.per_episode, strict=True):
+        target = folded_target(FakeSimulator(), episode.meta.task, CornerFolder(), FoldStep())
+        final = episode.steps[-1].after.state.particle_positions
+        assert task_id == episode.meta.task.task_id
+        assert distance == pytest.approx(particle_distance(final, target.positions))
+        assert ok is (distance < FOLD_SUCCESS_M)
+    assert result.success.mean == sum(ok for *_, ok in result.per_episode) / 2
+    assert main(["fold-eval", f"x={tmp_path / 'nothing'}"]) != 0

@@ -1,0 +1,115 @@
+"""Fold success of finished runs: each episode's final state against its task's folded target.
+
+``garmentfw fold-eval NAME=RUN_DIR ...`` reads each recorded run (its ``config.yaml`` and MCAP
+episodes; nothing is re-run): for every episode, the task's target folded state
+(:func:`garmentfw.folding.folded_target`: the garment in its canonical flat pose folded by the
+run's folder with privileged keypoints, on a simulator built from the run's ``sim``) and the
+mean particle distance of the episode's final state to it; a fold succeeds below 0.03 m. A
+row per run: episodes, the success rate with its 95 % Wilson interval, and the mean distance
+with its bootstrap interval. Targets are computed once per task and garment, shared by runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from garmentfw.config import build
+from garmentfw.errors import ConfigError, GarmentfwError
+from garmentfw.folding import fold_success, folded_target
+from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
+from garmentfw.registry import ComponentKind
+
+__all__ = ["FoldEvaluation", "evaluate_folds", "fold_table"]
+
+
+@dataclass(frozen=True)
+class FoldEvaluation:
+    """The fold results of one run."""
+
+    name: str
+    episodes: int
+    success: Interval
+    """Share of episodes that end within 0.03 m of their target, with a Wilson interval."""
+    distance_m: Interval
+    """Mean particle distance of the final states to their targets, metres."""
+    per_episode: tuple[tuple[str, float, bool], ...]
+    """(task id, distance in metres, success) of each episode."""
+
+
+def _config(run_dir: Path) -> Any:
+    from omegaconf import OmegaConf
+
+    path = run_dir / "config.yaml"
+    if not path.is_file():
+        raise ConfigError(f"{run_dir}: no config.yaml; give NAME=RUN_DIR of a finished garmentfw "
+                          "run with recorded episodes (recorder=mcap)")
+    return OmegaConf.load(path)
+
+
+def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
+    """The fold evaluation of each ``NAME=RUN_DIR``, in order.
+
+    Raises:
+        ConfigError: An item is not ``NAME=RUN_DIR`` of a recorded run.
+
+    """
+    from garmentfw.garments import build_mesh
+    from garmentfw.record import iter_episodes
+
+    targets: dict[tuple[str, str], np.ndarray] = {}
+    results = []
+    for item in runs:
+        name, _, folder = item.partition("=")
+        if not name or not folder:
+            raise ConfigError(f"{item!r}: give NAME=RUN_DIR")
+        run_dir = Path(folder)
+        cfg = _config(run_dir)
+        sim = build(ComponentKind.SIMULATOR, cfg.sim)
+        folder_node = cfg.policy.get("folder", {"name": "heuristic"})
+        fold_folder = build(ComponentKind.FOLDER, folder_node)
+        fold_step = build(ComponentKind.PRIMITIVE, cfg.primitives.fold_step)
+        rows = []
+        try:
+            episodes = list(iter_episodes(run_dir, allow_incomplete=True, frames=False))
+        except GarmentfwError as error:
+            raise ConfigError(f"{item}: {error}") from None
+        for episode in tqdm(episodes, desc=f"fold targets {name}", unit="task", disable=None):
+            task = episode.meta.task
+            state = (episode.steps[-1].after if episode.steps else None)
+            if state is None or state.state is None:
+                raise ConfigError(f"{item}: episode {episode.meta.episode_id} has no recorded "
+                                  "privileged state to compare")
+            key = (task.task_id, repr(sorted(dict(folder_node).items())))
+            if key not in targets:
+                rest = build_mesh(task.garment).rest_positions
+                same = len(rest) == len(state.state.particle_positions)  # else the sim's own
+                targets[key] = folded_target(sim, task, fold_folder, fold_step,
+                                             flat_positions=rest if same else None).positions.copy()
+            distance, ok = fold_success(state.state.particle_positions, targets[key])
+            rows.append((task.task_id, distance, ok))
+        close = getattr(sim, "close", None)
+        if callable(close):
+            close()
+        if not rows:
+            raise ConfigError(f"{item}: no recorded episodes")
+        results.append(FoldEvaluation(
+            name=name, episodes=len(rows),
+            success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
+            distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows)))
+    return results
+
+
+def fold_table(results: Iterable[FoldEvaluation]) -> str:
+    """The Markdown table of fold evaluations."""
+    lines = ["| run | episodes | fold success | mean particle distance (m) |", "|---|---|---|---|"]
+    for r in results:
+        s, d = r.success, r.distance_m
+        lines.append(f"| {r.name} | {r.episodes} | {s.mean:.2f} [{s.low:.2f}, {s.high:.2f}] | "
+                     f"{d.mean:.3f} [{d.low:.3f}, {d.high:.3f}] |")
+    return "\n".join(lines)
