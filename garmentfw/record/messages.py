@@ -281,11 +281,21 @@ def encode_joint_states(joints: Mapping[str, np.ndarray], time_ns: int) -> bytes
     return message.SerializeToString()
 
 
-def encode_keypoints_2d(pixels: Mapping[str, np.ndarray], time_ns: int) -> bytes:
-    """ImageAnnotations bytes: a point and a label per keypoint (pixel centres, row/col -> x/y)."""
+_KEYPOINT_RGBA = {"privileged": (0.1, 0.9, 0.2, 1.0), "detected": (1.0, 0.55, 0.0, 1.0)}
+"""Keypoint colour by source: green for the simulator's, orange for a detector's."""
+
+
+def encode_keypoints_2d(pixels: Mapping[str, np.ndarray], time_ns: int, *,
+                        source: str = "privileged") -> bytes:
+    """ImageAnnotations bytes: a point and a label ``name (source)`` per keypoint.
+
+    Pixel centres, row/col -> x/y; ``source`` is ``privileged`` (green) or a detector's
+    (orange).
+    """
     message = ImageAnnotations()
+    r, g, b, a = _KEYPOINT_RGBA.get(source, _KEYPOINT_RGBA["detected"])
     points = PointsAnnotation(timestamp=_stamp(time_ns), type=PointsAnnotation.Type.POINTS,
-                              thickness=6.0, outline_color=Color(r=0.1, g=0.9, b=0.2, a=1.0))
+                              thickness=6.0, outline_color=Color(r=r, g=g, b=b, a=a))
     for name, pixel in sorted(pixels.items()):
         row, col = (float(v) for v in np.asarray(pixel).ravel()[:2])
         point = points.points.add()
@@ -293,25 +303,27 @@ def encode_keypoints_2d(pixels: Mapping[str, np.ndarray], time_ns: int) -> bytes
         text = message.texts.add()
         text.timestamp.CopyFrom(_stamp(time_ns))
         text.position.x, text.position.y = col + 4.5, row + 0.5
-        text.text, text.font_size = name, 8.0
+        text.text, text.font_size = f"{name} ({source})", 8.0
         text.text_color.r = text.text_color.g = text.text_color.b = text.text_color.a = 1.0
     message.points.append(points)
     return message.SerializeToString()
 
 
-def encode_keypoints_3d(points: Mapping[str, np.ndarray], time_ns: int) -> bytes:
-    """SceneUpdate bytes: one 2 cm sphere entity per keypoint, id = keypoint name."""
+def encode_keypoints_3d(points: Mapping[str, np.ndarray], time_ns: int, *,
+                        source: str = "privileged") -> bytes:
+    """SceneUpdate bytes: one 2 cm sphere entity per keypoint, id ``source/name``."""
     message = SceneUpdate()
+    r, g, b, a = _KEYPOINT_RGBA.get(source, _KEYPOINT_RGBA["detected"])
     for name, position in sorted(points.items()):
         entity = message.entities.add()
         entity.timestamp.CopyFrom(_stamp(time_ns))
-        entity.frame_id, entity.id = WORLD_FRAME, name
+        entity.frame_id, entity.id = WORLD_FRAME, f"{source}/{name}"
         sphere = entity.spheres.add()
         x, y, z = (float(v) for v in np.asarray(position).ravel()[:3])
         sphere.pose.position.x, sphere.pose.position.y, sphere.pose.position.z = x, y, z
         sphere.pose.orientation.w = 1.0
         sphere.size.x = sphere.size.y = sphere.size.z = 0.02
-        sphere.color.g, sphere.color.a = 0.9, 1.0
+        sphere.color.r, sphere.color.g, sphere.color.b, sphere.color.a = r, g, b, a
     return message.SerializeToString()
 
 

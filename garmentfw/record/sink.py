@@ -173,6 +173,7 @@ class McapSink:
             before = self._last_sample
         self._action(step.action, step.index, before, step.before.sim_time_s,
                      reachable=step.reachable)
+        self._planned_keypoints(step)
         frames = self._frames or list(_decimate(step.frames, self.config.dense_rate_hz))
         frame_ids = [self._frame(f, step.index) for f in frames]
         after = self._observation(step.after, step.index)
@@ -240,6 +241,24 @@ class McapSink:
             "triangles": None if triangles is None else msg.encode_array(triangles),
         })
         return self._statics
+
+    def _planned_keypoints(self, step: StepRecord) -> None:
+        """Publish the keypoints a step was planned from, when a detector found them.
+
+        ``info['keypoints']`` (world metres) labelled with ``info['keypoint_source']``: a fold
+        planned from a detector's keypoints shows them beside the simulator's.
+        """
+        planned, source = step.action.info.get("keypoints"), step.action.info.get("keypoint_source")
+        if not isinstance(planned, Mapping) or not planned or source in (None, "privileged"):
+            return
+        t = self._log_time(step.before.sim_time_s)
+        world = {str(k): np.asarray(v, np.float64) for k, v in planned.items()}
+        names = list(world)
+        pixels = world_to_pixel(step.before.camera, np.stack([world[n] for n in names]))
+        self._add(TOPIC.KEYPOINTS, step.index, t, msg.encode_keypoints_2d(
+            dict(zip(names, pixels, strict=True)), t, source=str(source)))
+        self._add(TOPIC.KEYPOINTS_3D, step.index, t,
+                  msg.encode_keypoints_3d(world, t, source=str(source)))
 
     def _observation(self, obs: Observation, step: int) -> int:
         static = self._shared(obs)

@@ -28,10 +28,24 @@ class CornerFolder:
                                 info={"step": "top_to_bottom"})]
 
 
+class OracleDetector:
+    """A 'detector' that finds the simulator's own keypoints (a test detector)."""
+
+    def detect(self, observation, category):
+        from garmentfw.camera import world_to_pixel
+
+        return {n: world_to_pixel(observation.camera, np.asarray(p))
+                for n, p in observation.state.keypoints.items()}
+
+
 class ThirdParty:
     @hookimpl
     def garmentfw_register_folders(self):
         return {"corners": ComponentFactory(target=CornerFolder, summary="towel top onto bottom")}
+
+    @hookimpl
+    def garmentfw_register_keypoint_detectors(self):
+        return {"oracle": ComponentFactory(target=OracleDetector, summary="privileged, as detected")}
 
 
 @pytest.fixture(autouse=True)
@@ -80,3 +94,16 @@ def test_fold_eval_compares_each_final_state_with_its_folded_target(tmp_path):
         assert ok is (distance < FOLD_SUCCESS_M)
     assert result.success.mean == sum(ok for *_, ok in result.per_episode) / 2
     assert main(["fold-eval", f"x={tmp_path / 'nothing'}"]) != 0
+
+
+def test_detected_keypoints_plan_the_fold_and_are_recorded_with_their_source(tmp_path):
+    from mcap.reader import make_reader
+
+    (episode, _) = _episodes(tmp_path / "run", "policy.coverage_threshold=0.0", "recorder=mcap",
+                             "policy.keypoints={name: oracle}")
+    assert episode["primitives"] == ["fold_step"]
+    with open(tmp_path / "run" / "episodes" / "episode_0000.mcap", "rb") as stream:
+        labels = [m.data for _, c, m in make_reader(stream).iter_messages(topics=["/garment/keypoints"])]
+    detected = [data for data in labels if b"(oracle)" in data]
+    assert len(detected) == 1 and b"top_left (oracle)" in detected[0]
+    assert sum(b"(privileged)" in data for data in labels) == 2  # before and after the fold
