@@ -29,7 +29,8 @@ def test_a_baseline_chooses_its_one_primitive_and_trains(name, only, tmp_path):
     check_training([f"+train={name}_cpu"], tmp_path, env_steps=30)
 
 
-@pytest.mark.parametrize(("name", "only"), [("pp_cpu", PrimitiveKind.PICK_PLACE)])
+@pytest.mark.parametrize(("name", "only"), [("pp_cpu", PrimitiveKind.PICK_PLACE),
+                                            ("sfling_cpu", PrimitiveKind.FLING)])
 def test_a_shipped_baseline_checkpoint_loads_by_one_word(name, only):
     shirt = garment_observation("long_sleeve", rotation_rad=0.4, shift_m=(0.05, 0.02))
     policy = build(ComponentKind.POLICY, compose_recipe("config", [f"policy={name}"]).policy)
