@@ -35,7 +35,9 @@ def builtin_modules() -> list[str]:
                   for m in pkgutil.iter_modules(spec.submodule_search_locations))
 
 
-_DISTRIBUTIONS: dict[int, tuple[str, str]] = {}
+# id(plugin) -> (plugin, (distribution, version)); the plugin is kept so that its id is not
+# reused by another object while the entry stands.
+_DISTRIBUTIONS: dict[int, tuple[Any, tuple[str, str]]] = {}
 
 
 def _load_entry_points(manager: pluggy.PluginManager) -> None:
@@ -53,7 +55,7 @@ def _load_entry_points(manager: pluggy.PluginManager) -> None:
                     f" {error}); reinstall or uninstall it, or set {DISABLE_AUTOLOAD}=1"
                 ) from error
             manager.register(plugin, name=entry.name)
-            _DISTRIBUTIONS[id(plugin)] = (name, dist.version)
+            _DISTRIBUTIONS[id(plugin)] = (plugin, (name, dist.version))
 
 
 @functools.cache
@@ -82,8 +84,8 @@ def distribution_of(plugin: Any) -> tuple[str, str]:
     version :data:`UNKNOWN_VERSION` when no installed distribution holds it (a script, a test).
     """
     known = _DISTRIBUTIONS.get(id(plugin))
-    if known is not None:
-        return known
+    if known is not None and known[0] is plugin:
+        return known[1]
     module = plugin.__name__ if isinstance(plugin, types.ModuleType) else (
         getattr(plugin, "__module__", None) or type(plugin).__module__)
     package = module.partition(".")[0]
@@ -114,4 +116,5 @@ def plugin_distributions() -> dict[str, str]:
 def reset() -> None:
     """Forget the loaded plugins (tests, or after installing a plugin in-process)."""
     plugin_manager.cache_clear()  # the registry's tables belong to the manager, so they go too
+    _DISTRIBUTIONS.clear()
     _packages_distributions.cache_clear()
