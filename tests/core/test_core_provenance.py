@@ -88,3 +88,13 @@ def test_run_json_and_the_episode_metadata_record_them(site, tmp_path, monkeypat
     assert recorded["garmentfw-sapien-cloth"] == importlib.metadata.version("garmentfw-sapien-cloth")
     (episode,) = sorted((run / "episodes").glob("*.mcap"))
     assert dict(read_episode(episode).meta.versions) == recorded
+
+
+def test_an_entry_recorded_for_one_plugin_never_names_another_with_its_id():
+    manager.reset()
+    stranger = type("ScriptPlugin", (), {"__module__": "gfw_prov_nowhere"})()
+    freed = object()  # stands for a plugin module freed after its entry was recorded
+    manager._DISTRIBUTIONS[id(stranger)] = (freed, ("acme-lab", "4.5.6"))
+    assert manager.distribution_of(stranger) == ("gfw_prov_nowhere", manager.UNKNOWN_VERSION)
+    manager.reset()
+    assert id(stranger) not in manager._DISTRIBUTIONS
