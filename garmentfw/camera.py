@@ -12,7 +12,7 @@ import numpy as np
 
 from garmentfw.types import CameraModel
 
-__all__ = ["pixel_to_world", "top_down_camera", "world_to_pixel"]
+__all__ = ["pixel_to_world", "pixel_to_world_at_depth", "top_down_camera", "world_to_pixel"]
 
 
 def top_down_camera(
@@ -80,3 +80,16 @@ def pixel_to_world(
     directions = rays @ rotation.T
     t = (plane_z_m - origin[2]) / directions[..., 2]
     return origin + directions * t[..., None]
+
+
+def pixel_to_world_at_depth(camera: CameraModel, pixel: np.ndarray, depth_image: np.ndarray
+                            ) -> np.ndarray:
+    """Back-project one (row, col) pixel to a (3,) world point, metres.
+
+    The depth (metres along the optical axis) is the depth image's value under the nearest
+    pixel, clipped to the image.
+    """
+    depth = np.asarray(depth_image)
+    row = int(np.clip(round(float(pixel[0])), 0, depth.shape[0] - 1))
+    col = int(np.clip(round(float(pixel[1])), 0, depth.shape[1] - 1))
+    return pixel_to_world(camera, np.asarray(pixel, np.float64), depth_m=float(depth[row, col]))

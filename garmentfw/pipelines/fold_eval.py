@@ -5,8 +5,11 @@ episodes; nothing is re-run): for every episode, the task's target folded state
 (:func:`garmentfw.folding.folded_target`: the garment in its canonical flat pose folded by the
 run's folder with privileged keypoints, on a simulator built from the run's ``sim``) and the
 mean particle distance of the episode's final state to it; a fold succeeds below 0.03 m. A
-row per run: episodes, the success rate with its 95 % Wilson interval, and the mean distance
-with its bootstrap interval. Targets are computed once per task and garment, shared by runs.
+target the arms cannot make (a fold step out of their reach on the canonical flat garment) is
+no target: its episode counts as a failure and the row says how many there were. A row per
+run: episodes, the success rate with its 95 % Wilson interval, the mean distance with its
+bootstrap interval, and the reachable targets. Targets are computed once per task and garment,
+shared by runs.
 """
 
 from __future__ import annotations
@@ -40,6 +43,8 @@ class FoldEvaluation:
     """Mean particle distance of the final states to their targets, metres."""
     per_episode: tuple[tuple[str, float, bool], ...]
     """(task id, distance in metres, success) of each episode."""
+    reachable_targets: int
+    """Episodes whose target the arms could make (every fold step within reach)."""
 
 
 def _config(run_dir: Path) -> Any:
@@ -62,7 +67,7 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
     from garmentfw.garments import build_mesh
     from garmentfw.record import iter_episodes
 
-    targets: dict[tuple[str, str], np.ndarray] = {}
+    targets: dict[tuple[str, str], tuple[np.ndarray, bool]] = {}
     results = []
     for item in runs:
         name, _, folder = item.partition("=")
@@ -74,7 +79,7 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
         folder_node = cfg.policy.get("folder", {"name": "heuristic"})
         fold_folder = build(ComponentKind.FOLDER, folder_node)
         fold_step = build(ComponentKind.PRIMITIVE, cfg.primitives.fold_step)
-        rows = []
+        rows, reachable = [], 0
         try:
             episodes = list(iter_episodes(run_dir, allow_incomplete=True, frames=False))
         except GarmentfwError as error:
@@ -89,10 +94,13 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
             if key not in targets:
                 rest = build_mesh(task.garment).rest_positions
                 same = len(rest) == len(state.state.particle_positions)  # else the sim's own
-                targets[key] = folded_target(sim, task, fold_folder, fold_step,
-                                             flat_positions=rest if same else None).positions.copy()
-            distance, ok = fold_success(state.state.particle_positions, targets[key])
-            rows.append((task.task_id, distance, ok))
+                made = folded_target(sim, task, fold_folder, fold_step,
+                                     flat_positions=rest if same else None)
+                targets[key] = (made.positions.copy(), all(made.reachable))
+            target, target_reachable = targets[key]
+            distance, ok = fold_success(state.state.particle_positions, target)
+            reachable += target_reachable
+            rows.append((task.task_id, distance, ok and target_reachable))
         close = getattr(sim, "close", None)
         if callable(close):
             close()
@@ -101,15 +109,17 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
         results.append(FoldEvaluation(
             name=name, episodes=len(rows),
             success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
-            distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows)))
+            distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows),
+            reachable_targets=reachable))
     return results
 
 
 def fold_table(results: Iterable[FoldEvaluation]) -> str:
     """The Markdown table of fold evaluations."""
-    lines = ["| run | episodes | fold success | mean particle distance (m) |", "|---|---|---|---|"]
+    lines = ["| run | episodes | fold success | mean particle distance (m) | reachable targets |",
+             "|---|---|---|---|---|"]
     for r in results:
         s, d = r.success, r.distance_m
         lines.append(f"| {r.name} | {r.episodes} | {s.mean:.2f} [{s.low:.2f}, {s.high:.2f}] | "
-                     f"{d.mean:.3f} [{d.low:.3f}, {d.high:.3f}] |")
+                     f"{d.mean:.3f} [{d.low:.3f}, {d.high:.3f}] | {r.reachable_targets} |")
     return "\n".join(lines)

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from garmentfw.camera import pixel_to_world
+from garmentfw.camera import pixel_to_world_at_depth
 from garmentfw.config import build
 from garmentfw.errors import ConfigError, StopEpisode
 from garmentfw.metrics import coverage
@@ -69,14 +69,8 @@ class UnfoldThenFold:
                 raise ConfigError("keypoints=privileged needs a simulator with privileged state; "
                                   "configure a keypoint detector (policy.keypoints.name=deeplab)")
             return {k: np.asarray(v, np.float64) for k, v in observation.state.keypoints.items()}
-        depth = np.asarray(observation.depth)
-        out = {}
-        for name, pixel in self.detector.detect(observation, self.category).items():
-            row = int(np.clip(round(float(pixel[0])), 0, depth.shape[0] - 1))
-            col = int(np.clip(round(float(pixel[1])), 0, depth.shape[1] - 1))
-            out[name] = pixel_to_world(observation.camera, np.asarray(pixel, np.float64),
-                                       depth_m=float(depth[row, col]))
-        return out
+        return {name: pixel_to_world_at_depth(observation.camera, pixel, observation.depth)
+                for name, pixel in self.detector.detect(observation, self.category).items()}
 
     def act(self, observation: Observation) -> PrimitiveAction:
         """The unfolding policy's action, or the next fold step."""

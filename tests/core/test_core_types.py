@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from garmentfw.camera import pixel_to_world, top_down_camera, world_to_pixel
+from garmentfw.camera import pixel_to_world, pixel_to_world_at_depth, top_down_camera, world_to_pixel
 from garmentfw.types import PrimitiveAction, PrimitiveKind
 
 
@@ -37,3 +37,14 @@ def test_pixel_world_round_trip_with_depth_and_plane():
     lifted = pixel_to_world(camera, pixels, depth_m=np.full(50, 1.5))
     np.testing.assert_allclose(lifted[:, 2], 0.5, atol=1e-12)
     np.testing.assert_allclose(world_to_pixel(camera, lifted), pixels, atol=1e-9)
+
+
+def test_a_pixel_back_projects_at_the_depth_under_it_clipped_to_the_image():
+    camera = top_down_camera()
+    depth = np.full((128, 128), 2.0)
+    depth[10, 20] = 1.9  # a point 0.1 m above the table
+    point = pixel_to_world_at_depth(camera, np.array([10.2, 19.8]), depth)
+    assert point[2] == pytest.approx(0.1, abs=1e-12)
+    np.testing.assert_allclose(world_to_pixel(camera, point), [10.2, 19.8], atol=1e-9)
+    outside = pixel_to_world_at_depth(camera, np.array([-3.0, 140.0]), depth)  # edge depth
+    assert outside[2] == pytest.approx(0.0, abs=1e-12)

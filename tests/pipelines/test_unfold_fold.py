@@ -38,7 +38,27 @@ class OracleDetector:
                 for n, p in observation.state.keypoints.items()}
 
 
+class ArmlessSimulator:
+    """The fake simulator whose arms reach nothing (``ReachabilityAware``)."""
+
+    def __new__(cls, config=None):
+        from garmentfw.testing import FakeSimulator
+
+        class Armless(FakeSimulator):
+            def reachable(self, paths):
+                return {arm: False for arm in paths}
+
+        return Armless(config)
+
+
 class ThirdParty:
+    @hookimpl
+    def garmentfw_register_simulators(self):
+        from garmentfw.testing.fake_sim import FakeSimulatorConfig
+
+        return {"armless": ComponentFactory(target=ArmlessSimulator, config=FakeSimulatorConfig,
+                                            summary="fake, out of reach")}
+
     @hookimpl
     def garmentfw_register_folders(self):
         return {"corners": ComponentFactory(target=CornerFolder, summary="towel top onto bottom")}
@@ -93,6 +113,7 @@ def test_fold_eval_compares_each_final_state_with_its_folded_target(tmp_path):
         assert distance == pytest.approx(particle_distance(final, target.positions))
         assert ok is (distance < FOLD_SUCCESS_M)
     assert result.success.mean == sum(ok for *_, ok in result.per_episode) / 2
+    assert result.reachable_targets == 2
     assert main(["fold-eval", f"x={tmp_path / 'nothing'}"]) != 0
 
 
@@ -107,3 +128,17 @@ def test_detected_keypoints_plan_the_fold_and_are_recorded_with_their_source(tmp
     detected = [data for data in labels if b"(oracle)" in data]
     assert len(detected) == 1 and b"top_left (oracle)" in detected[0]
     assert sum(b"(privileged)" in data for data in labels) == 2  # before and after the fold
+
+
+def test_a_target_the_arms_cannot_make_counts_as_a_failed_fold(tmp_path):
+    from garmentfw.pipelines.fold_eval import evaluate_folds, fold_table
+
+    _episodes(tmp_path / "run", "policy.coverage_threshold=0.0", "recorder=mcap")
+    from omegaconf import OmegaConf
+
+    config = OmegaConf.load(tmp_path / "run" / "config.yaml")
+    config.sim.name = "armless"
+    OmegaConf.save(config, tmp_path / "run" / "config.yaml")
+    (result,) = evaluate_folds([f"far={tmp_path / 'run'}"])
+    assert result.reachable_targets == 0 and result.success.mean == 0.0
+    assert fold_table([result]).splitlines()[-1].endswith("| 0 |")

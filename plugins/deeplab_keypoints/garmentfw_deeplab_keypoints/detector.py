@@ -4,7 +4,7 @@
 each heatmap's sub-pixel peak (:func:`.heatmaps.heatmap_peaks`) above ``min_confidence``;
 left and right named by the garment's shape as it lies (:func:`garmentfw.keypoints.name_by_side`, on the
 world points). ``detect_world`` gives the same keypoints in world metres, from the depth at
-each peak through the camera model (:func:`garmentfw.camera.pixel_to_world`).
+each peak through the camera model (:func:`garmentfw.camera.pixel_to_world_at_depth`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from garmentfw.camera import pixel_to_world, world_to_pixel
+from garmentfw.camera import pixel_to_world_at_depth, world_to_pixel
 from garmentfw.errors import ConfigError
 from garmentfw.keypoints import name_by_side
 from garmentfw.types import GarmentCategory, Observation
@@ -36,12 +36,6 @@ def masked_rgb_array(rgb: np.ndarray, mask: np.ndarray) -> np.ndarray:
 def masked_rgb(observation: Observation) -> np.ndarray:
     """(H, W, 3) uint8 RGB of an observation masked to its garment (the network's input)."""
     return masked_rgb_array(observation.rgb, observation.mask)
-
-
-def _depth_at(depth: np.ndarray, pixel: np.ndarray) -> float:
-    row = int(np.clip(round(float(pixel[0])), 0, depth.shape[0] - 1))
-    col = int(np.clip(round(float(pixel[1])), 0, depth.shape[1] - 1))
-    return float(depth[row, col])
 
 
 class DeepLabKeypointDetector:
@@ -78,8 +72,7 @@ class DeepLabKeypointDetector:
     def detect_world(self, observation: Observation, category: GarmentCategory
                      ) -> dict[str, np.ndarray]:
         """Keypoint name -> (3,) world point, metres, named by side."""
-        depth, camera = np.asarray(observation.depth), observation.camera
-        world = {name: pixel_to_world(camera, pixel, depth_m=_depth_at(depth, pixel))
+        world = {name: pixel_to_world_at_depth(observation.camera, pixel, observation.depth)
                  for name, (pixel, _) in self._peaks(observation, category).items()}
         return name_by_side(world)
 
