@@ -6,6 +6,7 @@ from garmentfw.folding.config import HeuristicFolderConfig
 from garmentfw.folding.heuristics import (
     PLANS,
     HeuristicFolder,
+    assign_arms,
     fold_long_sleeve,
     fold_lower_body,
 )
@@ -18,4 +19,4 @@ from garmentfw.folding.target import (
 )
 
 __all__ = ["FOLD_SUCCESS_M", "PLANS", "FoldOutcome", "HeuristicFolder", "HeuristicFolderConfig",
-           "fold", "fold_long_sleeve", "fold_lower_body", "fold_success", "folded_target"]
+           "assign_arms", "fold", "fold_long_sleeve", "fold_lower_body", "fold_success", "folded_target"]

@@ -9,7 +9,8 @@
   three quarters of the way down to the bottom.
 
 Every step is one ``fold_step`` with two grasps, one arm each; the arms are assigned so that
-the farther of the two carries is as short as possible. ``left`` and ``right`` are the
+the farther of the two carries is as short as possible (:func:`assign_arms`), and the step's
+``info["reach_needed_m"]`` says how far that is. ``left`` and ``right`` are the
 garment's own sides (the template's names); the plan does not depend on how the garment lies
 on the table.
 """
@@ -25,7 +26,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.folding.config import HeuristicFolderConfig
 from garmentfw.types import ArmBase, GarmentCategory, Observation, PrimitiveAction, PrimitiveKind
 
-__all__ = ["PLANS", "HeuristicFolder", "fold_long_sleeve", "fold_lower_body"]
+__all__ = ["PLANS", "HeuristicFolder", "assign_arms", "fold_long_sleeve", "fold_lower_body"]
 
 Keypoints = Mapping[str, np.ndarray]
 Move = tuple[np.ndarray, np.ndarray, str]  # (2, 3) picks, (2, 3) places, step name
@@ -75,8 +76,15 @@ PLANS: Mapping[GarmentCategory, Callable[[Keypoints, HeuristicFolderConfig], lis
 """Category -> its fold plan."""
 
 
-def _arms(picks: np.ndarray, places: np.ndarray, arms: Sequence[ArmBase]) -> tuple[str, str]:
-    """The arm pair whose longer reach (base to pick or place) is the shorter of the two orders."""
+def assign_arms(picks: np.ndarray, places: np.ndarray, arms: Sequence[ArmBase]
+                ) -> tuple[tuple[str, str], float]:
+    """The arms of a two-grasp fold step and the reach it needs of them.
+
+    Returns:
+        ((arm of grasp 0, arm of grasp 1), the longest table-plane distance in metres from an
+        arm's base to its pick or place), the order whose longest distance is the shorter.
+
+    """
     if len(arms) < 2:
         raise ConfigError(f"a two-grasp fold needs two arms; the observation reports {len(arms)}")
     a, b = arms[0], arms[1]
@@ -85,7 +93,8 @@ def _arms(picks: np.ndarray, places: np.ndarray, arms: Sequence[ArmBase]) -> tup
         return max(first.distance_xy_m(picks[0]), first.distance_xy_m(places[0]),
                    second.distance_xy_m(picks[1]), second.distance_xy_m(places[1]))
 
-    return (a.name, b.name) if longest(a, b) <= longest(b, a) else (b.name, a.name)
+    straight, crossed = longest(a, b), longest(b, a)
+    return ((a.name, b.name), straight) if straight <= crossed else ((b.name, a.name), crossed)
 
 
 class HeuristicFolder:
@@ -107,9 +116,10 @@ class HeuristicFolder:
                               f"folds {', '.join(c.value for c in PLANS)}")
         camera, steps = observation.camera, []
         for picks, places, name in PLANS[category](keypoints_world, self.config):
+            arms, reach = assign_arms(picks, places, observation.arms)
             steps.append(PrimitiveAction(
                 kind=PrimitiveKind.FOLD_STEP, picks_world=picks, places_world=places,
                 picks_pixel=world_to_pixel(camera, picks), places_pixel=world_to_pixel(camera, places),
-                arms=_arms(picks, places, observation.arms),
-                info={"folder": "heuristic", "step": name, "category": category.value}))
+                arms=arms, info={"folder": "heuristic", "step": name, "category": category.value,
+                                 "reach_needed_m": round(reach, 4)}))
         return steps

@@ -68,6 +68,18 @@ def test_pants_left_onto_right_then_the_waist_three_quarters_down(observation):
     assert np.allclose(skirt[1].places_world[:, 1], 0.0)
 
 
+def test_each_step_says_the_reach_it_needs_of_its_arms(observation):
+    # the fake's arms at x = -+0.765 m: a shirt's folds stay on each arm's side
+    sleeves, half = HeuristicFolder().plan(observation, _world(SHIRT), GarmentCategory.LONG_SLEEVE)
+    assert sleeves.arms == ("left", "right")
+    assert sleeves.info["reach_needed_m"] == pytest.approx(np.hypot(0.765 - 0.11, 0.09), abs=1e-4)
+    assert half.info["reach_needed_m"] == pytest.approx(np.hypot(0.765 - 0.22, 0.30), abs=1e-4)
+    # the pants' left half carried onto the right: each arm crosses the centre line
+    halves, _ = HeuristicFolder().plan(observation, _world(PANTS), GarmentCategory.PANTS)
+    assert halves.info["reach_needed_m"] == pytest.approx(np.hypot(0.765 + 0.25, 0.45), abs=1e-4)
+    assert halves.info["reach_needed_m"] > 0.85  # beyond a UR5
+
+
 def test_missing_keypoints_and_other_categories_fail_in_one_line(observation):
     partial = {k: v for k, v in _world(SHIRT).items() if k != "right_bottom"}
     with pytest.raises(ConfigError, match="missing \\['right_bottom'\\]"):
