@@ -9,6 +9,8 @@ from garmentfw_flingbot import FlingBotConfig, FlingBotLearner, FlingBotPolicy, 
 from garmentfw_flingbot.configuration import PRESETS
 
 from garmentfw import registry
+from garmentfw.config import build
+from garmentfw.config.recipes import compose_recipe
 from garmentfw.errors import ConfigError
 from garmentfw.primitives import Fling
 from garmentfw.registry import ComponentKind
@@ -62,3 +64,10 @@ def test_the_learner_regresses_the_change_of_coverage():
 
 def test_flingbot_trains_and_resumes_exactly(tmp_path):
     check_training(["+train=flingbot_cpu"], tmp_path)
+
+
+def test_the_shipped_cpu_checkpoint_loads_by_one_word(shirt_obs):
+    policy = build(ComponentKind.POLICY, compose_recipe("config", ["policy=flingbot_cpu"]).policy)
+    assert isinstance(policy, FlingBotPolicy)
+    assert policy.env_steps >= 4500  # trained with APS-Net's cpu budget
+    assert policy.act(shirt_obs).kind is PrimitiveKind.FLING
