@@ -8,9 +8,12 @@
   rotated and scaled (:mod:`.augmentation`); the held-out images without augmentation.
 - **Log**: ``OUT/train_log.jsonl``, one row per epoch: the mean training loss, and on the
   held-out split the mean pixel error of each keypoint and the share within 5 px.
-- **Checkpoint**: ``OUT/checkpoints/final/<category>/`` (weights and Adam state, the
-  :func:`garmentfw.learning.save_checkpoint` format); ``keypoints.checkpoint=OUT/checkpoints/final``
-  loads it into the detector.
+- **Checkpoints**: ``OUT/checkpoints/latest/<category>/`` every ``checkpoint_every`` epochs
+  (weights, Adam state and both generators, the :func:`garmentfw.learning.save_checkpoint`
+  format) and ``OUT/checkpoints/final/<category>/`` at the end;
+  ``keypoints.checkpoint=OUT/checkpoints/final`` loads it into the detector. ``--resume``
+  continues a stopped run from its latest checkpoint, its log cut back to that epoch, exactly
+  as if it had not stopped; without it an ``OUT`` that holds a log is refused.
 """
 
 from __future__ import annotations
@@ -22,8 +25,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 from tqdm import tqdm
 
+from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.keypoints import KeypointDataset, load_keypoint_dataset
 from garmentfw_deeplab_keypoints.configuration import KEYPOINTS, DeepLabKeypointsConfig
 from garmentfw_deeplab_keypoints.detector import masked_rgb_array
@@ -62,24 +67,60 @@ def evaluate(trainer: KeypointTrainer, data: KeypointDataset, indices: np.ndarra
 
 
 def train_keypoints(dataset: str | Path, out: str | Path, config: DeepLabKeypointsConfig, *,
-                    holdout_every: int = 5, seed: int = 0) -> dict[str, Any]:
-    """Train, log each epoch, save the final checkpoint; returns the last held-out evaluation."""
-    from garmentfw.learning import LearnerState, save_checkpoint
+                    holdout_every: int = 5, seed: int = 0, checkpoint_every: int = 10,
+                    resume: bool = False) -> dict[str, Any]:
+    """Train, log each epoch, save the checkpoints; returns the last held-out evaluation.
 
+    Raises:
+        ConfigError: ``out`` holds a training log and ``resume`` is off, or the dataset's
+            keypoints are not the detector's.
+
+    """
     data = load_keypoint_dataset(dataset)
     if data.names != KEYPOINTS.get(data.category):
-        raise ValueError(f"{dataset}: keypoints {data.names} are not the detector's "
-                         f"{KEYPOINTS.get(data.category)}")
+        raise ConfigError(f"{dataset}: keypoints {data.names} are not the detector's "
+                          f"{KEYPOINTS.get(data.category)}")
     out = Path(out)
+    if (out / "train_log.jsonl").exists() and not resume:
+        raise ConfigError(f"{out} already holds a training log; pass --resume to continue it or "
+                          "give another OUT")
     out.mkdir(parents=True, exist_ok=True)
     train_idx, held_idx = split_by_episode(data.episode_ids, holdout_every)
     trainer = KeypointTrainer(config, data.category)
-    rng = np.random.default_rng(seed)
+    with torch.random.fork_rng(devices=[]):  # dropout draws from torch's global generator
+        torch.manual_seed(seed)
+        return _train(data, trainer, out, config, train_idx, held_idx, seed=seed, meta={
+            "dataset": str(dataset), "category": data.category.value, "epochs": config.epochs,
+            "preset": config.preset, "seed": seed, "holdout_every": holdout_every},
+            checkpoint_every=checkpoint_every, resume=resume)
+
+
+def _train(data: KeypointDataset, trainer: KeypointTrainer, out: Path,
+           config: DeepLabKeypointsConfig, train_idx: np.ndarray, held_idx: np.ndarray, *,
+           seed: int, meta: dict[str, Any], checkpoint_every: int, resume: bool) -> dict[str, Any]:
+    from garmentfw.learning import load_checkpoint, save_checkpoint
+
+    log_path, latest = out / "train_log.jsonl", out / "checkpoints" / "latest" / data.category.value
+    rng, start, rows = np.random.default_rng(seed), 0, []
+    if resume and (latest / "checkpoint.json").is_file():
+        saved = load_checkpoint(latest, load_buffer=False)
+        trainer.load_state(saved.learner)
+        rng, start = saved.numpy_rng(), saved.step
+        if saved.torch_rng_state is not None:
+            torch.default_generator.set_state(saved.torch_rng_state)
+        rows = [json.loads(line) for line in log_path.read_text().splitlines() if line.strip()]
+        rows = [r for r in rows if r["epoch"] <= start]
+
+    def save(folder: Path, epoch: int) -> None:
+        save_checkpoint(folder, trainer.state(), step=epoch, config=meta, rng=rng,
+                        torch_rng=torch.default_generator, overwrite=True)
+
     images = masked_rgb_array(data.rgb, data.mask)
-    result: dict[str, Any] = {}
-    with (out / "train_log.jsonl").open("w") as log:
-        for epoch in tqdm(range(config.epochs), desc=f"keypoints {data.category.value}",
-                          unit="epoch", disable=None):
+    result: dict[str, Any] = rows[-1] if rows else {}
+    with log_path.open("w") as log:
+        log.writelines(json.dumps(r) + "\n" for r in rows)
+        for epoch in tqdm(range(start, config.epochs), desc=f"keypoints {data.category.value}",
+                          unit="epoch", initial=start, total=config.epochs, disable=None):
             order = rng.permutation(train_idx)
             losses = [trainer.update(images[chosen], data.keypoints_px[chosen], rng)["loss"]
                       for chosen in np.array_split(order, max(1, len(order) // config.batch_size))]
@@ -87,14 +128,10 @@ def train_keypoints(dataset: str | Path, out: str | Path, config: DeepLabKeypoin
             log.write(json.dumps({"epoch": epoch + 1, "loss": float(np.mean(losses)),
                                   "train_images": len(train_idx), **result}) + "\n")
             log.flush()
-    state = LearnerState(weights=trainer.network.state_dict(),
-                         optimizer=trainer.optimizer.state_dict())
-    save_checkpoint(out / "checkpoints" / "final" / data.category.value, state,
-                    step=config.epochs, overwrite=True,
-                    config={"dataset": str(dataset), "category": data.category.value,
-                            "epochs": config.epochs, "preset": config.preset, "seed": seed,
-                            "holdout_every": holdout_every})
-    return result
+            if (epoch + 1) % checkpoint_every == 0 or epoch + 1 == config.epochs:
+                save(latest, epoch + 1)
+    save(out / "checkpoints" / "final" / data.category.value, config.epochs)
+    return {k: v for k, v in result.items() if k not in ("epoch", "loss", "train_images")}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -107,11 +144,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--preset", default="cpu", help="cpu or paper")
     parser.add_argument("--batch-size", type=int, default=32)
     parser.add_argument("--holdout-every", type=int, default=5)
+    parser.add_argument("--checkpoint-every", type=int, default=10, help="epochs between checkpoints")
+    parser.add_argument("--resume", action="store_true", help="continue OUT from its latest checkpoint")
     args = parser.parse_args(argv)
-    config = DeepLabKeypointsConfig(preset=args.preset, epochs=args.epochs,
-                                    batch_size=args.batch_size)
-    print(json.dumps(train_keypoints(args.dataset, args.out, config,
-                                     holdout_every=args.holdout_every)))
+    try:
+        config = DeepLabKeypointsConfig(preset=args.preset, epochs=args.epochs,
+                                        batch_size=args.batch_size)
+        result = train_keypoints(args.dataset, args.out, config, holdout_every=args.holdout_every,
+                                 checkpoint_every=args.checkpoint_every, resume=args.resume)
+    except GarmentfwError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(json.dumps(result))
     return 0
 
 

@@ -14,6 +14,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from garmentfw.learning import LearnerState
 from garmentfw.types import GarmentCategory
 from garmentfw.valuemaps import resolve_device
 from garmentfw_deeplab_keypoints.augmentation import augment
@@ -68,6 +69,16 @@ class KeypointTrainer:
         loss.backward()
         self.optimizer.step()
         return {"loss": float(loss.detach())}
+
+    def state(self) -> LearnerState:
+        """The network's weights and Adam's state (for checkpoints)."""
+        return LearnerState(weights=self.network.state_dict(), optimizer=self.optimizer.state_dict())
+
+    def load_state(self, state: LearnerState) -> None:
+        """Continue from a saved state: weights and, when saved, Adam's moments."""
+        self.network.load_state_dict(dict(state.weights))
+        if state.optimizer:
+            self.optimizer.load_state_dict(dict(state.optimizer))
 
     @torch.inference_mode()
     def heatmaps(self, images: np.ndarray) -> np.ndarray:

@@ -122,6 +122,30 @@ def test_training_logs_each_epoch_and_its_checkpoint_loads_into_the_detector(tmp
     assert not np.allclose(trained[name].numpy(), saved.network.state_dict()[name].numpy())
 
 
+def test_a_stopped_training_resumes_exactly_and_a_used_folder_is_refused(tmp_path):
+    from garmentfw_deeplab_keypoints.train import train_keypoints
+
+    from garmentfw.errors import ConfigError
+    from garmentfw.learning import load_checkpoint
+
+    data = _dataset(tmp_path / "long_sleeve.npz")
+    four = DeepLabKeypointsConfig(epochs=4, batch_size=2)
+    train_keypoints(data, tmp_path / "straight", four, holdout_every=3, checkpoint_every=2)
+    train_keypoints(data, tmp_path / "stopped", DeepLabKeypointsConfig(epochs=2, batch_size=2),
+                    holdout_every=3, checkpoint_every=2)  # stops after its checkpoint at 2
+    with pytest.raises(ConfigError, match="--resume"):
+        train_keypoints(data, tmp_path / "stopped", four, holdout_every=3)
+    train_keypoints(data, tmp_path / "stopped", four, holdout_every=3, checkpoint_every=2, resume=True)
+
+    def final(run):
+        return load_checkpoint(tmp_path / run / "checkpoints" / "final" / "long_sleeve").learner.weights
+
+    straight, resumed = final("straight"), final("stopped")
+    assert all(np.array_equal(straight[k].numpy(), resumed[k].numpy()) for k in straight)
+    logs = [(tmp_path / run / "train_log.jsonl").read_text() for run in ("straight", "stopped")]
+    assert logs[0] == logs[1] and len(logs[0].splitlines()) == 4
+
+
 def config_names():
     from garmentfw_deeplab_keypoints import KEYPOINTS
 
