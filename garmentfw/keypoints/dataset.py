@@ -1,16 +1,19 @@
 """A keypoint dataset from recorded runs: flattened observations labelled with their keypoints.
 
 ``garmentfw keypoints dataset RUNS... OUT`` reads every step of the recorded runs (MCAP) and
-keeps each ``after`` observation whose coverage (the step's ``coverage`` metric) exceeds
-``min_coverage`` (the paper: 0.8), with the privileged keypoints of its category (the
+keeps each observation whose coverage exceeds ``min_coverage`` (the paper: 0.8): every step's
+``after`` (coverage: the step's ``coverage`` metric) and each episode's initial observation
+(coverage of its mask against its target's flat area), with the privileged keypoints of its
+category (the
 template's names: long sleeve 6, pants and skirt 4), named by side
 (:func:`garmentfw.keypoints.name_by_side`) and projected to pixels as labels. One file per
 category, ``OUT/<category>.npz``, loadable with NumPy alone:
 
 - ``rgb`` (N, H, W, 3) uint8 and ``mask`` (N, H, W) bool: the observation and its garment mask;
 - ``keypoints_px`` (N, K, 2) float32: (row, col) of each keypoint, in ``names`` order;
-- ``names`` (K,) str; ``episode_ids`` (N,) str and ``step_index`` (N,) int: where each came from
-  (split by episode for a held-out set); ``coverage`` (N,) float32.
+- ``names`` (K,) str; ``episode_ids`` (N,) str and ``step_index`` (N,) int: where each came from,
+  the step it followed (-1: the initial observation; split by episode for a held-out set);
+  ``coverage`` (N,) float32.
 
 ``OUT/meta.json`` lists the sources, the threshold and the counts. Files are written whole
 (to a temporary name, then renamed).
@@ -82,6 +85,16 @@ def _write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
     os.replace(partial, path)
 
 
+def _coverage(observation: Observation) -> float:
+    """The observation's coverage, or NaN without a target."""
+    from garmentfw.metrics import coverage
+
+    target = observation.target
+    if target is None:
+        return float("nan")
+    return float(coverage(observation.mask, observation.camera, target.flat_area_m2))
+
+
 def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
                            min_coverage: float = 0.8) -> dict[str, int]:
     """Write ``OUT/<category>.npz`` and ``OUT/meta.json``; returns images per category.
@@ -103,12 +116,15 @@ def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
             episodes += 1
             category = episode.meta.task.garment.category
             names = keypoint_names(category)
-            for step in episode.steps:
-                coverage = float(step.metrics.get("coverage", float("nan")))
-                labels = _labels(step.after, names) if coverage > min_coverage else None
+            seen = [(step.after, step.index, float(step.metrics.get("coverage", float("nan"))))
+                    for step in episode.steps]
+            if episode.steps:
+                seen.insert(0, (episode.steps[0].before, -1, _coverage(episode.steps[0].before)))
+            for observation, index, coverage in seen:
+                labels = _labels(observation, names) if coverage > min_coverage else None
                 if labels is not None:
                     rows.setdefault(category, []).append(
-                        (step.after, labels, episode.meta.episode_id, step.index, coverage))
+                        (observation, labels, episode.meta.episode_id, index, coverage))
     except GarmentfwError as error:
         raise ConfigError(f"keypoints dataset: {error}; give MCAP run directories") from None
     if not rows:

@@ -25,16 +25,25 @@ def recorded(tmp_path_factory):
 
 
 def test_the_labels_are_the_privileged_keypoints_in_pixels(recorded, tmp_path):
+    from garmentfw.metrics import coverage
+
     counts = build_keypoint_dataset([recorded], tmp_path / "ds", min_coverage=0.0)
-    steps = [s for e in iter_episodes(recorded, frames=False) for s in e.steps]
-    assert counts == {"towel": len(steps)}
+    episodes = list(iter_episodes(recorded, frames=False))
+    seen = [(s.before if i < 0 else s.after, i) for e in episodes
+            for s, i in [(e.steps[0], -1), *((s, s.index) for s in e.steps)]]  # initial, then each step
+    assert counts == {"towel": len(seen)} == {"towel": 2 + 2 * 3}
     data = load_keypoint_dataset(tmp_path / "ds" / "towel.npz")
     assert data.category is GarmentCategory.TOWEL and data.names == keypoint_names(GarmentCategory.TOWEL)
-    assert data.rgb.shape == (len(steps), 128, 128, 3) and data.mask.dtype == bool
-    first = steps[0].after
-    expected = world_to_pixel(first.camera, np.stack([first.state.keypoints[n] for n in data.names]))
-    assert np.allclose(data.keypoints_px[0], expected, atol=1e-4)
-    assert list(data.coverage) == pytest.approx([s.metrics["coverage"] for s in steps])
+    assert data.rgb.shape == (len(seen), 128, 128, 3) and data.mask.dtype == bool
+    assert list(data.step_index) == [i for _, i in seen]
+    for k in (0, 1):
+        obs = seen[k][0]
+        expected = world_to_pixel(obs.camera, np.stack([obs.state.keypoints[n] for n in data.names]))
+        assert np.allclose(data.keypoints_px[k], expected, atol=1e-4)
+    initial = episodes[0].steps[0].before
+    assert data.coverage[0] == pytest.approx(coverage(initial.mask, initial.camera,
+                                                      initial.target.flat_area_m2))
+    assert list(data.coverage[1:4]) == pytest.approx([s.metrics["coverage"] for s in episodes[0].steps])
     assert not list((tmp_path / "ds").glob("*partial*"))
 
 
