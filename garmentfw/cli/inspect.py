@@ -22,6 +22,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="write the complete chunks of IN to OUT")
     parser.add_argument("--strip", type=Path, metavar="PNG",
                         help="also render a frame strip of FILE (images before each step)")
+    parser.add_argument("--strip-steps", type=int, default=6, metavar="N",
+                        help="steps in the strip (default 6)")
+    parser.add_argument("--strip-last", action="store_true",
+                        help="the strip shows the last N steps instead of the first")
     parser.set_defaults(func=_run)
 
 
@@ -43,7 +47,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.strip:
         from garmentfw.record.strip import render_strip
 
-        print(f"wrote {render_strip(args.file, args.strip)}")
+        print(f"wrote {render_strip(args.file, args.strip, max_steps=args.strip_steps, last=args.strip_last)}")
     return 0
 
 

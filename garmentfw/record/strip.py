@@ -21,8 +21,10 @@ __all__ = ["render_strip"]
 
 
 def render_strip(source: Path | str, output: Path | str, *, max_steps: int = 6,
-                 dpi: int = 110) -> Path:
-    """Render the first ``max_steps`` steps of the episode file ``source`` to the PNG ``output``.
+                 last: bool = False, dpi: int = 110) -> Path:
+    """Render ``max_steps`` steps of the episode file ``source`` to the PNG ``output``.
+
+    The first ones, or with ``last`` the last ones (an unfold-then-fold episode's folds).
 
     Raises:
         RecordingError: The file cannot be read or has no complete step.
@@ -34,7 +36,7 @@ def render_strip(source: Path | str, output: Path | str, *, max_steps: int = 6,
     import matplotlib.pyplot as plt
 
     episode = read_episode(source, allow_incomplete=True)
-    steps = episode.steps[:max_steps]
+    steps = episode.steps[-max_steps:] if last else episode.steps[:max_steps]
     if not steps:
         raise RecordingError(f"{source}: no complete step to draw")
     observations = [s.before for s in steps] + [steps[-1].after]
@@ -57,7 +59,8 @@ def render_strip(source: Path | str, output: Path | str, *, max_steps: int = 6,
             if action.places_pixel is not None:
                 places = np.asarray(action.places_pixel)
                 top.scatter(places[:, 1], places[:, 0], s=40, marker="x", c="cyan")
-            title = f"step {step.index}: {action.kind}"
+            named = action.info.get("step")  # a fold step's name
+            title = f"step {step.index}: {action.kind}" + (f" ({named})" if named else "")
         else:
             title = "final"
         coverage = (steps[column - 1].metrics.get("coverage") if column > 0 else None)

@@ -28,6 +28,10 @@ def test_strip_is_drawn_from_the_file(tmp_path, capsys):
     assert image.shape[1] > image.shape[0] > 400  # 4 columns, 3 rows
     cloth = np.all(np.abs(image[..., :3] - np.array([200, 60, 50]) / 255) < 0.02, axis=-1)
     assert cloth.sum() > 500  # the recorded garment pixels are in it
+    assert main(["inspect", str(path), "--strip", str(tmp_path / "last.png"), "--strip-last",
+                 "--strip-steps", "1"]) == 0
+    last = matplotlib.image.imread(tmp_path / "last.png")
+    assert last.shape[1] < image.shape[1] / 1.5  # 2 columns: the last step and the final state
 
     empty = tmp_path / "empty"
     sink = McapSink()
