@@ -14,6 +14,8 @@ from garmentfw_cloth_funnels import (
 from garmentfw_cloth_funnels.configuration import PRESETS
 
 from garmentfw import registry
+from garmentfw.config import build
+from garmentfw.config.recipes import compose_recipe
 from garmentfw.primitives import Fling, PickPlace
 from garmentfw.registry import ComponentKind
 from garmentfw.rewards import FunnelsReward
@@ -68,3 +70,10 @@ def test_each_encoder_regresses_its_distance_decrease():
 
 def test_cloth_funnels_trains_and_resumes_exactly(tmp_path):
     check_training(["+train=cloth_funnels_cpu"], tmp_path)
+
+
+def test_the_shipped_cpu_checkpoint_loads_by_one_word(shirt_obs):
+    policy = build(ComponentKind.POLICY, compose_recipe("config", ["policy=cloth_funnels_cpu"]).policy)
+    assert isinstance(policy, ClothFunnelsPolicy)
+    assert policy.env_steps >= 4500  # trained with APS-Net's cpu budget
+    assert policy.act(shirt_obs).kind in {PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE}
