@@ -27,6 +27,7 @@ _EXPORTS = {
     "ValueMapConfig": "garmentfw.valuemaps.config",
     "FactorizedUNet": "garmentfw.valuemaps.network",
     "UNetPreset": "garmentfw.valuemaps.config",
+    "load_weights": "garmentfw.valuemaps.network",
     "on_device": "garmentfw.valuemaps.network",
     "seeded": "garmentfw.valuemaps.network",
     "HEIGHT_SCALE_M": "garmentfw.valuemaps.inputs",

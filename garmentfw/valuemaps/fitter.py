@@ -21,7 +21,7 @@ from garmentfw.learning import KINDS, TERM_PREFIX, Batch, LearnerState
 from garmentfw.types import PrimitiveKind
 from garmentfw.valuemaps.config import TARGETS, ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs
-from garmentfw.valuemaps.network import on_device
+from garmentfw.valuemaps.network import load_weights, on_device
 from garmentfw.valuemaps.policy import resolve_device
 
 __all__ = ["ValueMapFitter"]
@@ -103,7 +103,7 @@ class ValueMapFitter:
 
     def load_state(self, state: LearnerState) -> None:
         """Continue from ``state``."""
-        self.network.load_state_dict({k.removeprefix("value."): v for k, v in state.weights.items()})
+        load_weights(self.network, state.weights, what="the saved learner state")
         self.optimizer.load_state_dict(dict(state.optimizer))
 
     def policy_weights(self) -> Mapping[str, torch.Tensor]:

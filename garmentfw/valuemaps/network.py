@@ -9,15 +9,16 @@ images, which is what makes the CPU presets fast (``garmentfw bench policy``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import torch
 import torch.nn.functional as F
 from torch import nn
 
+from garmentfw.errors import ConfigError
 from garmentfw.valuemaps.config import UNetPreset
 
-__all__ = ["FactorizedUNet", "on_device", "seeded"]
+__all__ = ["FactorizedUNet", "load_weights", "on_device", "seeded"]
 
 def _conv(cin: int, cout: int, groups: int, *, stride: int = 1) -> nn.Sequential:
     """3x3 grouped convolution, group norm (one group per network), ReLU."""
@@ -105,3 +106,25 @@ def on_device[ModuleT: nn.Module](network: ModuleT, device: torch.device) -> Mod
     """Move a network to ``device`` with channels-last weights (faster 3x3 convs on CPUs)."""
     network.to(device)
     return network.to(memory_format=torch.channels_last)  # type: ignore[call-overload]
+
+
+def load_weights(network: nn.Module, weights: Mapping[str, torch.Tensor], *, what: str) -> None:
+    """Load ``state_dict`` weights (with or without the ``value.`` prefix) into ``network``.
+
+    Raises:
+        ConfigError: In one line, when the weights are of another network (another preset,
+            encoders or primitives than ``what`` was trained with).
+
+    """
+    given = {k.removeprefix("value."): v for k, v in weights.items()}
+    own = network.state_dict()
+    missing = sorted(set(own) - set(given))
+    differ = sorted(k for k in set(own) & set(given) if tuple(own[k].shape) != tuple(given[k].shape))
+    if missing or differ or set(given) - set(own):
+        example = (f"{differ[0]} is {tuple(given[differ[0]].shape)} there and "
+                   f"{tuple(own[differ[0]].shape)} here" if differ else
+                   f"{len(missing)} tensors missing, {len(set(given) - set(own))} unknown")
+        raise ConfigError(f"{what} does not fit this network ({example}): it was trained with "
+                          "another preset, encoders or primitives; evaluate it with the settings "
+                          "it was trained with (its config.yaml)")
+    network.load_state_dict(given)

@@ -37,7 +37,7 @@ from garmentfw.spatial import (
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 from garmentfw.valuemaps.config import ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs
-from garmentfw.valuemaps.network import on_device
+from garmentfw.valuemaps.network import load_weights, on_device
 
 __all__ = ["ValueMapPolicy", "checkpoint_path", "resolve_device"]
 
@@ -114,8 +114,9 @@ class ValueMapPolicy:
         if config.checkpoint:
             from garmentfw.learning import load_checkpoint
 
-            state = load_checkpoint(checkpoint_path(config.checkpoint, shipped), load_buffer=False)
-            self.load_weights(state.learner.weights)
+            folder = checkpoint_path(config.checkpoint, shipped)
+            state = load_checkpoint(folder, load_buffer=False)
+            load_weights(self.network, state.learner.weights, what=f"checkpoint {folder}")
             self.env_steps = int(state.config.get("env_steps", 0)) if state.config else 0
 
     def reset(self, *, seed: int) -> None:
@@ -125,7 +126,7 @@ class ValueMapPolicy:
 
     def load_weights(self, weights: Mapping[str, torch.Tensor]) -> None:
         """Load network weights (``state_dict`` names, with or without the ``value.`` prefix)."""
-        self.network.load_state_dict({k.removeprefix("value."): v for k, v in weights.items()})
+        load_weights(self.network, weights, what="these weights")
 
     def epsilon(self) -> float:
         """Current exploration rate (0 unless ``config.explore``)."""

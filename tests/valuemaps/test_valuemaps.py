@@ -20,6 +20,7 @@ from garmentfw.valuemaps import (
     ValueMapFitter,
     ValueMapInputs,
     ValueMapPolicy,
+    load_weights,
     seeded,
 )
 
@@ -107,3 +108,11 @@ def test_offline_data_keeps_the_policys_primitives_and_takes_the_runs_reward(tmp
         assert terms["delta_coverage"] == pytest.approx(terms["coverage"] - terms["coverage_before"])
     recorded_terms = load_offline([tmp_path / "scripted"], transforms).transitions[0].reward_terms
     assert "delta_r_cik" in recorded_terms  # no reward given: the recorded (CIK) terms
+
+
+def test_weights_of_another_network_fail_in_one_line_naming_a_tensor():
+    three, two = FactorizedUNet(5, TINY, encoders=3), FactorizedUNet(5, TINY, encoders=2)
+    with pytest.raises(ConfigError, match=r"checkpoint X does not fit this network \(down\.0\.0\.weight is") as caught:
+        load_weights(two, {f"value.{k}": v for k, v in three.state_dict().items()}, what="checkpoint X")
+    assert "\n" not in str(caught.value)
+    load_weights(two, FactorizedUNet(5, TINY, encoders=2).state_dict(), what="the same shape")
