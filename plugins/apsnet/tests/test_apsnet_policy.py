@@ -90,6 +90,9 @@ def test_the_weights_follow_the_ablations():
     assert APSNetConfig(keypoint_reward=False).encoder_weights() == pytest.approx((1 / 3, 2 / 3, 0.0))
     assert APSNetConfig(iou_reward=False).encoder_weights() == pytest.approx((1 / 3, 0.0, 2 / 3))
     assert len(APSNetConfig(keypoint_reward=False).active_encoders()) == 2
+    # a map weighted 0 stays in the network: trained weights evaluate without it
+    no_kpr_at_decision = APSNetConfig(alpha=1 / 3, beta=2 / 3).active_encoders()
+    assert [w for _, w in no_kpr_at_decision] == pytest.approx([1 / 3, 2 / 3, 0.0])
     with pytest.raises(ConfigError, match="alpha"):
         APSNetConfig(alpha=0.8, beta=0.4)
     with pytest.raises(ConfigError, match="preset"):
@@ -133,5 +136,8 @@ def test_the_shipped_checkpoint_loads_by_name_and_a_wrong_name_says_what_is_ship
     name = next(iter(fresh.network.state_dict()))
     assert not torch.equal(trained.network.state_dict()[name], fresh.network.state_dict()[name])
     assert trained.act(shirt_obs).kind in (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
+    APSNetPolicy(APSNetConfig(checkpoint="cpu", alpha=1 / 3, beta=0.0))  # w/o IoU, at decision time
+    with pytest.raises(ConfigError, match="does not fit this network"):  # trained with 3 encoders
+        APSNetPolicy(APSNetConfig(checkpoint="cpu", keypoint_reward=False))
     with pytest.raises(ConfigError, match="shipped: cpu"):
         checkpoint_path("no_such_checkpoint")
