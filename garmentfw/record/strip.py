@@ -60,7 +60,9 @@ def render_strip(source: Path | str, output: Path | str, *, max_steps: int = 6,
                 places = np.asarray(action.places_pixel)
                 top.scatter(places[:, 1], places[:, 0], s=40, marker="x", c="cyan")
             named = action.info.get("step")  # a fold step's name
-            title = f"step {step.index}: {action.kind}" + (f" ({named})" if named else "")
+            notes = [str(named)] if named else []
+            notes += [] if step.reachable else ["out of reach"]
+            title = f"step {step.index}: {action.kind}" + (f"\n{', '.join(notes)}" if notes else "")
         else:
             title = "final"
         coverage = (steps[column - 1].metrics.get("coverage") if column > 0 else None)
