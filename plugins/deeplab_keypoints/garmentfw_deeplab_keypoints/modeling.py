@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import torch
@@ -10,12 +11,16 @@ from torch import nn
 from garmentfw.errors import ConfigError
 from garmentfw_deeplab_keypoints.configuration import PRESETS, DeepLabKeypointsConfig
 
-__all__ = ["IMAGE_MEAN", "IMAGE_STD", "KeypointNet", "build_network"]
+__all__ = ["HEATMAP_PRIOR", "IMAGE_MEAN", "IMAGE_STD", "KeypointNet", "build_network"]
 
 IMAGE_MEAN = (0.485, 0.456, 0.406)
 """Per-channel mean of the RGB input (ImageNet's, as torchvision's backbones expect)."""
 IMAGE_STD = (0.229, 0.224, 0.225)
 """Per-channel standard deviation of the RGB input."""
+HEATMAP_PRIOR = 0.01
+"""Initial sigmoid output of every pixel: the output layer's bias starts at its logit, near a
+Gaussian target's mean value, so training does not first spend its steps pushing a 0.5
+background down (the focal-loss prior initialisation)."""
 
 
 class KeypointNet(nn.Module):
@@ -42,6 +47,9 @@ def build_network(config: DeepLabKeypointsConfig, keypoints: int) -> KeypointNet
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(config.init_seed)
         model = builder(weights=None, weights_backbone=None, num_classes=keypoints, aux_loss=False)
+        head = model.classifier[-1]
+        if isinstance(head, nn.Conv2d) and head.bias is not None:
+            nn.init.constant_(head.bias, math.log(HEATMAP_PRIOR / (1.0 - HEATMAP_PRIOR)))
     if config.backbone_weights:
         path = Path(config.backbone_weights).expanduser()
         if not path.is_file():

@@ -63,6 +63,16 @@ def test_left_and_right_are_named_by_the_side_they_lie_on():
     assert np.allclose(turned["left_sleeve"], (-0.1, -0.5))
 
 
+def test_a_fresh_network_starts_at_the_heatmap_prior():
+    from garmentfw_deeplab_keypoints.modeling import HEATMAP_PRIOR
+
+    obs = garment_observation("long_sleeve")
+    trainer = KeypointTrainer(DeepLabKeypointsConfig(), GarmentCategory.LONG_SLEEVE)
+    maps = trainer.heatmaps(np.asarray(obs.rgb, np.uint8)[None])
+    assert maps.shape == (1, 6, 128, 128)
+    assert abs(float(np.median(maps)) - HEATMAP_PRIOR) < 0.5 * HEATMAP_PRIOR
+
+
 def test_a_few_training_steps_fit_one_batch_and_the_detector_reads_the_peaks():
     obs = garment_observation("long_sleeve", rotation_rad=0.4, shift_m=(0.05, 0.02))
     config = DeepLabKeypointsConfig(learning_rate=1e-3, batch_size=2)
