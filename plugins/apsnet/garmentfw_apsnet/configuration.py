@@ -98,10 +98,13 @@ class APSNetConfig(ValueMapConfig):
         return (weights[0] / total, weights[1] / total, weights[2] / total)
 
     def active_encoders(self) -> tuple[tuple[str, float], ...]:
-        """(encoder name, weight) of the encoders the network has: coverage, and IoU and keypoint
-        unless their reward is off (``iou_reward``, ``keypoint_reward``). An encoder's weight may
-        be 0 (``alpha``, ``beta``): it is then in the network and its checkpoint but not in the
-        value, a decision-time ablation of trained weights."""
+        """(encoder name, weight) of the encoders the network has.
+
+        Coverage, and IoU and keypoint unless their reward is off (``iou_reward``,
+        ``keypoint_reward``). An encoder's weight may be 0 (``alpha``, ``beta``): it is then in
+        the network and its checkpoint but not in the value, a decision-time ablation of
+        trained weights.
+        """
         enabled = (True, self.iou_reward, self.keypoint_reward)
         return tuple((name, w) for name, w, on in zip(ENCODERS, self.encoder_weights(), enabled,
                                                       strict=True) if on)
