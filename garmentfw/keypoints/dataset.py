@@ -85,16 +85,6 @@ def _write_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
     os.replace(partial, path)
 
 
-def _coverage(observation: Observation) -> float:
-    """The observation's coverage, or NaN without a target."""
-    from garmentfw.metrics import coverage
-
-    target = observation.target
-    if target is None:
-        return float("nan")
-    return float(coverage(observation.mask, observation.camera, target.flat_area_m2))
-
-
 def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
                            min_coverage: float = 0.8) -> dict[str, int]:
     """Write ``OUT/<category>.npz`` and ``OUT/meta.json``; returns images per category.
@@ -104,6 +94,7 @@ def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
             passes the threshold.
 
     """
+    from garmentfw.metrics import observation_coverage
     from garmentfw.record import iter_episodes
 
     out = Path(out)
@@ -119,7 +110,9 @@ def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
             seen = [(step.after, step.index, float(step.metrics.get("coverage", float("nan"))))
                     for step in episode.steps]
             if episode.steps:
-                seen.insert(0, (episode.steps[0].before, -1, _coverage(episode.steps[0].before)))
+                initial = episode.steps[0].before
+                covered = observation_coverage(initial)
+                seen.insert(0, (initial, -1, float("nan") if covered is None else covered))
             for observation, index, coverage in seen:
                 labels = _labels(observation, names) if coverage > min_coverage else None
                 if labels is not None:

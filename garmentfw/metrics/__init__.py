@@ -16,6 +16,7 @@ from garmentfw.metrics.observation import (
     ParticleDistanceMetric,
     UnfoldMetrics,
     keypoint_metrics,
+    observation_coverage,
     require_state,
     require_target,
 )
@@ -45,6 +46,7 @@ __all__ = [
     "keypoint_distance",
     "keypoint_distance_sum",
     "keypoint_metrics",
+    "observation_coverage",
     "mask_area_m2",
     "particle_coverage",
     "particle_distance",

@@ -69,6 +69,14 @@ def require_target(observation: Observation) -> GarmentTarget:
     return observation.target
 
 
+def observation_coverage(observation: Observation) -> float | None:
+    """The observation's coverage (mask area / its target's flat area), None without a target."""
+    target = observation.target
+    if target is None:
+        return None
+    return float(coverage(observation.mask, observation.camera, target.flat_area_m2))
+
+
 def require_state(observation: Observation) -> PrivilegedState:
     """Return the privileged state, or raise :class:`MetricInputError` saying what to do."""
     if observation.state is None:

@@ -21,7 +21,7 @@ import numpy as np
 from garmentfw.camera import pixel_to_world_at_depth
 from garmentfw.config import build
 from garmentfw.errors import ConfigError, StopEpisode
-from garmentfw.metrics import coverage
+from garmentfw.metrics import observation_coverage
 from garmentfw.pipelines.config import PRIVILEGED, UnfoldThenFoldConfig
 from garmentfw.registry import ComponentKind
 from garmentfw.types import GarmentCategory, Observation, PrimitiveAction
@@ -56,12 +56,6 @@ class UnfoldThenFold:
         self.unfold.reset(seed=seed)
         self._queue, self._unfold_steps = None, 0
 
-    def _coverage(self, observation: Observation) -> float | None:
-        target = observation.target
-        if target is None:
-            return None
-        return coverage(observation.mask, observation.camera, target.flat_area_m2)
-
     def keypoints_world(self, observation: Observation) -> dict[str, np.ndarray]:
         """The keypoints the folds are planned from, world metres."""
         if self.detector is None:
@@ -75,7 +69,7 @@ class UnfoldThenFold:
     def act(self, observation: Observation) -> PrimitiveAction:
         """The unfolding policy's action, or the next fold step."""
         if self._queue is None:
-            flat = self._coverage(observation)
+            flat = observation_coverage(observation)
             unfolded = flat is not None and flat >= self.config.coverage_threshold
             if not unfolded and self._unfold_steps < self.config.max_unfold_steps:
                 self._unfold_steps += 1

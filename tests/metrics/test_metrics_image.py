@@ -12,6 +12,7 @@ from garmentfw.metrics import (
     coverage,
     iou,
     mask_area_m2,
+    observation_coverage,
     pixel_area_map_m2,
 )
 from garmentfw.spatial.demo import garment_observation
@@ -93,6 +94,8 @@ def test_metrics_without_target_say_what_is_missing():
     bare = Observation(rgb=obs.rgb, depth=obs.depth, mask=obs.mask, camera=obs.camera)
     with pytest.raises(MetricInputError, match=r"observation\.target"):
         CoverageMetric()(None, bare)
+    assert observation_coverage(bare) is None
+    assert observation_coverage(obs) == pytest.approx(CoverageMetric()(None, obs)["coverage"])
     no_state = Observation(
         rgb=obs.rgb, depth=obs.depth, mask=obs.mask, camera=obs.camera, target=obs.target
     )
