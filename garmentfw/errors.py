@@ -10,6 +10,7 @@ __all__ = [
     "ConfigError",
     "GarmentfwError",
     "MalformedActionError",
+    "MissingKeypointsError",
     "NoValidActionError",
     "PluginConflictError",
     "PluginLoadError",
@@ -73,6 +74,14 @@ class UnreachableError(GarmentfwError):
     Raised before anything moves: by a primitive whose ``on_unreachable`` is ``error``, and by
     a simulator asked to grasp or move along a path its arm cannot follow. Choose points inside
     the arms' reach (``Observation.reach_maps``, ``Observation.arms``).
+    """
+
+
+class MissingKeypointsError(ConfigError):
+    """A folder needs keypoints it was not given (e.g. a detector found them below its confidence).
+
+    The unfold-then-fold policy ends that episode unfolded (the fold counts as failed); a direct
+    caller gives every keypoint the folder names.
     """
 
 

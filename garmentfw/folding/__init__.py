@@ -9,6 +9,7 @@ from garmentfw.folding.heuristics import (
     assign_arms,
     fold_long_sleeve,
     fold_lower_body,
+    require_keypoints,
 )
 from garmentfw.folding.target import (
     FOLD_SUCCESS_M,
@@ -19,4 +20,5 @@ from garmentfw.folding.target import (
 )
 
 __all__ = ["FOLD_SUCCESS_M", "PLANS", "FoldOutcome", "HeuristicFolder", "HeuristicFolderConfig",
-           "assign_arms", "fold", "fold_long_sleeve", "fold_lower_body", "fold_success", "folded_target"]
+           "assign_arms", "fold", "fold_long_sleeve", "fold_lower_body", "fold_success", "folded_target",
+           "require_keypoints"]

@@ -22,27 +22,34 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 
 from garmentfw.camera import world_to_pixel
-from garmentfw.errors import ConfigError
+from garmentfw.errors import ConfigError, MissingKeypointsError
 from garmentfw.folding.config import HeuristicFolderConfig
 from garmentfw.types import ArmBase, GarmentCategory, Observation, PrimitiveAction, PrimitiveKind
 
-__all__ = ["PLANS", "HeuristicFolder", "assign_arms", "fold_long_sleeve", "fold_lower_body"]
+__all__ = ["PLANS", "HeuristicFolder", "assign_arms", "fold_long_sleeve", "fold_lower_body", "require_keypoints"]
 
 Keypoints = Mapping[str, np.ndarray]
 Move = tuple[np.ndarray, np.ndarray, str]  # (2, 3) picks, (2, 3) places, step name
 
 
-def _points(keypoints: Keypoints, names: Sequence[str], category: GarmentCategory) -> list[np.ndarray]:
+def require_keypoints(keypoints: Keypoints, names: Sequence[str], category: GarmentCategory
+                      ) -> list[np.ndarray]:
+    """The (3,) world points of ``names``, in order, for a folder's plan.
+
+    Raises:
+        MissingKeypointsError: One of ``names`` is not in ``keypoints``.
+
+    """
     missing = [n for n in names if n not in keypoints]
     if missing:
-        raise ConfigError(f"folding a {category.value} needs the keypoints {list(names)}; "
-                          f"missing {missing} (give all of them, detected or privileged)")
+        raise MissingKeypointsError(f"folding a {category.value} needs the keypoints {list(names)}; "
+                                    f"missing {missing} (give all of them, detected or privileged)")
     return [np.asarray(keypoints[n], np.float64).reshape(3) for n in names]
 
 
 def fold_long_sleeve(keypoints: Keypoints, config: HeuristicFolderConfig) -> list[Move]:
     """The two long-sleeve folds: sleeves in, then bottom to top (world metres)."""
-    ls, rs, lsh, rsh, lb, rb = _points(keypoints, ("left_sleeve", "right_sleeve", "left_shoulder",
+    ls, rs, lsh, rsh, lb, rb = require_keypoints(keypoints, ("left_sleeve", "right_sleeve", "left_shoulder",
                                                    "right_shoulder", "left_bottom", "right_bottom"),
                                        GarmentCategory.LONG_SLEEVE)
     across = rsh - lsh  # left to right, the shoulder width
@@ -58,7 +65,7 @@ def fold_long_sleeve(keypoints: Keypoints, config: HeuristicFolderConfig) -> lis
 def fold_lower_body(keypoints: Keypoints, config: HeuristicFolderConfig,
                     category: GarmentCategory = GarmentCategory.PANTS) -> list[Move]:
     """The two pants / skirt folds: left half onto the right, then the waist down (world metres)."""
-    lw, rw, lb, rb = _points(keypoints, ("left_waist", "right_waist", "left_bottom",
+    lw, rw, lb, rb = require_keypoints(keypoints, ("left_waist", "right_waist", "left_bottom",
                                          "right_bottom"), category)
     middle_waist = 0.5 * (lw + rw)
     down = 0.5 * (lb + rb) - middle_waist  # waist to bottom, along the garment
@@ -108,7 +115,8 @@ class HeuristicFolder:
         """The fold steps (``fold_step``, two grasps each) of ``category``, in order.
 
         Raises:
-            ConfigError: The category has no heuristic, or a keypoint it needs is missing.
+            ConfigError: The category has no heuristic.
+            MissingKeypointsError: A keypoint it needs is missing.
 
         """
         if category not in PLANS:

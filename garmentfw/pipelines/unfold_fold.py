@@ -5,7 +5,9 @@ Each decision, while the garment's coverage is below ``coverage_threshold`` (and
 keypoints are taken once, from the simulator (``privileged``) or a keypoint detector (its
 pixels back-projected through the depth image and the camera model), the folder plans its
 ``fold_step`` actions from them, and they are returned one per decision. After the last one
-the policy ends the episode (:class:`garmentfw.errors.StopEpisode`). Every action's ``info``
+the policy ends the episode (:class:`garmentfw.errors.StopEpisode`); so it does, unfolded, when
+the folder misses a keypoint it needs (:class:`garmentfw.errors.MissingKeypointsError`: a
+detector found it below its confidence), and the fold counts as failed. Every action's ``info``
 names its ``phase`` (``unfold`` or ``fold``); fold steps also carry the ``keypoint_source`` and
 the keypoints (world metres) they were planned from.
 """
@@ -20,7 +22,7 @@ import numpy as np
 
 from garmentfw.camera import pixel_to_world_at_depth
 from garmentfw.config import build
-from garmentfw.errors import ConfigError, StopEpisode
+from garmentfw.errors import ConfigError, MissingKeypointsError, StopEpisode
 from garmentfw.metrics import observation_coverage
 from garmentfw.pipelines.config import PRIVILEGED, UnfoldThenFoldConfig
 from garmentfw.registry import ComponentKind
@@ -76,7 +78,10 @@ class UnfoldThenFold:
                 action = self.unfold.act(observation)
                 return dataclasses.replace(action, info={**action.info, "phase": "unfold"})
             keypoints = self.keypoints_world(observation)
-            plan = self.folder.plan(observation, keypoints, self.category)
+            try:
+                plan = self.folder.plan(observation, keypoints, self.category)
+            except MissingKeypointsError as error:  # e.g. a keypoint below detection confidence
+                raise StopEpisode(f"not folded: {error}") from None
             info = {"phase": "fold", "keypoint_source": self.keypoint_source,
                     "keypoints": {k: [float(x) for x in v] for k, v in keypoints.items()},
                     "coverage_at_fold": flat}

@@ -22,8 +22,11 @@ class CornerFolder:
     """Folds a towel's top edge onto its bottom edge (a test folder)."""
 
     def plan(self, observation, keypoints_world, category):
-        picks = np.stack([keypoints_world["top_left"], keypoints_world["top_right"]])
-        places = np.stack([keypoints_world["bottom_left"], keypoints_world["bottom_right"]])
+        from garmentfw.folding import require_keypoints
+
+        tl, tr, bl, br = require_keypoints(keypoints_world, ("top_left", "top_right", "bottom_left",
+                                                             "bottom_right"), category)
+        picks, places = np.stack([tl, tr]), np.stack([bl, br])
         return [PrimitiveAction(kind=PrimitiveKind.FOLD_STEP, picks_world=picks, places_world=places,
                                 info={"step": "top_to_bottom"})]
 
@@ -36,6 +39,13 @@ class OracleDetector:
 
         return {n: world_to_pixel(observation.camera, np.asarray(p))
                 for n, p in observation.state.keypoints.items()}
+
+
+class HalfBlindDetector(OracleDetector):
+    """Finds all but the top-left keypoint (as a detector below its confidence would)."""
+
+    def detect(self, observation, category):
+        return {k: v for k, v in super().detect(observation, category).items() if k != "top_left"}
 
 
 class ArmlessSimulator:
@@ -65,7 +75,8 @@ class ThirdParty:
 
     @hookimpl
     def garmentfw_register_keypoint_detectors(self):
-        return {"oracle": ComponentFactory(target=OracleDetector, summary="privileged, as detected")}
+        return {"oracle": ComponentFactory(target=OracleDetector, summary="privileged, as detected"),
+                "half_blind": ComponentFactory(target=HalfBlindDetector, summary="misses top_left")}
 
 
 @pytest.fixture(autouse=True)
@@ -128,6 +139,15 @@ def test_detected_keypoints_plan_the_fold_and_are_recorded_with_their_source(tmp
     detected = [data for data in labels if b"(oracle)" in data]
     assert len(detected) == 1 and b"top_left (oracle)" in detected[0]
     assert sum(b"(privileged)" in data for data in labels) == 2  # before and after the fold
+
+
+def test_a_keypoint_the_detector_misses_ends_that_episode_unfolded_not_the_run(tmp_path):
+    episodes = _episodes(tmp_path / "run", "policy.max_unfold_steps=1", "policy.coverage_threshold=1.0",
+                         "policy.keypoints={name: half_blind}")
+    assert len(episodes) == 2
+    for episode in episodes:
+        assert "fold_step" not in episode["primitives"] and episode["steps"] == 1
+        assert episode["stopped"].startswith("not folded") and "top_left" in episode["stopped"]
 
 
 def test_a_target_the_arms_cannot_make_counts_as_a_failed_fold(tmp_path):
