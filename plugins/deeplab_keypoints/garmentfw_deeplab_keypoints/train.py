@@ -35,7 +35,7 @@ from garmentfw_deeplab_keypoints.detector import masked_rgb_array
 from garmentfw_deeplab_keypoints.heatmaps import heatmap_peaks
 from garmentfw_deeplab_keypoints.trainer import KeypointTrainer
 
-__all__ = ["WITHIN_PX", "evaluate", "split_by_episode", "train_keypoints"]
+__all__ = ["WITHIN_PX", "errors_px", "evaluate", "split_by_episode", "train_keypoints"]
 
 WITHIN_PX = 5.0
 """A detection this close to its label (pixels) counts as correct."""
@@ -49,17 +49,22 @@ def split_by_episode(episode_ids: np.ndarray, holdout_every: int) -> tuple[np.nd
     return np.flatnonzero(~mask), np.flatnonzero(mask)
 
 
-def evaluate(trainer: KeypointTrainer, data: KeypointDataset, indices: np.ndarray, *,
-             batch: int = 32) -> dict[str, Any]:
-    """Mean pixel error per keypoint and the share of detections within :data:`WITHIN_PX`."""
-    errors = []
+def errors_px(trainer: KeypointTrainer, data: KeypointDataset, indices: np.ndarray, *,
+              batch: int = 32) -> np.ndarray:
+    """(N, K) pixel distance of each detected peak to its label, for the images ``indices``."""
+    rows = []
     for start in range(0, len(indices), batch):
         chosen = indices[start:start + batch]
         maps = trainer.heatmaps(masked_rgb_array(data.rgb[chosen], data.mask[chosen]))
         for heat, labels in zip(maps, data.keypoints_px[chosen], strict=True):
-            peaks, _ = heatmap_peaks(heat)
-            errors.append(np.linalg.norm(peaks - labels, axis=1))
-    table = np.array(errors).reshape(-1, len(data.names))
+            rows.append(np.linalg.norm(heatmap_peaks(heat)[0] - labels, axis=1))
+    return np.array(rows).reshape(-1, len(data.names))
+
+
+def evaluate(trainer: KeypointTrainer, data: KeypointDataset, indices: np.ndarray, *,
+             batch: int = 32) -> dict[str, Any]:
+    """Mean pixel error per keypoint and the share of detections within :data:`WITHIN_PX`."""
+    table = errors_px(trainer, data, indices, batch=batch)
     return {"images": len(table),
             "error_px": {n: float(v) for n, v in zip(data.names, table.mean(0), strict=True)},
             "mean_error_px": float(table.mean()) if table.size else float("nan"),
@@ -91,7 +96,9 @@ def train_keypoints(dataset: str | Path, out: str | Path, config: DeepLabKeypoin
         torch.manual_seed(seed)
         return _train(data, trainer, out, config, train_idx, held_idx, seed=seed, meta={
             "dataset": str(dataset), "category": data.category.value, "epochs": config.epochs,
-            "preset": config.preset, "seed": seed, "holdout_every": holdout_every},
+            "preset": config.preset, "seed": seed, "holdout_every": holdout_every,
+            "learning_rate": config.learning_rate, "batch_size": config.batch_size,
+            "sigma_px": config.sigma_px},
             checkpoint_every=checkpoint_every, resume=resume)
 
 
@@ -124,6 +131,7 @@ def _train(data: KeypointDataset, trainer: KeypointTrainer, out: Path,
             order = rng.permutation(train_idx)
             losses = [trainer.update(images[chosen], data.keypoints_px[chosen], rng)["loss"]
                       for chosen in np.array_split(order, max(1, len(order) // config.batch_size))]
+            trainer.calibrate(images[train_idx])
             result = evaluate(trainer, data, held_idx) if len(held_idx) else {}
             log.write(json.dumps({"epoch": epoch + 1, "loss": float(np.mean(losses)),
                                   "train_images": len(train_idx), **result}) + "\n")
@@ -143,13 +151,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--epochs", type=int, default=200, help="passes over the training split")
     parser.add_argument("--preset", default="cpu", help="cpu or paper")
     parser.add_argument("--batch-size", type=int, default=32)
+    parser.add_argument("--learning-rate", type=float, default=1e-4, help="Adam's (the paper: 1e-4)")
+    parser.add_argument("--sigma-px", type=float, default=2.0, help="heatmap target width, pixels")
     parser.add_argument("--holdout-every", type=int, default=5)
     parser.add_argument("--checkpoint-every", type=int, default=10, help="epochs between checkpoints")
     parser.add_argument("--resume", action="store_true", help="continue OUT from its latest checkpoint")
     args = parser.parse_args(argv)
     try:
         config = DeepLabKeypointsConfig(preset=args.preset, epochs=args.epochs,
-                                        batch_size=args.batch_size)
+                                        batch_size=args.batch_size, sigma_px=args.sigma_px,
+                                        learning_rate=args.learning_rate)
         result = train_keypoints(args.dataset, args.out, config, holdout_every=args.holdout_every,
                                  checkpoint_every=args.checkpoint_every, resume=args.resume)
     except GarmentfwError as error:

@@ -70,6 +70,29 @@ class KeypointTrainer:
         self.optimizer.step()
         return {"loss": float(loss.detach())}
 
+    @torch.no_grad()
+    def calibrate(self, images: np.ndarray, batch: int = 32) -> None:
+        """Re-estimate every BatchNorm's statistics on (N, H, W, 3) uint8 images (precise BN).
+
+        The running averages kept during training lag the weights (MobileNetV3's momentum is
+        0.01) and see augmented batches; left as they are, eval-mode maps came out nearly flat
+        (held-out error 69 px against 18 px in train mode after 40 epochs). This pass replaces
+        them with the plain average over ``images`` at the current weights, dropout off.
+        """
+        norms = [m for m in self.network.modules() if isinstance(m, torch.nn.modules.batchnorm._BatchNorm)]
+        momenta = [m.momentum for m in norms]
+        self.network.eval()
+        for norm in norms:
+            norm.reset_running_stats()
+            norm.momentum = None  # cumulative average over the pass
+            norm.train()
+        for start in range(0, len(images), batch):
+            chunk = np.asarray(images[start:start + batch], np.float32).transpose(0, 3, 1, 2)
+            self.network(torch.as_tensor(chunk / 255.0, device=self.device))
+        for norm, momentum in zip(norms, momenta, strict=True):
+            norm.momentum = momentum
+        self.network.eval()
+
     def state(self) -> LearnerState:
         """The network's weights and Adam's state (for checkpoints)."""
         return LearnerState(weights=self.network.state_dict(), optimizer=self.optimizer.state_dict())

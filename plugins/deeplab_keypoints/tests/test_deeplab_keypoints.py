@@ -95,6 +95,34 @@ def test_a_few_training_steps_fit_one_batch_and_the_detector_reads_the_peaks():
         detector.detect(obs, GarmentCategory.TOWEL)
 
 
+def test_calibrated_eval_maps_come_close_to_the_train_mode_maps_of_the_same_batch():
+    import torch
+
+    torch.manual_seed(0)  # dropout
+    images = np.stack([np.asarray(garment_observation("long_sleeve", rotation_rad=a).rgb, np.uint8)
+                       for a in (0.0, 0.5, -0.5, 1.0)])
+    trainer = KeypointTrainer(DeepLabKeypointsConfig(learning_rate=1e-3, batch_size=4),
+                              GarmentCategory.LONG_SLEEVE)
+    labels = np.repeat(np.array([[40.0, 20.0], [40.0, 100.0], [30.0, 50.0], [30.0, 75.0],
+                                 [90.0, 50.0], [90.0, 75.0]])[None], 4, 0)
+    for _ in range(3):
+        trainer.update(images, labels, None)
+    trainer.network.train()
+    for module in trainer.network.modules():
+        if isinstance(module, torch.nn.Dropout):
+            module.eval()
+    with torch.no_grad():
+        batch_maps = torch.sigmoid(trainer.network(trainer.batch(images, labels, None)[0])).numpy()
+
+    before = np.abs(trainer.heatmaps(images) - batch_maps).max()
+    trainer.calibrate(images, batch=4)
+    after = np.abs(trainer.heatmaps(images) - batch_maps).max()
+    assert before > 0.5  # the running statistics lag: the eval maps are other maps
+    # a 4-image batch's unbiased variance is 4/3 of its own at the pooled ASPP branch: close, not equal
+    assert after < 0.25 * before
+    assert not trainer.network.training
+
+
 def _dataset(path):
     from garmentfw.camera import world_to_pixel
 
@@ -130,6 +158,36 @@ def test_training_logs_each_epoch_and_its_checkpoint_loads_into_the_detector(tmp
     saved = KeypointTrainer(config, GarmentCategory.LONG_SLEEVE)  # fresh: differs from trained
     name = next(k for k in trained if k.endswith("weight"))
     assert not np.allclose(trained[name].numpy(), saved.network.state_dict()[name].numpy())
+    assert_shipped_half_precision_gives_the_same_maps(tmp_path, data)
+
+
+def assert_shipped_half_precision_gives_the_same_maps(tmp_path, data):
+    from garmentfw_deeplab_keypoints.measure import measure
+    from garmentfw_deeplab_keypoints.ship import ship_run
+
+    from garmentfw.errors import CheckpointError
+    from garmentfw.learning import load_checkpoint
+
+    (folder,) = ship_run(tmp_path / "run", tmp_path / "shipped")
+    shipped = load_checkpoint(folder, load_buffer=False)
+    assert not shipped.learner.optimizer and (folder / "train_log.jsonl").is_file()
+    assert {t.dtype for t in shipped.learner.weights.values() if t.is_floating_point()} == {torch_half()}
+    images = np.load(data)["rgb"][:2]
+    maps = [DeepLabKeypointDetector(DeepLabKeypointsConfig(checkpoint=str(path))).trainer(
+        GarmentCategory.LONG_SLEEVE).heatmaps(images) for path in (folder.parent, tmp_path / "run" /
+                                                                    "checkpoints" / "final")]
+    assert np.abs(maps[0] - maps[1]).max() < 0.01
+    result = measure(str(folder.parent), str(data), holdout_every=3)
+    assert result["images"] == 2 and result["episodes"] == 1
+    assert set(result["within_5px"]) == set(config_names()) and result["mean_error_px"] >= 0.0
+    with pytest.raises(CheckpointError, match="no checkpoints/final"):
+        ship_run(tmp_path / "shipped", tmp_path / "again")
+
+
+def torch_half():
+    import torch
+
+    return torch.float16
 
 
 def test_a_stopped_training_resumes_exactly_and_a_used_folder_is_refused(tmp_path):
