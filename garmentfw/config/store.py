@@ -67,7 +67,8 @@ def component_config(
             messages; empty: the kind's group.
 
     Raises:
-        ConfigError: The node names no component, or a field is out of its declared range.
+        ConfigError: The node names no component, names a field its config does not have, or
+            a field is out of its declared range.
         UnknownComponentError: No plugin registers the named component.
 
     """
@@ -81,6 +82,12 @@ def component_config(
         if data:
             raise ConfigError(f"{kind.singular} '{entry.name}' takes no fields, got: {', '.join(data)}")
         return entry, None
+    known = [f.name for f in dataclasses.fields(config_class)]
+    unknown = [k for k in data if k not in known]
+    if unknown:
+        where = f" (at {path})" if path else ""
+        raise ConfigError(f"'{unknown[0]}' is not a field of {kind.singular} '{entry.name}'{where}; "
+                          f"its fields: {', '.join(known)}")
     merged = OmegaConf.merge(OmegaConf.structured(config_class), data)
     # Checked here, before the dataclasses are built, so that a nested field is named by its
     # whole path (sim.camera.height_m); their __post_init__ checks again, without the path.

@@ -20,11 +20,13 @@ class UnfoldThenFoldConfig:
     unfold: Any = None
     """The unfolding policy's node (a registered policy and its fields); the recipe
     ``unfold_fold`` sets it from the policy group (``policy@policy.unfold=apsnet_cpu``)."""
-    keypoints: Any = field(default_factory=lambda: {"name": PRIVILEGED})
-    """``{name: privileged}`` (the simulator's keypoints) or a registered keypoint detector's
-    node, e.g. ``{name: deeplab, checkpoint: cpu}``."""
-    folder: Any = field(default_factory=lambda: {"name": "heuristic"})
-    """The folder's node."""
+    keypoints: Any = None
+    """None or ``{name: privileged}``: the simulator's keypoints; or a registered keypoint
+    detector's node, e.g. ``{name: deeplab, checkpoint: cpu}`` (given whole: an empty default
+    leaves the override free to name any detector's fields)."""
+    folder: Any = None
+    """None: the heuristic folder with its defaults; or a registered folder's node, e.g.
+    ``{name: heuristic, lift_m: 0.1}``."""
     category: str = "long_sleeve"
     """The garment category to detect and fold (the recipe sets it from ``task.category``)."""
     coverage_threshold: float = field(default=0.85, metadata=between(0, 1))

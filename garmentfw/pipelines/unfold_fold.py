@@ -31,7 +31,9 @@ from garmentfw.types import GarmentCategory, Observation, PrimitiveAction
 __all__ = ["UnfoldThenFold"]
 
 
-def _node(value: Any) -> dict[str, Any]:
+def _node(value: Any, default: str) -> dict[str, Any]:
+    if value is None:
+        return {"name": default}
     return dict(value) if isinstance(value, Mapping) else {"name": str(value)}
 
 
@@ -44,9 +46,9 @@ class UnfoldThenFold:
         if self.config.unfold is None:
             raise ConfigError("policy.unfold is not set: name the unfolding policy, e.g. "
                               "policy@policy.unfold=apsnet_cpu (the unfold_fold recipe does)")
-        self.unfold = build(ComponentKind.POLICY, _node(self.config.unfold))
-        self.folder = build(ComponentKind.FOLDER, _node(self.config.folder))
-        keypoints = _node(self.config.keypoints)
+        self.unfold = build(ComponentKind.POLICY, _node(self.config.unfold, ""))
+        self.folder = build(ComponentKind.FOLDER, _node(self.config.folder, "heuristic"))
+        keypoints = _node(self.config.keypoints, PRIVILEGED)
         self.keypoint_source = str(keypoints.get("name", PRIVILEGED))
         self.detector = (None if self.keypoint_source == PRIVILEGED
                          else build(ComponentKind.KEYPOINT_DETECTOR, keypoints))

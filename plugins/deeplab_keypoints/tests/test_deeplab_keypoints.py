@@ -239,3 +239,18 @@ def test_apsnet_aom_takes_its_shoulders_from_the_detector_with_one_override(tmp_
     got = policy.shoulders_px(obs)
     assert (got is None and expected is None) or np.allclose(got, expected)
     assert policy.act(obs).kind is not None
+
+
+def test_the_pipeline_takes_a_whole_detector_node_and_names_a_misspelt_field():
+    from garmentfw.config import build
+    from garmentfw.config.recipes import compose_recipe
+
+    def policy(node):
+        return build(ComponentKind.POLICY, compose_recipe("unfold_fold", [f"policy.keypoints={node}"]).policy)
+
+    pipeline = policy("{name: deeplab, checkpoint: somewhere, min_confidence: 0.2}")
+    assert isinstance(pipeline.detector, DeepLabKeypointDetector)
+    assert pipeline.detector.config.checkpoint == "somewhere"
+    assert pipeline.detector.config.min_confidence == 0.2
+    with pytest.raises(ConfigError, match="'chekpoint' is not a field of keypoint detector 'deeplab'"):
+        policy("{name: deeplab, chekpoint: cpu}")
