@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 from garmentfw.validation import at_least, between, validate
 
-__all__ = ["PRIVILEGED", "UnfoldThenFoldConfig"]
+__all__ = ["DEFAULT_FOLDER", "PRIVILEGED", "UnfoldThenFoldConfig", "component_node"]
 
+DEFAULT_FOLDER = "heuristic"
+"""The folder of a config whose ``folder`` is None."""
 PRIVILEGED = "privileged"
 """``keypoints.name`` that takes the simulator's own keypoints instead of a detector's."""
 
@@ -37,3 +40,13 @@ class UnfoldThenFoldConfig:
 
     def __post_init__(self) -> None:
         validate(self)
+
+
+def component_node(value: Any, default: str) -> dict[str, Any]:
+    """A component node (``name`` and fields) of a config value.
+
+    None gives ``default``'s node, a string the node of that name, a mapping itself.
+    """
+    if value is None:
+        return {"name": default}
+    return {str(k): v for k, v in value.items()} if isinstance(value, Mapping) else {"name": str(value)}

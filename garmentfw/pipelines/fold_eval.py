@@ -26,6 +26,7 @@ from garmentfw.config import build
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.folding import fold_success, folded_target
 from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
+from garmentfw.pipelines.config import DEFAULT_FOLDER, component_node
 from garmentfw.registry import ComponentKind
 
 __all__ = ["FoldEvaluation", "evaluate_folds", "fold_table"]
@@ -76,7 +77,7 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
         run_dir = Path(folder)
         cfg = _config(run_dir)
         sim = build(ComponentKind.SIMULATOR, cfg.sim)
-        folder_node = cfg.policy.get("folder", {"name": "heuristic"})
+        folder_node = component_node(cfg.policy.get("folder"), DEFAULT_FOLDER)
         fold_folder = build(ComponentKind.FOLDER, folder_node)
         fold_step = build(ComponentKind.PRIMITIVE, cfg.primitives.fold_step)
         rows, reachable = [], 0

@@ -15,8 +15,6 @@ the keypoints (world metres) they were planned from.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
 
@@ -24,17 +22,16 @@ from garmentfw.camera import pixel_to_world_at_depth
 from garmentfw.config import build
 from garmentfw.errors import ConfigError, MissingKeypointsError, StopEpisode
 from garmentfw.metrics import observation_coverage
-from garmentfw.pipelines.config import PRIVILEGED, UnfoldThenFoldConfig
+from garmentfw.pipelines.config import (
+    DEFAULT_FOLDER,
+    PRIVILEGED,
+    UnfoldThenFoldConfig,
+    component_node,
+)
 from garmentfw.registry import ComponentKind
 from garmentfw.types import GarmentCategory, Observation, PrimitiveAction
 
 __all__ = ["UnfoldThenFold"]
-
-
-def _node(value: Any, default: str) -> dict[str, Any]:
-    if value is None:
-        return {"name": default}
-    return dict(value) if isinstance(value, Mapping) else {"name": str(value)}
 
 
 class UnfoldThenFold:
@@ -46,9 +43,9 @@ class UnfoldThenFold:
         if self.config.unfold is None:
             raise ConfigError("policy.unfold is not set: name the unfolding policy, e.g. "
                               "policy@policy.unfold=apsnet_cpu (the unfold_fold recipe does)")
-        self.unfold = build(ComponentKind.POLICY, _node(self.config.unfold, ""))
-        self.folder = build(ComponentKind.FOLDER, _node(self.config.folder, "heuristic"))
-        keypoints = _node(self.config.keypoints, PRIVILEGED)
+        self.unfold = build(ComponentKind.POLICY, component_node(self.config.unfold, ""))
+        self.folder = build(ComponentKind.FOLDER, component_node(self.config.folder, DEFAULT_FOLDER))
+        keypoints = component_node(self.config.keypoints, PRIVILEGED)
         self.keypoint_source = str(keypoints.get("name", PRIVILEGED))
         self.detector = (None if self.keypoint_source == PRIVILEGED
                          else build(ComponentKind.KEYPOINT_DETECTOR, keypoints))
