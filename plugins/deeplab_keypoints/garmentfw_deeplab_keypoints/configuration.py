@@ -48,6 +48,9 @@ class DeepLabKeypointsConfig:
     """Augmentation: scales drawn uniformly from this range."""
     learning_rate: float = field(default=1e-4, metadata=positive("1"))
     """Adam learning rate (the paper: 1e-4)."""
+    learning_rate_drops: tuple[int, ...] = ()
+    """Epochs (0-based, counted from the start) from which the learning rate is a tenth of
+    what it was; the paper: none."""
     batch_size: int = field(default=32, metadata=at_least(1))
     """Images per update (the paper: 32)."""
     epochs: int = field(default=200, metadata=at_least(1))
@@ -62,6 +65,9 @@ class DeepLabKeypointsConfig:
         if self.preset not in PRESETS:
             raise ConfigError(f"keypoints.preset = {self.preset!r} is unknown; choose one of "
                               f"{sorted(PRESETS)}")
+        if any(int(e) < 1 for e in self.learning_rate_drops):
+            raise ConfigError(f"keypoints.learning_rate_drops = {self.learning_rate_drops}: give "
+                              "epochs of 1 or more")
         low, high = self.scale_range
         if not 0 < low <= high:
             raise ConfigError(f"keypoints.scale_range = {self.scale_range}: give 0 < low <= high")

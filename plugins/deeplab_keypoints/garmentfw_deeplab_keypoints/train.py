@@ -98,6 +98,7 @@ def train_keypoints(dataset: str | Path, out: str | Path, config: DeepLabKeypoin
             "dataset": str(dataset), "category": data.category.value, "epochs": config.epochs,
             "preset": config.preset, "seed": seed, "holdout_every": holdout_every,
             "learning_rate": config.learning_rate, "batch_size": config.batch_size,
+            "learning_rate_drops": list(config.learning_rate_drops),
             "sigma_px": config.sigma_px},
             checkpoint_every=checkpoint_every, resume=resume)
 
@@ -128,6 +129,7 @@ def _train(data: KeypointDataset, trainer: KeypointTrainer, out: Path,
         log.writelines(json.dumps(r) + "\n" for r in rows)
         for epoch in tqdm(range(start, config.epochs), desc=f"keypoints {data.category.value}",
                           unit="epoch", initial=start, total=config.epochs, disable=None):
+            trainer.start_epoch(epoch)
             order = rng.permutation(train_idx)
             losses = [trainer.update(images[chosen], data.keypoints_px[chosen], rng)["loss"]
                       for chosen in np.array_split(order, max(1, len(order) // config.batch_size))]
@@ -152,6 +154,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--preset", default="cpu", help="cpu or paper")
     parser.add_argument("--batch-size", type=int, default=32)
     parser.add_argument("--learning-rate", type=float, default=1e-4, help="Adam's (the paper: 1e-4)")
+    parser.add_argument("--lr-drops", type=int, nargs="*", default=[],
+                        help="epochs from which the learning rate is a tenth (e.g. 40)")
     parser.add_argument("--sigma-px", type=float, default=2.0, help="heatmap target width, pixels")
     parser.add_argument("--holdout-every", type=int, default=5)
     parser.add_argument("--checkpoint-every", type=int, default=10, help="epochs between checkpoints")
@@ -160,7 +164,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         config = DeepLabKeypointsConfig(preset=args.preset, epochs=args.epochs,
                                         batch_size=args.batch_size, sigma_px=args.sigma_px,
-                                        learning_rate=args.learning_rate)
+                                        learning_rate=args.learning_rate,
+                                        learning_rate_drops=tuple(args.lr_drops))
         result = train_keypoints(args.dataset, args.out, config, holdout_every=args.holdout_every,
                                  checkpoint_every=args.checkpoint_every, resume=args.resume)
     except GarmentfwError as error:

@@ -41,6 +41,16 @@ class KeypointTrainer:
         self.network = build_network(config, len(self.names)).to(self.device)
         self.optimizer = torch.optim.Adam(self.network.parameters(), lr=config.learning_rate)
 
+    def learning_rate(self, epoch: int) -> float:
+        """The learning rate of 0-based ``epoch``: a tenth less at every drop it has passed."""
+        drops = sum(1 for e in self.config.learning_rate_drops if epoch >= int(e))
+        return self.config.learning_rate * 0.1**drops
+
+    def start_epoch(self, epoch: int) -> None:
+        """Set Adam's learning rate for 0-based ``epoch`` (after a resume too)."""
+        for group in self.optimizer.param_groups:
+            group["lr"] = self.learning_rate(epoch)
+
     def batch(self, images: np.ndarray, keypoints_px: np.ndarray, rng: np.random.Generator | None
               ) -> tuple[torch.Tensor, torch.Tensor]:
         """(B, 3, H, W) inputs and (B, K, H, W) targets; augmented when ``rng`` is given."""

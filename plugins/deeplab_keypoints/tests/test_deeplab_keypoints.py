@@ -123,6 +123,16 @@ def test_calibrated_eval_maps_come_close_to_the_train_mode_maps_of_the_same_batc
     assert not trainer.network.training
 
 
+def test_the_learning_rate_drops_tenfold_at_each_given_epoch():
+    trainer = KeypointTrainer(DeepLabKeypointsConfig(learning_rate=1e-3, learning_rate_drops=(2, 4)),
+                              GarmentCategory.PANTS)
+    assert [trainer.learning_rate(e) for e in range(5)] == pytest.approx([1e-3, 1e-3, 1e-4, 1e-4, 1e-5])
+    trainer.start_epoch(3)
+    assert [g["lr"] for g in trainer.optimizer.param_groups] == pytest.approx([1e-4])
+    with pytest.raises(ConfigError, match="learning_rate_drops"):
+        DeepLabKeypointsConfig(learning_rate_drops=(0,))
+
+
 def _dataset(path):
     from garmentfw.camera import world_to_pixel
 
