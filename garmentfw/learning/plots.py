@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["main", "plot_comparison", "plot_training", "read_log"]
+__all__ = ["main", "plot_comparison", "plot_training", "read_log", "save_figure"]
 
 
 def read_log(run_dir: str | Path) -> list[dict]:
@@ -34,7 +34,7 @@ def _moving(values: np.ndarray, window: int) -> np.ndarray:
     return np.convolve(values, kernel, mode="valid")
 
 
-def _save(fig: Any, out: str | Path) -> Path:
+def save_figure(fig: Any, out: str | Path) -> Path:
     """Write a figure as a PNG at ``out`` (folders made) and close it."""
     import matplotlib.pyplot as plt
 
@@ -78,7 +78,7 @@ def plot_training(run_dir: str | Path, out: str | Path, *, window: int = 20) -> 
         axes[1].legend(fontsize=8)
     axes[2].plot(steps, [r.get("epsilon", np.nan) for r in rows])
     axes[2].set(xlabel="environment steps", ylabel="epsilon", title="exploration")
-    return _save(fig, out)
+    return save_figure(fig, out)
 
 
 def plot_comparison(runs: Mapping[str, Sequence[str | Path]], out: str | Path, *,
@@ -100,7 +100,7 @@ def plot_comparison(runs: Mapping[str, Sequence[str | Path]], out: str | Path, *
     ax.set(xlabel="environment steps", ylabel=f"final coverage, mean of {window} episodes",
            title="training episodes (exploring)")
     ax.legend(fontsize=8)
-    return _save(fig, out)
+    return save_figure(fig, out)
 
 
 def main(argv: list[str] | None = None) -> int:

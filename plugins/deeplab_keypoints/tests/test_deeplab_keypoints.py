@@ -192,6 +192,10 @@ def assert_shipped_half_precision_gives_the_same_maps(tmp_path, data):
     assert set(result["within_5px"]) == set(config_names()) and result["mean_error_px"] >= 0.0
     with pytest.raises(CheckpointError, match="no checkpoints/final"):
         ship_run(tmp_path / "shipped", tmp_path / "again")
+    from garmentfw_deeplab_keypoints.plots import plot_detectors
+
+    png = plot_detectors(str(folder.parent), [data], tmp_path / "detectors.png", images=2, holdout_every=3)
+    assert png.read_bytes()[:4] == b"\x89PNG" and png.stat().st_size > 10_000
 
 
 def torch_half():
