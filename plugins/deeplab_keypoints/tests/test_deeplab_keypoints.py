@@ -33,6 +33,20 @@ def test_a_heatmap_peak_is_found_to_a_tenth_of_a_pixel():
     assert np.all(confidence > 0.9)
 
 
+def test_a_peak_between_two_grid_nodes_is_found_between_them_not_on_one():
+    import torch
+    import torch.nn.functional as F
+
+    coarse = torch.zeros(1, 1, 8, 8, dtype=torch.float64)  # the grid of a stride-16 head
+    coarse[0, 0, 1, 2] = coarse[0, 0, 1, 3] = 0.8  # nodes at image pixels (23.5, 39.5), (23.5, 55.5)
+    heat = F.interpolate(coarse, size=(128, 128), mode="bilinear", align_corners=False)[0].numpy()
+    argmax = np.array(np.unravel_index(np.argmax(heat[0]), heat[0].shape), float)
+    (peak,), (confidence,) = heatmap_peaks(heat)
+    midway = np.array([23.5, 47.5])
+    assert np.linalg.norm(argmax - midway) > 6.0  # the maximum sits on one node's end
+    assert np.linalg.norm(peak - midway) < 1.0 and 0.7 < confidence <= 0.8
+
+
 def test_augmentation_moves_each_label_with_its_image_point():
     rng = np.random.default_rng(0)
     labels = np.array([[30.0, 40.0], [90.0, 70.0], [64.0, 20.0]])
