@@ -1,10 +1,9 @@
-"""Pictures of trained detectors: held-out detections beside their labels, and the curves.
+"""Pictures of trained detectors: held-out detections beside their labels, and the loss curve.
 
 ``python -m garmentfw_deeplab_keypoints.plots CHECKPOINT DATASET.npz... OUT.png``: a row per
 dataset (one category each): ``--images`` held-out images (the training split's held-out
 episodes) with each label as a circle and its detection as a cross of the same colour, and
-the held-out mean error and share within 5 px over the epochs of the checkpoint's
-``train_log.jsonl``.
+the training loss over the epochs of the checkpoint's ``train_log.jsonl``.
 """
 
 from __future__ import annotations
@@ -54,16 +53,14 @@ def plot_detectors(checkpoint: str, datasets: Sequence[str | Path], out: str | P
             for k in range(len(data.names)):
                 ax.plot(labels[k, 1], labels[k, 0], "o", mfc="none", mec=colours(k), ms=7)
                 ax.plot(peaks[k, 1], peaks[k, 0], "x", color=colours(k), ms=7)
+            ax.set_xlim(-0.5, image.shape[1] - 0.5), ax.set_ylim(image.shape[0] - 0.5, -0.5)
             ax.set_xticks([]), ax.set_yticks([])
         row[0].set_ylabel(data.category.value)
         log = read_log(checkpoint_path(checkpoint, SHIPPED) / data.category.value)
         epochs = [r["epoch"] for r in log]
         curve = row[-1]
-        curve.plot(epochs, [r["mean_error_px"] for r in log], color="tab:red", label="mean error (px)")
-        curve.set_xlabel("epoch"), curve.set_ylabel("held-out mean error (px)", color="tab:red")
-        share = curve.twinx()
-        share.plot(epochs, [r["within_5px"] for r in log], color="tab:blue")
-        share.set_ylim(0, 1), share.set_ylabel("within 5 px", color="tab:blue")
+        curve.plot(epochs, [r["loss"] for r in log], color="tab:red")
+        curve.set_yscale("log"), curve.set_xlabel("epoch"), curve.set_ylabel("training loss (BCE)")
     axes[0][0].set_title("o label, x detection", fontsize=9)
     return save_figure(fig, out)
 

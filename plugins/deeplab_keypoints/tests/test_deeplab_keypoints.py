@@ -282,3 +282,27 @@ def test_the_pipeline_takes_a_whole_detector_node_and_names_a_misspelt_field():
     assert pipeline.detector.config.min_confidence == 0.2
     with pytest.raises(ConfigError, match="'chekpoint' is not a field of keypoint detector 'deeplab'"):
         policy("{name: deeplab, chekpoint: cpu}")
+
+
+@pytest.fixture(scope="module")
+def sapien_sim():
+    simulator = pytest.importorskip("garmentfw_sapien_cloth.simulator").SapienClothSimulator()
+    yield simulator
+    simulator.close()
+
+
+@pytest.mark.parametrize("category", ["long_sleeve", "pants", "skirt"])
+def test_the_shipped_detector_finds_a_flat_test_garments_keypoints(sapien_sim, category):
+    from garmentfw_deeplab_keypoints import KEYPOINTS
+
+    from garmentfw.camera import world_to_pixel
+    from garmentfw.tasks.config import StoredTasksConfig
+    from garmentfw.tasks.sampler import StoredTaskSampler
+
+    obs = sapien_sim.reset(StoredTaskSampler(StoredTasksConfig(category=category, flat=True))[0])
+    kind = GarmentCategory(category)
+    found = DeepLabKeypointDetector(DeepLabKeypointsConfig(checkpoint="cpu")).detect(obs, kind)
+    truth = name_by_side({n: np.asarray(p) for n, p in obs.state.keypoints.items() if n in KEYPOINTS[kind]})
+    assert set(found) == set(KEYPOINTS[kind])
+    errors = {n: float(np.linalg.norm(found[n] - world_to_pixel(obs.camera, truth[n]))) for n in found}
+    assert max(errors.values()) < 5.0, errors
