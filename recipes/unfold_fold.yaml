@@ -17,3 +17,4 @@ policy:
   category: ${task.category}
 max_steps: 13  # 10 unfolding decisions and up to 3 fold steps
 success: {metric: ""}  # the episode ends when the folds are done, not at a coverage
+on_diverge: stop  # a fold that makes the cloth diverge fails that episode, not the run

@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass, field
 from typing import Any
 
 from garmentfw.validation import at_least, between, positive
 
-__all__ = ["RunConfig", "SuccessConfig", "TrainConfig"]
+__all__ = ["OnDiverge", "RunConfig", "SuccessConfig", "TrainConfig"]
+
+
+class OnDiverge(enum.StrEnum):
+    """What a run does when the simulation of an episode diverges (a ``SimulationError``)."""
+
+    ERROR = "error"
+    """The run stops with the simulator's one-line error (non-zero exit; the episodes
+    recorded so far stay)."""
+    STOP = "stop"
+    """That episode ends where its last whole step left it, recorded with ``stopped:
+    diverged: ...``, and the run goes on (an evaluation counts it as it stands)."""
 
 
 @dataclass
@@ -76,6 +88,9 @@ class RunConfig:
     """Rollout workers (Ray actors, each with its own simulator); 1 runs in this process."""
     ray_address: str = ""
     """Ray cluster to run the workers on (``ray://host:10001`` or ``auto``); empty: local."""
+    on_diverge: str = OnDiverge.ERROR.value
+    """:class:`OnDiverge`: ``error``, a diverging simulation ends the run; ``stop``, it ends its
+    episode only."""
     dense: bool = False
     """Record frames sampled during each primitive (smooth playback), not only step ends."""
     snapshots: bool = True

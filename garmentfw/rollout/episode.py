@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from garmentfw.core import EpisodeSink, Metric, Policy, Primitive, Reward, Simulator
-from garmentfw.errors import ConfigError, StopEpisode
+from garmentfw.errors import ConfigError, SimulationError, StopEpisode
 from garmentfw.types import (
     Direction,
     EpisodeMeta,
@@ -95,6 +95,7 @@ def run_episode(
     max_steps: int,
     dense: bool = False,
     success: Success | None = None,
+    stop_on_divergence: bool = False,
 ) -> EpisodeResult:
     """Reset to ``meta.task``, then act, execute, measure and record up to ``max_steps`` times.
 
@@ -113,6 +114,9 @@ def run_episode(
         max_steps: Number of decisions.
         dense: Send the frames sampled during each primitive to the sink.
         success: The task's success condition (None: only the step limit ends an episode).
+        stop_on_divergence: A :class:`garmentfw.errors.SimulationError` while a step executes
+            ends the episode after its last whole step (``stopped: diverged: ...``) instead of
+            propagating; the simulator is reset by the next episode.
 
     """
     started = time.perf_counter()
@@ -145,9 +149,15 @@ def run_episode(
                                   f"{known}; add one to the recipe's defaults (- primitive@primitives."
                                   f"{action.kind}: {action.kind})")
             frames.clear()
-            result = primitives[action.kind].execute(
-                sim, action, on_frame=on_frame if dense else None
-            )
+            try:
+                result = primitives[action.kind].execute(
+                    sim, action, on_frame=on_frame if dense else None
+                )
+            except SimulationError as error:
+                if not stop_on_divergence:
+                    raise
+                stopped = f"diverged: {error}"
+                break
             after = result.observation
             values = measure(metrics, meta.task, after)
             value, terms = reward(meta.task, observation, after) if reward else (0.0, {})

@@ -21,6 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from garmentfw.config import build
+from garmentfw.config.schema import OnDiverge
 from garmentfw.core import (
     EpisodeSink,
     Policy,
@@ -87,6 +88,7 @@ class EpisodeRunner:
         self.run_dir = run_dir
         self.resolved = dict(resolved)
         self.max_steps, self.dense = int(cfg.max_steps), bool(cfg.dense)
+        self.stop_on_divergence = str(cfg.get("on_diverge", OnDiverge.ERROR)) == OnDiverge.STOP
         self.sim: Simulator = build(ComponentKind.SIMULATOR, cfg.sim)
         self.policy: Policy = build(ComponentKind.POLICY, cfg.policy)
         self.primitives = _primitives(cfg.primitives)
@@ -115,7 +117,7 @@ class EpisodeRunner:
             sim=self.sim, policy=self.policy, primitives=self.primitives, meta=meta,
             metrics=self.metrics, reward=self.reward, sink=sink or self.sink,
             episode_dir=self.run_dir / "episodes", max_steps=self.max_steps, dense=self.dense,
-            success=self.success,
+            success=self.success, stop_on_divergence=self.stop_on_divergence,
         )
 
     def close(self) -> None:

@@ -177,12 +177,36 @@ class DivergingPolicy:
         raise SimulationError("the cloth diverged (test policy)")
 
 
+def diverging_simulator(config: object = None) -> object:
+    """The fake simulator, whose cloth diverges during the second move of each episode."""
+    from garmentfw.testing import FakeSimulator
+
+    class Diverging(FakeSimulator):
+        def reset(self, task):  # type: ignore[no-untyped-def]
+            self.moves = 0
+            return super().reset(task)
+
+        def move(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+            self.moves += 1
+            if self.moves == 2:
+                raise SimulationError("cloth simulation of the test task diverged (test simulator)")
+            return super().move(*args, **kwargs)
+
+    return Diverging(config)
+
+
 class ThirdParty:
-    """An in-process plugin registering :class:`DivergingPolicy`."""
+    """An in-process plugin registering :class:`DivergingPolicy` and a diverging simulator."""
 
     @hookimpl
     def garmentfw_register_policies(self) -> dict[str, ComponentFactory]:
         return {"diverging": ComponentFactory(target=DivergingPolicy, config=ReachConfig)}
+
+    @hookimpl
+    def garmentfw_register_simulators(self) -> dict[str, ComponentFactory]:
+        from garmentfw.testing.fake_sim import FakeSimulatorConfig
+
+        return {"diverging_fake": ComponentFactory(target=diverging_simulator, config=FakeSimulatorConfig)}
 
 
 @pytest.fixture
@@ -211,6 +235,27 @@ def test_failed_run_says_so_in_run_json(cli, tmp_path, third_party):
     assert (record["status"], record["error"]) == ("failed", "the cloth diverged (test policy)")
     assert read_status(run) == "failed"
     assert not (run / "metrics.json").exists()
+
+
+def test_on_diverge_stop_ends_the_episode_where_it_was_and_the_run_goes_on(cli, tmp_path, third_party):
+    base = [*FAKE, "sim=diverging_fake", "episodes=2", "max_steps=3", "recorder=mcap"]
+    code, err = cli("run", *base, f"hydra.run.dir={tmp_path}/strict")
+    assert code == 2
+    _one_line(err, "diverged (test simulator)")
+    code, err = cli("run", *base, "on_diverge=stop", f"hydra.run.dir={tmp_path}/lenient")
+    assert code == 0, err
+    episodes = json.loads((tmp_path / "lenient" / "metrics.json").read_text())["episodes"]
+    assert len(episodes) == 2
+    for episode in episodes:
+        assert episode["stopped"].startswith("diverged: cloth simulation") and episode["steps"] >= 0
+    from garmentfw.record import iter_episodes
+
+    recorded = list(iter_episodes(tmp_path / "lenient", frames=False))
+    assert [len(e.steps) for e in recorded] == [e["steps"] for e in episodes]
+    code, err = cli("run", *base, "on_diverge=maybe", f"hydra.run.dir={tmp_path}/bad")
+    assert code == 2
+    _one_line(err, "unknown on_diverge 'maybe'; use one of error, stop")
+    assert not (tmp_path / "bad").exists()
 
 
 @pytest.mark.parametrize(
