@@ -393,3 +393,12 @@ def test_recover_to_an_unwritable_path_is_one_line(cli, tmp_path, where):
     assert code == 2
     _one_line(err, "cannot write the folder of OUT", "choose another OUT path")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["in.mcap", "plain"]
+
+
+def test_an_enum_field_takes_its_value_in_an_override():
+    from garmentfw.config import build
+    from garmentfw.config.recipes import compose_recipe
+    from garmentfw.primitives import OnUnreachable
+
+    cfg = compose_recipe("config", [*FAKE, "primitives.fling.on_unreachable=error"])
+    assert build(ComponentKind.PRIMITIVE, cfg.primitives.fling).config.on_unreachable is OnUnreachable.ERROR
