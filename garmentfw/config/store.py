@@ -105,11 +105,17 @@ def component_config(
 
 
 def _enum_values(config_class: type, data: dict[str, Any], path: str) -> None:
-    """Replace each enum field's string in ``data`` by its member, by value (``flag``)."""
+    """Replace each enum field's string in ``data`` by its member.
+
+    By value (``flag``, as a user writes it) or by name (``FLAG``, as OmegaConf saves it).
+    """
     hints = typing.get_type_hints(config_class)
     for name, value in list(data.items()):
         kind = hints.get(name)
         if isinstance(value, str) and isinstance(kind, type) and issubclass(kind, enum.Enum):
+            if value in kind.__members__:  # a saved config holds the member's name (FLAG)
+                data[name] = kind[value]
+                continue
             try:
                 data[name] = kind(value)
             except ValueError:

@@ -402,3 +402,5 @@ def test_an_enum_field_takes_its_value_in_an_override():
 
     cfg = compose_recipe("config", [*FAKE, "primitives.fling.on_unreachable=error"])
     assert build(ComponentKind.PRIMITIVE, cfg.primitives.fling).config.on_unreachable is OnUnreachable.ERROR
+    saved = {"name": "fling", "on_unreachable": "FLAG"}  # as a run's config.yaml holds it
+    assert build(ComponentKind.PRIMITIVE, saved).config.on_unreachable is OnUnreachable.FLAG
