@@ -49,6 +49,8 @@ SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw train train=flingbot_cpu",
     ".venv/bin/garmentfw results --paper apsnet=runs/eval/apsnet",
     ".venv/bin/garmentfw keypoints dataset runs/train/apsnet_cpu out/keypoints",
+    '.venv/bin/garmentfw run --recipe unfold_fold "policy.keypoints={name: deeplab, checkpoint: cpu}" num_workers=2 hydra.run.dir=runs/fold/pipeline',
+    ".venv/bin/garmentfw fold-eval pipeline=runs/fold/pipeline",
     "make demo",
     "make test",
 ]
