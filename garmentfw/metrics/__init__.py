@@ -22,6 +22,7 @@ from garmentfw.metrics.observation import (
 )
 from garmentfw.metrics.particles import (
     DeformableDistance,
+    aligned_particle_distance,
     deformable_distance,
     particle_coverage,
     particle_distance,
@@ -49,6 +50,7 @@ __all__ = [
     "observation_coverage",
     "mask_area_m2",
     "particle_coverage",
+    "aligned_particle_distance",
     "particle_distance",
     "particle_grid_area_m2",
     "pixel_area_map_m2",

@@ -15,6 +15,7 @@ __all__ = [
     "DeformableDistance",
     "deformable_distance",
     "particle_coverage",
+    "aligned_particle_distance",
     "particle_distance",
     "particle_grid_area_m2",
     "rigid_align_2d",
@@ -87,6 +88,20 @@ def particle_distance(positions: np.ndarray, target_positions: np.ndarray) -> fl
     """
     a, b = _check_pair(positions, target_positions)
     return float(np.linalg.norm(a - b, axis=1).mean())
+
+
+def aligned_particle_distance(positions: np.ndarray, target_positions: np.ndarray) -> float:
+    """Mean particle distance, metres, after the best table-plane rigid motion of ``positions``.
+
+    The motion lays ``positions`` onto ``target_positions`` in x, y (heights kept): the
+    least-squares one (:func:`rigid_align_2d`) or none, whichever leaves the smaller mean
+    distance, so the result is never above :func:`particle_distance`. A fold is judged
+    wherever on the table, and however turned, the garment lies.
+    """
+    a, b = _check_pair(positions, target_positions)
+    rotation, shift = rigid_align_2d(a[:, :2], b[:, :2])
+    moved = np.column_stack([a[:, :2] @ rotation.T + shift, a[:, 2]])
+    return min(float(np.linalg.norm(moved - b, axis=1).mean()), particle_distance(a, b))
 
 
 def rigid_align_2d(

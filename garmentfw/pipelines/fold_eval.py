@@ -4,7 +4,9 @@
 episodes; nothing is re-run): for every episode, the task's target folded state
 (:func:`garmentfw.folding.folded_target`: the garment in its canonical flat pose folded by the
 run's folder with privileged keypoints, on a simulator built from the run's ``sim``) and the
-mean particle distance of the episode's final state to it; a fold succeeds below 0.03 m. A
+mean particle distance of the episode's final state to it; a fold succeeds below 0.03 m (the
+same, with the final state first moved rigidly on the table onto the target, in the aligned
+columns). A
 target the arms cannot make (a fold step out of their reach on the canonical flat garment) is
 no target: its episode counts as a failure and the row says how many there were. A row per
 run: episodes, the success rate with its 95 % Wilson interval, the mean distance with its
@@ -24,7 +26,8 @@ from tqdm import tqdm
 
 from garmentfw.config import build
 from garmentfw.errors import ConfigError, GarmentfwError
-from garmentfw.folding import fold_success, folded_target
+from garmentfw.folding import FOLD_SUCCESS_M, fold_success, folded_target
+from garmentfw.metrics import aligned_particle_distance
 from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
 from garmentfw.pipelines.config import DEFAULT_FOLDER, component_node
 from garmentfw.registry import ComponentKind
@@ -46,6 +49,11 @@ class FoldEvaluation:
     """(task id, distance in metres, success) of each episode."""
     reachable_targets: int
     """Episodes whose target the arms could make (every fold step within reach)."""
+    aligned_success: Interval
+    """The same success with each final state first moved rigidly on the table onto its
+    target (:func:`garmentfw.metrics.aligned_particle_distance`): the fold, wherever it lies."""
+    aligned_distance_m: Interval
+    """Mean aligned particle distance, metres."""
 
 
 def _config(run_dir: Path) -> Any:
@@ -80,7 +88,7 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
         folder_node = component_node(cfg.policy.get("folder"), DEFAULT_FOLDER)
         fold_folder = build(ComponentKind.FOLDER, folder_node)
         fold_step = build(ComponentKind.PRIMITIVE, cfg.primitives.fold_step)
-        rows, reachable = [], 0
+        rows, reachable, aligned = [], 0, []
         try:
             episodes = list(iter_episodes(run_dir, allow_incomplete=True, frames=False))
         except GarmentfwError as error:
@@ -102,6 +110,8 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
             distance, ok = fold_success(state.state.particle_positions, target)
             reachable += target_reachable
             rows.append((task.task_id, distance, ok and target_reachable))
+            aligned.append((aligned_particle_distance(state.state.particle_positions, target),
+                            target_reachable))
         close = getattr(sim, "close", None)
         if callable(close):
             close()
@@ -111,16 +121,21 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
             name=name, episodes=len(rows),
             success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
             distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows),
-            reachable_targets=reachable))
+            reachable_targets=reachable,
+            aligned_success=proportion_interval(
+                sum(a < FOLD_SUCCESS_M and made for a, made in aligned), len(rows)),
+            aligned_distance_m=mean_interval([a for a, _ in aligned])))
     return results
 
 
 def fold_table(results: Iterable[FoldEvaluation]) -> str:
     """The Markdown table of fold evaluations."""
-    lines = ["| run | episodes | fold success | mean particle distance (m) | reachable targets |",
-             "|---|---|---|---|---|"]
+    lines = ["| run | episodes | fold success | mean particle distance (m) | aligned: fold success "
+             "| aligned: distance (m) | reachable targets |", "|---|---|---|---|---|---|---|"]
     for r in results:
-        s, d = r.success, r.distance_m
-        lines.append(f"| {r.name} | {r.episodes} | {s.mean:.2f} [{s.low:.2f}, {s.high:.2f}] | "
-                     f"{d.mean:.3f} [{d.low:.3f}, {d.high:.3f}] | {r.reachable_targets} |")
+        cells = [f"{i.mean:.2f} [{i.low:.2f}, {i.high:.2f}]" if share else
+                 f"{i.mean:.3f} [{i.low:.3f}, {i.high:.3f}]"
+                 for i, share in ((r.success, True), (r.distance_m, False), (r.aligned_success, True),
+                                  (r.aligned_distance_m, False))]
+        lines.append(f"| {r.name} | {r.episodes} | {' | '.join(cells)} | {r.reachable_targets} |")
     return "\n".join(lines)

@@ -90,3 +90,19 @@ def test_keypoint_distance_hand_values():
     assert keypoint_distance_sum(current, target) == pytest.approx(0.08)
     with pytest.raises(ValueError, match="no keypoint"):
         keypoint_distance({"x": np.zeros(3)}, target)
+
+
+def test_aligned_particle_distance_ignores_where_the_garment_lies_on_the_table():
+    from garmentfw.metrics import aligned_particle_distance, particle_distance
+
+    rng = np.random.default_rng(3)
+    target = np.column_stack([rng.uniform(-0.3, 0.3, (200, 2)), rng.uniform(0.0, 0.05, 200)])
+    angle = 0.7
+    turn = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    moved = np.column_stack([target[:, :2] @ turn.T + [0.2, -0.1], target[:, 2]])
+    assert particle_distance(moved, target) > 0.1
+    assert aligned_particle_distance(moved, target) < 1e-9
+    lifted = moved + [0.0, 0.0, 0.02]  # heights are kept: a lift still counts
+    assert aligned_particle_distance(lifted, target) == pytest.approx(0.02)
+    noisy = target + rng.normal(0.0, 0.01, target.shape)
+    assert aligned_particle_distance(noisy, target) <= particle_distance(noisy, target)
