@@ -21,6 +21,7 @@ import numpy as np
 
 __all__ = [
     "ArmBase",
+    "ByValue",
     "CameraModel",
     "Crumple",
     "CrumpleDrag",
@@ -84,7 +85,7 @@ class PrimitiveKind(enum.StrEnum):
     """One or two simultaneous pick-and-place moves issued by a folding heuristic."""
 
 
-class _ByValue(enum.EnumType):
+class ByValue(enum.EnumType):
     """Finds a member by its value under ``[]`` too.
 
     OmegaConf converts a recipe's string to an Enum-typed config field by member name
@@ -98,7 +99,7 @@ class _ByValue(enum.EnumType):
             return cls(name)  # an unknown value raises ValueError, OmegaConf lists the names
 
 
-class Split(enum.StrEnum, metaclass=_ByValue):
+class Split(enum.StrEnum, metaclass=ByValue):
     """Which region of a template's parameter space a garment shape comes from."""
 
     TRAIN = "train"
@@ -107,7 +108,7 @@ class Split(enum.StrEnum, metaclass=_ByValue):
     """Held-out shapes, from a disjoint part of the split parameter's range."""
 
 
-class Difficulty(enum.StrEnum, metaclass=_ByValue):
+class Difficulty(enum.StrEnum, metaclass=ByValue):
     """How far a task's initial state is from the flat garment."""
 
     HARD = "hard"

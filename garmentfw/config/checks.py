@@ -13,10 +13,10 @@ from typing import Any
 from omegaconf import Container, DictConfig, OmegaConf
 
 from garmentfw import registry
-from garmentfw.config.schema import OnDiverge, RunConfig
+from garmentfw.config.schema import RunConfig
 from garmentfw.config.store import component_config
 from garmentfw.registry import ComponentKind
-from garmentfw.validation import parse_choice, validate_values
+from garmentfw.validation import validate_values
 
 __all__ = ["check_recipe"]
 
@@ -30,15 +30,12 @@ def check_recipe(cfg: DictConfig) -> None:
     """Check every value of a composed recipe that has a declared range or names a component.
 
     Raises:
-        ConfigError: A value is out of range (``seed = -5 is out of range: must be >= 0``), or
-            ``on_diverge`` is not one of :class:`~garmentfw.config.schema.OnDiverge`.
+        ConfigError: A value is out of range (``seed = -5 is out of range: must be >= 0``).
         UnknownComponentError: A metric names no registered metric.
 
     """
     names = [f.name for f in dataclasses.fields(RunConfig) if f.name in cfg]
     validate_values(RunConfig, {name: _plain(cfg[name]) for name in names})
-    if "on_diverge" in cfg:
-        parse_choice(OnDiverge, str(cfg.on_diverge), "on_diverge")
     for key in names:
         node = cfg[key]
         if key in _SINGLE and isinstance(node, DictConfig) and node.get("name") not in (None, NONE):

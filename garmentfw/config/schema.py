@@ -6,12 +6,13 @@ import enum
 from dataclasses import dataclass, field
 from typing import Any
 
+from garmentfw.types import ByValue
 from garmentfw.validation import at_least, between, positive
 
 __all__ = ["OnDiverge", "RunConfig", "SuccessConfig", "TrainConfig"]
 
 
-class OnDiverge(enum.StrEnum):
+class OnDiverge(enum.StrEnum, metaclass=ByValue):
     """What a run does when the simulation of an episode diverges (a ``SimulationError``)."""
 
     ERROR = "error"
@@ -88,9 +89,8 @@ class RunConfig:
     """Rollout workers (Ray actors, each with its own simulator); 1 runs in this process."""
     ray_address: str = ""
     """Ray cluster to run the workers on (``ray://host:10001`` or ``auto``); empty: local."""
-    on_diverge: str = OnDiverge.ERROR.value
-    """:class:`OnDiverge`: ``error``, a diverging simulation ends the run; ``stop``, it ends its
-    episode only."""
+    on_diverge: OnDiverge = OnDiverge.ERROR
+    """``error``: a diverging simulation ends the run; ``stop``: it ends its episode only."""
     dense: bool = False
     """Record frames sampled during each primitive (smooth playback), not only step ends."""
     snapshots: bool = True

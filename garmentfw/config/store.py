@@ -8,7 +8,6 @@ it and ``policy.<field>=value`` is validated against its dataclass.
 from __future__ import annotations
 
 import dataclasses
-import enum
 import functools
 import typing
 from typing import Any
@@ -38,16 +37,11 @@ def node_class(entry: Registered) -> type:
         for f in dataclasses.fields(config):
             if f.name == "name":
                 raise ConfigError(f"config of {entry.kind.singular} '{entry.name}' may not have a field 'name'")
-            hint = hints[f.name]
             if f.default_factory is not dataclasses.MISSING:
                 spec = dataclasses.field(default_factory=f.default_factory)
-            elif isinstance(f.default, enum.Enum):  # an override gives the value, e.g. flag
-                spec = dataclasses.field(default=f.default.value)
             else:
                 spec = dataclasses.field(default=f.default)
-            if isinstance(hint, type) and issubclass(hint, enum.Enum):
-                hint = str
-            fields.append((f.name, hint, spec))
+            fields.append((f.name, hints[f.name], spec))
     title = "".join(part.title() for part in f"{entry.kind.group}_{entry.name}".split("_"))
     return dataclasses.make_dataclass(f"{title}Node", fields)
 
@@ -89,7 +83,6 @@ def component_config(
             raise ConfigError(f"{kind.singular} '{entry.name}' takes no fields, got: {', '.join(data)}")
         return entry, None
     known = [f.name for f in dataclasses.fields(config_class)]
-    _enum_values(config_class, data, path or kind.group)
     unknown = [k for k in data if k not in known]
     if unknown:
         where = f" (at {path})" if path else ""
@@ -102,25 +95,6 @@ def component_config(
     fields = {str(k): v for k, v in values.items()} if isinstance(values, dict) else {}
     validate_values(config_class, fields, path=path or kind.group)
     return entry, OmegaConf.to_object(merged)
-
-
-def _enum_values(config_class: type, data: dict[str, Any], path: str) -> None:
-    """Replace each enum field's string in ``data`` by its member.
-
-    By value (``flag``, as a user writes it) or by name (``FLAG``, as OmegaConf saves it).
-    """
-    hints = typing.get_type_hints(config_class)
-    for name, value in list(data.items()):
-        kind = hints.get(name)
-        if isinstance(value, str) and isinstance(kind, type) and issubclass(kind, enum.Enum):
-            if value in kind.__members__:  # a saved config holds the member's name (FLAG)
-                data[name] = kind[value]
-                continue
-            try:
-                data[name] = kind(value)
-            except ValueError:
-                known = ", ".join(str(m.value) for m in kind)
-                raise ConfigError(f"{path}.{name} = {value!r} is not one of {known}") from None
 
 
 def build(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> Any:

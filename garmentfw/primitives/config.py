@@ -10,12 +10,13 @@ import enum
 from dataclasses import dataclass, field
 from typing import Any
 
+from garmentfw.types import ByValue
 from garmentfw.validation import non_negative, positive, validate
 
 __all__ = ["CarryConfig", "FlingConfig", "FoldStepConfig", "OnUnreachable", "PickPlaceConfig"]
 
 
-class OnUnreachable(enum.StrEnum):
+class OnUnreachable(enum.StrEnum, metaclass=ByValue):
     """What a primitive does with an action whose gripper paths its arms cannot follow.
 
     The primitive asks the simulator before anything moves, when the simulator can tell

@@ -254,7 +254,7 @@ def test_on_diverge_stop_ends_the_episode_where_it_was_and_the_run_goes_on(cli, 
     assert [len(e.steps) for e in recorded] == [e["steps"] for e in episodes]
     code, err = cli("run", *base, "on_diverge=maybe", f"hydra.run.dir={tmp_path}/bad")
     assert code == 2
-    _one_line(err, "unknown on_diverge 'maybe'; use one of error, stop")
+    _one_line(err, "on_diverge = 'maybe' is not one of error, stop")
     assert not (tmp_path / "bad").exists()
 
 
