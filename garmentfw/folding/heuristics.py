@@ -49,9 +49,9 @@ def require_keypoints(keypoints: Keypoints, names: Sequence[str], category: Garm
 
 def fold_long_sleeve(keypoints: Keypoints, config: HeuristicFolderConfig) -> list[Move]:
     """The two long-sleeve folds: sleeves in, then bottom to top (world metres)."""
-    ls, rs, lsh, rsh, lb, rb = require_keypoints(keypoints, ("left_sleeve", "right_sleeve", "left_shoulder",
-                                                   "right_shoulder", "left_bottom", "right_bottom"),
-                                       GarmentCategory.LONG_SLEEVE)
+    names = ("left_sleeve", "right_sleeve", "left_shoulder", "right_shoulder", "left_bottom",
+             "right_bottom")
+    ls, rs, lsh, rsh, lb, rb = require_keypoints(keypoints, names, GarmentCategory.LONG_SLEEVE)
     across = rsh - lsh  # left to right, the shoulder width
     left_in = lsh + config.sleeve_drop * (lb - lsh) + config.sleeve_inset * across
     right_in = rsh + config.sleeve_drop * (rb - rsh) - config.sleeve_inset * across
@@ -66,7 +66,7 @@ def fold_lower_body(keypoints: Keypoints, config: HeuristicFolderConfig,
                     category: GarmentCategory = GarmentCategory.PANTS) -> list[Move]:
     """The two pants / skirt folds: left half onto the right, then the waist down (world metres)."""
     lw, rw, lb, rb = require_keypoints(keypoints, ("left_waist", "right_waist", "left_bottom",
-                                         "right_bottom"), category)
+                                                   "right_bottom"), category)
     middle_waist = 0.5 * (lw + rw)
     down = 0.5 * (lb + rb) - middle_waist  # waist to bottom, along the garment
     f = config.lower_fold_fraction

@@ -29,7 +29,7 @@ class UnfoldThenFoldConfig:
     leaves the override free to name any detector's fields)."""
     folder: Any = None
     """None: the heuristic folder with its defaults; or a registered folder's node, e.g.
-    ``{name: heuristic, lift_m: 0.1}``."""
+    ``{name: heuristic, sleeve_drop: 0.4}``."""
     category: str = "long_sleeve"
     """The garment category to detect and fold (the recipe sets it from ``task.category``)."""
     coverage_threshold: float = field(default=0.85, metadata=between(0, 1))

@@ -5,10 +5,9 @@ episodes; nothing is re-run): for every episode, the task's target folded state
 (:func:`garmentfw.folding.folded_target`: the garment in its canonical flat pose folded by the
 run's folder with privileged keypoints, on a simulator built from the run's ``sim``) and the
 mean particle distance of the episode's final state to it; a fold succeeds below 0.03 m (the
-same, with the final state first moved rigidly on the table onto the target, in the aligned
-columns). A
-target the arms cannot make (a fold step out of their reach on the canonical flat garment) is
-no target: its episode counts as a failure and the row says how many there were. A row per
+aligned columns: the same, with the final state first moved rigidly on the table onto the
+target). A target the arms cannot make (a fold step out of their reach on the canonical flat
+garment) is no target: its episode counts as a failure and the row says how many there were. A row per
 run: episodes, the success rate with its 95 % Wilson interval, the mean distance with its
 bootstrap interval, and the reachable targets. Targets are computed once per task and garment,
 shared by runs.
