@@ -88,8 +88,8 @@ class EpisodeRunner:
         self.run_dir = run_dir
         self.resolved = dict(resolved)
         self.max_steps, self.dense = int(cfg.max_steps), bool(cfg.dense)
-        on_diverge = cfg.get("on_diverge", OnDiverge.ERROR)  # a member, its name or its value
-        self.stop_on_divergence = OnDiverge[str(getattr(on_diverge, "value", on_diverge))] is OnDiverge.STOP
+        # a member, its name or its value: OnDiverge[...] finds each (types.ByValue)
+        self.stop_on_divergence = OnDiverge[str(cfg.get("on_diverge", OnDiverge.ERROR))] is OnDiverge.STOP
         self.sim: Simulator = build(ComponentKind.SIMULATOR, cfg.sim)
         self.policy: Policy = build(ComponentKind.POLICY, cfg.policy)
         self.primitives = _primitives(cfg.primitives)

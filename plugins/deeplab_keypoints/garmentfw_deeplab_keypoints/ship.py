@@ -20,13 +20,12 @@ from garmentfw.learning import LearnerState, load_checkpoint, save_checkpoint
 __all__ = ["ship_run"]
 
 
-def ship_run(run: str | Path, dest: str | Path, *, log: str | Path | None = None) -> list[Path]:
+def ship_run(run: str | Path, dest: str | Path) -> list[Path]:
     """Write ``dest/<category>/`` for each final checkpoint of ``run``; returns the folders.
 
     Args:
         run: A training folder of :mod:`garmentfw_deeplab_keypoints.train`.
         dest: The shipped checkpoint folder (replaced category by category).
-        log: The training log to ship beside it; None: ``run/train_log.jsonl``.
 
     Raises:
         CheckpointError: ``run`` has no final checkpoint, or one is incomplete or corrupt.
@@ -36,7 +35,7 @@ def ship_run(run: str | Path, dest: str | Path, *, log: str | Path | None = None
                     if (p / "checkpoint.json").is_file())
     if not finals:
         raise CheckpointError(f"{run} has no checkpoints/final/<category>/; train it to the end first")
-    log_path = Path(log) if log is not None else Path(run) / "train_log.jsonl"
+    log_path = Path(run) / "train_log.jsonl"
     written = []
     for final in finals:
         saved = load_checkpoint(final, load_buffer=False)
