@@ -147,11 +147,13 @@ def _update_ms(learner: ValueMapFitter, rounds: int) -> float:
     return ms
 
 
-def env_steps_per_h(name: str, episodes: int, workers: int, overrides: Sequence[str] = ()) -> float:
+def env_steps_per_h(name: str, episodes: int, workers: int, overrides: Sequence[str] = (), *,
+                    ray: bool | None = None) -> float:
     """Environment steps per hour of ``workers`` rollout workers over ``episodes`` episodes.
 
     The episodes are those of the policy ``name``'s cpu training recipe; ``overrides`` change
-    it (e.g. ``sim=fake``).
+    it (e.g. ``sim=fake``). ``ray`` runs the workers as Ray actors (one CPU and one compute
+    thread each); by default only ``workers > 1`` does, one worker running in this process.
     """
     from omegaconf import OmegaConf
 
@@ -171,7 +173,8 @@ def env_steps_per_h(name: str, episodes: int, workers: int, overrides: Sequence[
     resolved["policy"] = {**resolved["policy"], "explore": True}
     sampler = build(ComponentKind.TASK_SAMPLER, cfg.task)
     with tempfile.TemporaryDirectory(prefix="garmentfw-bench-") as folder:
-        rollouts = (RayRollouts(resolved, Path(folder), 0.0, workers) if workers > 1
+        on_ray = workers > 1 if ray is None else ray
+        rollouts = (RayRollouts(resolved, Path(folder), 0.0, workers) if on_ray
                     else LocalRollouts(resolved, Path(folder), 0.0))
 
         def submit(index: int) -> None:  # greedy: past the exploration schedule

@@ -1,4 +1,4 @@
-"""The ``masks`` benchmark of the spatial action masks and the ``policy`` one of value-map policies."""
+"""The decision-path benchmarks: ``masks``, ``policy`` and ``workers`` (rollout throughput)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from garmentfw.registry import ComponentFactory
 
 @hookimpl
 def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench masks`` and ``garmentfw bench policy``."""
+    """``garmentfw bench masks``, ``garmentfw bench policy`` and ``garmentfw bench workers``."""
     return {
         "policy": ComponentFactory(
             target="garmentfw.bench.policy:main",
@@ -16,4 +16,7 @@ def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
         "masks": ComponentFactory(
             target="garmentfw.bench.masks:main",
             summary="ms per observation of the 80-transform action masks, cached vs from scratch"),
+        "workers": ComponentFactory(
+            target="garmentfw.bench.workers:main",
+            summary="env steps per hour of 1, 2, ... Ray rollout workers, vs one worker"),
     }

@@ -14,6 +14,8 @@ dies is replaced and its episode run again from the start.
 from __future__ import annotations
 
 import contextlib
+import os
+import socket
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -77,6 +79,8 @@ class EpisodeOutcome:
     """Times its worker died and the episode was run again."""
     error: str | None = None
     """The one-line error that ended the episode early (its steps so far are kept), or None."""
+    worker: str = ""
+    """``host:pid`` of the process that ran it (which node of a cluster, which worker)."""
 
 
 def recorded(index: int, share: float) -> bool:
@@ -107,6 +111,7 @@ class RolloutWorker:
 
         self.runner = EpisodeRunner(resolved, Path(run_dir))
         self.record_share = record_share
+        self.name = f"{socket.gethostname()}:{os.getpid()}"
         policy = self.runner.policy
         if not isinstance(policy, TrainablePolicy):
             raise ConfigError(f"policy {type(policy).__name__} cannot be trained: it has no "
@@ -126,11 +131,13 @@ class RolloutWorker:
         except GarmentfwError as error:  # e.g. the garment left the workspace: keep what was done
             return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions), initial={},
                                   final={}, recording=None,
-                                  wall_time_s=time.perf_counter() - started, error=str(error))
+                                  wall_time_s=time.perf_counter() - started, error=str(error),
+                                  worker=self.name)
         final = result.step_metrics[-1] if result.step_metrics else result.initial_metrics
         return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions),
                               initial=dict(result.initial_metrics), final=dict(final),
-                              recording=result.recording, wall_time_s=result.wall_time_s)
+                              recording=result.recording, wall_time_s=result.wall_time_s,
+                              worker=self.name)
 
     def close(self) -> None:
         """Close the simulator."""

@@ -286,7 +286,8 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                        "delta_r_cik": float(sum(t.reward_terms.get("delta_r_cik", 0.0)
                                                 for t in outcome.transitions)),
                        "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
-                       "restarts": outcome.restarts, "error": outcome.error, "wall_s": elapsed,
+                       "restarts": outcome.restarts, "error": outcome.error, "worker": outcome.worker,
+                       "wall_s": elapsed,
                        "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9), **last}
                 log.write(row)
                 bar.update(len(outcome.transitions))

@@ -98,19 +98,20 @@ def run_on_workers(resolved: Mapping[str, Any], run_dir: Path, tasks: list[TaskS
 def start_ray(num_workers: int, address: str = "") -> bool:
     """Connect to the cluster at ``address``, or start a local one with ``num_workers`` CPUs.
 
-    Returns whether this call started Ray (and so its caller shuts it down). Ray must be
-    importable.
+    Either way the job's workers run with one compute thread (:func:`thread_env`). Returns
+    whether this call started Ray (and so its caller shuts it down). Ray must be importable.
     """
     import ray
 
     if ray.is_initialized():
         return False
-    options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
-                               "configure_logging": False}
+    options: dict[str, Any] = {"log_to_driver": False, "configure_logging": False,
+                               "runtime_env": {"env_vars": thread_env()}}
     if address:
         ray.init(address=address, **options)
     else:
-        ray.init(num_cpus=num_workers, runtime_env={"env_vars": thread_env()}, **options)
+        # "local": a new cluster of this job's own, even where `ray start` runs one here
+        ray.init(address="local", num_cpus=num_workers, include_dashboard=False, **options)
     return True
 
 

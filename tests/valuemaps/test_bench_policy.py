@@ -25,3 +25,18 @@ def test_the_benchmark_reports_every_value_map_policy():
 def test_rollout_throughput_counts_the_steps_of_the_episodes():
     rate = env_steps_per_h("apsnet", 2, 1, ("sim=fake", "task=fake", "max_steps=2"))
     assert 0 < rate < 3600 * 1000
+
+
+def test_the_workers_benchmark_rates_each_count_against_one_worker():
+    from garmentfw.bench.workers import PAPER_ENV_STEPS
+    from garmentfw.bench.workers import measure as measure_workers
+
+    result = measure_workers(["apsnet"], [2], episodes_per_worker=1,
+                             overrides=["sim=fake", "task=fake", "max_steps=2"])
+    one, two = result["rows"]
+    assert (one["workers"], two["workers"]) == (1, 2) and (one["episodes"], two["episodes"]) == (1, 2)
+    assert one["speedup"] == 1.0 and two["speedup"] == two["env_steps_per_h"] / one["env_steps_per_h"]
+    assert two["efficiency"] == two["speedup"] / 2
+    assert two["hours_100k"] == PAPER_ENV_STEPS / two["env_steps_per_h"] > 0
+    with pytest.raises(ConfigError, match="worker counts >= 1"):
+        measure_workers(["apsnet"], [0])

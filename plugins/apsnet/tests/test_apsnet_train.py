@@ -46,7 +46,8 @@ def test_a_resumed_run_continues_exactly(tmp_path):
     _, second = _train(tmp_path, "second", "train.env_steps=48",
                        f"train.resume_from={tmp_path / 'first'}")
     def same(rows):
-        return [{k: v for k, v in row.items() if k not in ("wall_s", "steps_per_s")} for row in rows]
+        return [{k: v for k, v in row.items() if k not in ("wall_s", "steps_per_s", "worker")}
+                for row in rows]
 
     assert 6 <= len(first) < len(straight)
     assert same(first + second) == same(straight)  # the same episodes, actions, losses
@@ -87,6 +88,18 @@ class _DiesOnce:
 
     def close(self):
         self.inner.close()
+
+
+def test_a_two_worker_ray_run_spreads_its_episodes_over_both_workers(tmp_path):
+    result, rows = _train(tmp_path, "ray", "train.env_steps=48", "num_workers=2")
+    assert result["progress"]["env_steps"] >= 48 and result["progress"]["updates"] > 0
+    assert len(rows) == result["progress"]["episodes"] >= 16
+    workers = {row["worker"] for row in rows}
+    assert len(workers) == 2, workers
+    assert all(sum(row["worker"] == w for row in rows) >= 4 for w in workers)
+    assert sorted(row["episode"] for row in rows) == list(range(len(rows)))
+    run = json.loads((tmp_path / "ray" / "run.json").read_text())
+    assert run["num_workers"] == 2 and run["status"] == "finished"
 
 
 def test_a_dead_ray_worker_is_replaced_and_its_episode_rerun(tmp_path):
