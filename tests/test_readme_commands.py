@@ -35,6 +35,7 @@ QUICK = [  # run in this order, exactly as written (later ones read what earlier
     ".venv/bin/garmentfw garments show --out garments.png",
     ".venv/bin/garmentfw spatial show --out spatial.png",
     ".venv/bin/garmentfw bench --list",
+    ".venv/bin/python -c \"import gymnasium, garmentfw.gym; print(gymnasium.make('garmentfw/Unfold-v0', sim='fake', task='fake').reset(seed=0)[0]['rgb'].shape)\"",
 ]
 SAPIEN_RUNS = [  # tens of seconds each on the SAPIEN simulator: composed, then run with sim=fake
     ".venv/bin/garmentfw run policy=stretch_corner",
@@ -51,6 +52,10 @@ SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw keypoints dataset runs/train/apsnet_cpu out/keypoints",
     '.venv/bin/garmentfw run --recipe unfold_fold "policy.keypoints={name: deeplab, checkpoint: cpu}" num_workers=2 hydra.run.dir=runs/fold/pipeline',
     ".venv/bin/garmentfw fold-eval pipeline=runs/fold/pipeline",
+    ".venv/bin/garmentfw run -m --recipe recipes/repro/sweep/all.yaml hydra/launcher=joblib hydra.sweep.dir=runs/repro",
+    ".venv/bin/garmentfw report runs/repro --out runs/report",
+    ".venv/bin/garmentfw act --rgb rgb.png --depth depth.png --mask mask.png --camera camera.json policy=apsnet policy.checkpoint=cpu",
+    ".venv/bin/garmentfw bench workers --policy apsnet",
     "make demo",
     "make test",
 ]

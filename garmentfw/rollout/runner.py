@@ -42,7 +42,7 @@ from garmentfw.rollout.snapshots import SnapshotSink
 from garmentfw.rollout.summary import directions_of, summarize
 from garmentfw.types import Direction, EpisodeMeta, PrimitiveKind, TaskSpec
 
-__all__ = ["EpisodeRunner", "plan_tasks", "run_recipe"]
+__all__ = ["EpisodeRunner", "plan_tasks", "run_recipe", "success_condition"]
 
 NONE = "none"
 """The registered component of a kind that does nothing (``reward=none``, ``recorder=none``)."""
@@ -95,7 +95,7 @@ class EpisodeRunner:
         self.primitives = _primitives(cfg.primitives)
         self.metrics = [build(ComponentKind.METRIC, {"name": name}) for name in cfg.metrics]
         self.directions = directions_of(self.metrics)
-        self.success = _success(cfg.success, self.directions)
+        self.success = success_condition(cfg.success, self.directions)
         self.reward: Reward = build(ComponentKind.REWARD, _or_none(cfg.reward))
         self.recorder: EpisodeSink = build(ComponentKind.SINK, _or_none(cfg.recorder))
         self.sink = (SnapshotSink(self.recorder, run_dir / "snapshots") if cfg.snapshots
@@ -128,7 +128,13 @@ class EpisodeRunner:
             self.recorder.finish()
 
 
-def _success(node: Any, directions: Mapping[str, Direction]) -> Success | None:
+def success_condition(node: Any, directions: Mapping[str, Direction]) -> Success | None:
+    """The success condition of a recipe's ``success`` node (None when it names no metric).
+
+    Raises:
+        ConfigError: The metric is not one of ``directions`` (the metrics' keys).
+
+    """
     if node is None or not node.metric:
         return None
     if node.metric not in directions:

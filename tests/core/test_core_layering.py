@@ -20,11 +20,11 @@ LAYERS = [  # bottom first; a package may import only packages of lower layers
     {"primitives"},
     {"policies", "folding"},
     {"record", "config"},
-    {"export", "keypoints", "pipelines"},
+    {"export", "keypoints", "pipelines", "realworld"},
     {"rollout"},
-    {"learning"},
+    {"learning", "gym"},
     {"valuemaps"},
-    {"testing", "bench"},
+    {"testing", "bench", "report"},
     {"cli", "builtin"},
 ]
 RANK = {name: level for level, names in enumerate(LAYERS) for name in names}

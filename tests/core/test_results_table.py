@@ -5,7 +5,8 @@ import json
 import pytest
 
 from garmentfw.cli.main import main
-from garmentfw.rollout.results import r_cik, row, table
+from garmentfw.report import r_cik, results_table
+from garmentfw.report.results import row
 
 
 def _run(folder, coverages, kinds=("fling", "pick_place")):
@@ -29,7 +30,7 @@ def test_r_cik_of_a_final_state_and_the_table_row(tmp_path):
 
 def test_the_paper_column_and_a_run_without_metrics(tmp_path, capsys):
     run = _run(tmp_path / "fb", (0.5,), kinds=("fling",))
-    lines = table([f"flingbot_cpu={run}", f"mine={run}"], paper=True).splitlines()
+    lines = results_table([f"flingbot_cpu={run}", f"mine={run}"], paper=True).splitlines()
     assert lines[0].endswith("paper: Cov / IoU / KD |")
     assert lines[2].endswith("| 100 | 80.1 / 60.9 / 2.084 |") and lines[3].endswith("| 100 |  |")
     assert main(["results", f"x={tmp_path / 'missing'}"]) != 0

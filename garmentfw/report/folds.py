@@ -1,0 +1,131 @@
+"""Fold success of the fold rows, from their recordings (nothing is simulated by default).
+
+A task's fold target (:func:`garmentfw.folding.folded_target`) is its garment in the canonical
+flat pose folded by the run's folder with the simulator's privileged keypoints: exactly what
+the category's ``gt_flat`` run does to each task (``task.flat=true``, no unfolding, ground-truth
+keypoints, on a deterministic simulator). So the targets are that run's recorded final states,
+and a target is made when each of its fold steps was within reach. Every fold row of the
+category is then scored as ``garmentfw fold-eval`` scores it (success below 0.03 m, Wilson
+intervals, the aligned columns). ``targets="simulate"`` computes the targets anew with
+:func:`garmentfw.pipelines.fold_eval.evaluate_folds` instead (the simulator of each run).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from garmentfw.errors import ConfigError, GarmentfwError
+from garmentfw.folding import FOLD_SUCCESS_M, fold_success
+from garmentfw.metrics import aligned_particle_distance
+from garmentfw.metrics.stats import mean_interval, proportion_interval
+from garmentfw.pipelines.fold_eval import FoldEvaluation, evaluate_folds
+from garmentfw.report.catalogue import fold_key
+from garmentfw.report.runs import RunRecord
+
+__all__ = ["FinalState", "final_states", "fold_results"]
+
+
+@dataclass(frozen=True, eq=False)
+class FinalState:
+    """An episode's last recorded state."""
+
+    task_id: str
+    positions: np.ndarray
+    """(N, 3) particle positions, metres."""
+
+
+def final_states(run: RunRecord) -> list[FinalState]:
+    """The final particle positions of every recorded episode of a run, in file order.
+
+    Raises:
+        ConfigError: The run has no recordings, or an episode has no step with privileged state.
+
+    """
+    from garmentfw.record import episode_files, iter_episodes
+
+    if not list(episode_files(run.path)):
+        raise ConfigError(f"{run.path}: no recorded episodes (a fold row needs recorder=mcap)")
+    states = []
+    try:
+        for episode in tqdm(iter_episodes(run.path, allow_incomplete=True, frames=False),
+                            desc=f"final states {run.key}", unit="episode", disable=None, leave=False):
+            after = episode.steps[-1].after if episode.steps else None
+            if after is None or after.state is None:
+                raise ConfigError(f"{run.path}: episode {episode.meta.episode_id} has no recorded "
+                                  "privileged state to compare")
+            states.append(FinalState(episode.meta.task.task_id, after.state.particle_positions.copy()))
+    except GarmentfwError as error:
+        raise ConfigError(f"{run.path}: {error}") from None
+    return states
+
+
+def _made(run: RunRecord) -> dict[str, bool]:
+    """Task id -> whether the gt_flat run made its target (every fold step within reach, folded)."""
+    return {e["task_id"]: all(e.get("reachable") or [True])
+            and str(e.get("stopped") or "folded").startswith("folded")
+            for e in run.summary.get("episodes", [])}
+
+
+def _score(key: str, states: list[FinalState], targets: Mapping[str, tuple[np.ndarray, bool]]) -> FoldEvaluation:
+    rows, aligned = [], []
+    for state in states:
+        if state.task_id not in targets:
+            raise ConfigError(f"row {key}: task {state.task_id} is not among the gt_flat run's tasks; "
+                              "run both on the same task set (or use --fold-targets simulate)")
+        target, made = targets[state.task_id]
+        if target.shape != state.positions.shape:
+            raise ConfigError(f"row {key}: task {state.task_id} has {len(state.positions)} particles, "
+                              f"its target {len(target)}; use --fold-targets simulate")
+        distance, ok = fold_success(state.positions, target)
+        rows.append((state.task_id, distance, bool(ok and made)))
+        aligned.append((aligned_particle_distance(state.positions, target), made))
+    return FoldEvaluation(
+        name=key, episodes=len(rows),
+        success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
+        distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows),
+        reachable_targets=sum(made for _, made in aligned),
+        aligned_success=proportion_interval(sum(a < FOLD_SUCCESS_M and m for a, m in aligned), len(rows)),
+        aligned_distance_m=mean_interval([a for a, _ in aligned]))
+
+
+def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str, FoldEvaluation | str]:
+    results: dict[str, FoldEvaluation | str] = {}
+    for category in categories:
+        keys = [k for k in runs if k.startswith(fold_key(category, ""))]
+        reference = runs.get(fold_key(category, "gt_flat"))
+        if reference is None:
+            for key in keys:
+                results[key] = (f"no fold targets: give the {category} gt_flat run "
+                                "(or --fold-targets simulate)")
+            continue
+        made = _made(reference)
+        reference_states = final_states(reference)
+        targets = {s.task_id: (s.positions, made.get(s.task_id, False)) for s in reference_states}
+        for key in keys:
+            states = reference_states if key == reference.key else final_states(runs[key])
+            results[key] = _score(key, states, targets)
+    return results
+
+
+def fold_results(runs: Mapping[str, RunRecord], categories: list[str], *,
+                 targets: str = "recorded") -> dict[str, FoldEvaluation | str]:
+    """Row key -> its fold evaluation (or why it has none), for the fold rows of ``runs``.
+
+    Args:
+        runs: The fold rows' runs, by row key.
+        categories: The categories to score.
+        targets: ``recorded`` (the category's gt_flat run's final states) or ``simulate``.
+
+    Raises:
+        ConfigError: A run's recordings are missing or unreadable, or its tasks have no target.
+
+    """
+    if targets == "simulate":
+        keys = list(runs)
+        evaluations = evaluate_folds([f"{k}={runs[k].path}" for k in keys]) if keys else []
+        return dict(zip(keys, evaluations, strict=True))
+    return _recorded(runs, categories)

@@ -1,0 +1,4 @@
+# @package _global_
+# Table 3: alpha 0.2, beta 0.2 (the shipped checkpoint, weights changed at decision time).
+defaults:
+  - /weights: a02_b02

@@ -1,0 +1,4 @@
+# @package _global_
+# Table 3: alpha 0.4, beta 0.4 (the shipped checkpoint, weights changed at decision time).
+defaults:
+  - /weights: a04_b04

@@ -1,0 +1,11 @@
+# @package _global_
+# Folding, long sleeve: the flat garment folded with detected keypoints.
+defaults:
+  - part/unfold_fold
+
+task:
+  category: long_sleeve
+  flat: true
+policy:
+  max_unfold_steps: 0
+  keypoints: {name: deeplab, checkpoint: cpu}

@@ -1,0 +1,9 @@
+# @package _global_
+# Folding, long sleeve: unfold with APS-Net, then fold with detected keypoints.
+defaults:
+  - part/unfold_fold
+
+task:
+  category: long_sleeve
+policy:
+  keypoints: {name: deeplab, checkpoint: cpu}

@@ -1,0 +1,11 @@
+# @package _global_
+# Folding, pants: the flat garment folded with detected keypoints.
+defaults:
+  - part/unfold_fold
+
+task:
+  category: pants
+  flat: true
+policy:
+  max_unfold_steps: 0
+  keypoints: {name: deeplab, checkpoint: cpu}
