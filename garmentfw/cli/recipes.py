@@ -26,8 +26,11 @@ def groups() -> dict[str, list[str]]:
     """Group -> option names (YAML in recipes/ plus every registered component)."""
     root = recipes_dir()
     found: dict[str, set[str]] = {}
-    for folder in sorted(p for p in root.iterdir() if p.is_dir()):
-        found.setdefault(folder.name, set()).update(p.stem for p in folder.glob("*.yaml"))
+    folders = [p for p in root.iterdir() if p.is_dir() and p.name != "hydra"]
+    folders += [p for p in (root / "hydra").glob("*") if p.is_dir()]  # hydra/launcher options
+    for folder in sorted(folders):
+        group = folder.relative_to(root).as_posix()
+        found.setdefault(group, set()).update(p.stem for p in folder.glob("*.yaml"))
     for kind in SELECTABLE:
         found.setdefault(kind.group, set()).update(registry.components(kind))
     return {group: sorted(names) for group, names in sorted(found.items())}
@@ -40,5 +43,5 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     print("recipes (garmentfw run --recipe NAME, or --recipe PATH.yaml): " + ", ".join(recipes))
     for group, names in options.items():
-        print(f"  {group:12s} {', '.join(names) or '(none)'}")
+        print(f"  {group:15s} {', '.join(names) or '(none)'}")
     return 0

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import csv
 import io
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -70,16 +69,11 @@ def _sweep(tmp_path: Path, launcher: str) -> Path:
                "+repro=random,scripted", "sim=fake", "episodes=2", "max_steps=2", "num_workers=1",
                f"hydra/launcher={launcher}", f"hydra.sweep.dir={out}"]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300, check=False)
-    if done.returncode and launcher == "submitit_local" and "has not produced any output" in done.stderr:
-        # submitit's local controller process once exited before starting its job (no log at
-        # all) in a full suite run, never alone or under CPU load: try the sweep once more
-        shutil.rmtree(out, ignore_errors=True)
-        done = subprocess.run(command, capture_output=True, text=True, timeout=300, check=False)
     assert done.returncode == 0, done.stderr[:3000] + "\n...\n" + done.stderr[-2000:]
     return out
 
 
-@pytest.mark.parametrize("launcher", ["joblib", "submitit_local"])
+@pytest.mark.parametrize("launcher", ["joblib", "submitit_here"])
 def test_the_sweep_runs_with_either_launcher_and_the_report_reads_it(tmp_path, launcher):
     from garmentfw.cli.main import main
 
