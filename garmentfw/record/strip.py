@@ -2,8 +2,8 @@
 
 Top row: the top camera image before each step, with the chosen picks (circles) and places
 (crosses); middle row: the depth image; bottom row: a side view (x, z) of the cloth particles in
-the dense frames recorded during the step, darker to lighter in time. The last column is the final
-observation.
+the dense frames recorded during the step, darker to lighter in time (without dense frames: the
+particles of the state the step starts from). The last column is the final observation.
 """
 
 from __future__ import annotations
@@ -91,8 +91,9 @@ def _side_view(axis: Any, step: StepRecord | None, observation: Observation) -> 
     clouds = [f.particle_positions for f in step.frames] if step is not None else []
     if len(clouds) > 6:
         clouds = [clouds[i] for i in np.linspace(0, len(clouds) - 1, 6).round().astype(int)]
-    if observation.state is not None:
-        clouds = [*clouds, observation.state.particle_positions] if step is None else clouds
+    before = False  # no dense frames: the particles of the state the step starts from
+    if not clouds and observation.state is not None:
+        clouds, before = [observation.state.particle_positions], True
     colours = plt.get_cmap("plasma")(np.linspace(0.0, 0.85, max(len(clouds), 1)))
     for cloud, colour in zip(clouds, colours, strict=False):
         if len(cloud):
@@ -100,5 +101,5 @@ def _side_view(axis: Any, step: StepRecord | None, observation: Observation) -> 
     axis.set_xlim(-0.8, 0.8)
     axis.set_ylim(-0.05, 0.9)
     axis.axhline(0.0, color="0.5", linewidth=0.8)
-    axis.set_title(f"side view, {len(step.frames)} dense frames" if step else "side view",
-                   fontsize=7)
+    title = "side view" if step is None or before else f"side view, {len(step.frames)} dense frames"
+    axis.set_title(title, fontsize=7)
