@@ -15,7 +15,7 @@ shared by runs.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -31,7 +31,7 @@ from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
 from garmentfw.pipelines.config import DEFAULT_FOLDER, component_node
 from garmentfw.registry import ComponentKind
 
-__all__ = ["FoldEvaluation", "evaluate_folds", "fold_table"]
+__all__ = ["FoldEvaluation", "evaluate_folds", "fold_table", "score_folds"]
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,30 @@ class FoldEvaluation:
     target (:func:`garmentfw.metrics.aligned_particle_distance`): the fold, wherever it lies."""
     aligned_distance_m: Interval
     """Mean aligned particle distance, metres."""
+
+
+def score_folds(name: str, finals: Sequence[tuple[str, np.ndarray, np.ndarray, bool]]) -> FoldEvaluation:
+    """The fold evaluation of a run's final states against their targets.
+
+    Args:
+        name: The row's name.
+        finals: Per episode (task id, final (N, 3) particle positions in metres, its target's
+            positions, whether the arms could make that target); an unmade target fails.
+
+    """
+    rows, aligned = [], []
+    for task_id, positions, target, made in finals:
+        distance, ok = fold_success(positions, target)
+        rows.append((task_id, distance, bool(ok and made)))
+        aligned.append((aligned_particle_distance(positions, target), made))
+    return FoldEvaluation(
+        name=name, episodes=len(rows),
+        success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
+        distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows),
+        reachable_targets=sum(made for _, made in aligned),
+        aligned_success=proportion_interval(
+            sum(a < FOLD_SUCCESS_M and made for a, made in aligned), len(rows)),
+        aligned_distance_m=mean_interval([a for a, _ in aligned]))
 
 
 def _config(run_dir: Path) -> Any:
@@ -87,7 +111,7 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
         folder_node = component_node(cfg.policy.get("folder"), DEFAULT_FOLDER)
         fold_folder = build(ComponentKind.FOLDER, folder_node)
         fold_step = build(ComponentKind.PRIMITIVE, cfg.primitives.fold_step)
-        rows, reachable, aligned = [], 0, []
+        finals = []
         try:
             episodes = list(iter_episodes(run_dir, allow_incomplete=True, frames=False))
         except GarmentfwError as error:
@@ -106,24 +130,13 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
                                      flat_positions=rest if same else None)
                 targets[key] = (made.positions.copy(), all(made.reachable))
             target, target_reachable = targets[key]
-            distance, ok = fold_success(state.state.particle_positions, target)
-            reachable += target_reachable
-            rows.append((task.task_id, distance, ok and target_reachable))
-            aligned.append((aligned_particle_distance(state.state.particle_positions, target),
-                            target_reachable))
+            finals.append((task.task_id, state.state.particle_positions, target, target_reachable))
         close = getattr(sim, "close", None)
         if callable(close):
             close()
-        if not rows:
+        if not finals:
             raise ConfigError(f"{item}: no recorded episodes")
-        results.append(FoldEvaluation(
-            name=name, episodes=len(rows),
-            success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
-            distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows),
-            reachable_targets=reachable,
-            aligned_success=proportion_interval(
-                sum(a < FOLD_SUCCESS_M and made for a, made in aligned), len(rows)),
-            aligned_distance_m=mean_interval([a for a, _ in aligned])))
+        results.append(score_folds(name, finals))
     return results
 
 

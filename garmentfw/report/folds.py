@@ -19,10 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from garmentfw.errors import ConfigError, GarmentfwError
-from garmentfw.folding import FOLD_SUCCESS_M, fold_success
-from garmentfw.metrics import aligned_particle_distance
-from garmentfw.metrics.stats import mean_interval, proportion_interval
-from garmentfw.pipelines.fold_eval import FoldEvaluation, evaluate_folds
+from garmentfw.pipelines.fold_eval import FoldEvaluation, evaluate_folds, score_folds
 from garmentfw.report.catalogue import fold_key
 from garmentfw.report.runs import RunRecord
 
@@ -71,7 +68,7 @@ def _made(run: RunRecord) -> dict[str, bool]:
 
 
 def _score(key: str, states: list[FinalState], targets: Mapping[str, tuple[np.ndarray, bool]]) -> FoldEvaluation:
-    rows, aligned = [], []
+    finals = []
     for state in states:
         if state.task_id not in targets:
             raise ConfigError(f"row {key}: task {state.task_id} is not among the gt_flat run's tasks; "
@@ -80,16 +77,8 @@ def _score(key: str, states: list[FinalState], targets: Mapping[str, tuple[np.nd
         if target.shape != state.positions.shape:
             raise ConfigError(f"row {key}: task {state.task_id} has {len(state.positions)} particles, "
                               f"its target {len(target)}; use --fold-targets simulate")
-        distance, ok = fold_success(state.positions, target)
-        rows.append((state.task_id, distance, bool(ok and made)))
-        aligned.append((aligned_particle_distance(state.positions, target), made))
-    return FoldEvaluation(
-        name=key, episodes=len(rows),
-        success=proportion_interval(sum(ok for *_, ok in rows), len(rows)),
-        distance_m=mean_interval([d for _, d, _ in rows]), per_episode=tuple(rows),
-        reachable_targets=sum(made for _, made in aligned),
-        aligned_success=proportion_interval(sum(a < FOLD_SUCCESS_M and m for a, m in aligned), len(rows)),
-        aligned_distance_m=mean_interval([a for a, _ in aligned]))
+        finals.append((state.task_id, state.positions, target, made))
+    return score_folds(key, finals)
 
 
 def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str, FoldEvaluation | str]:

@@ -4,21 +4,21 @@ Coverage, IoU and keypoint distance are the run's own final-step means with thei
 percentile-bootstrap intervals (``metrics.json`` ``final``, as written by the run). ``R_CIK`` of
 each episode's final state is ``alpha r_c + beta r_i + (1 - alpha - beta) r_k`` with ``r_k =
 -kd_norm`` clipped to [-1, 0] (alpha 0.2, beta 0.4, as ``CIKReward``, whatever weights the run
-decided with), its mean over the episodes with a percentile-bootstrap 95 % interval (10,000
-resamplings, seed 0).
+decided with), its mean over the episodes with a percentile-bootstrap 95 % interval
+(:func:`garmentfw.metrics.stats.mean_interval`, 10,000 resamplings, seed 0).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from garmentfw.metrics.stats import Interval
+from garmentfw.metrics.stats import Interval, mean_interval
 
-__all__ = ["ALPHA", "BETA", "EvalStats", "eval_stats", "per_step", "r_cik", "r_cik_interval"]
+__all__ = ["ALPHA", "BETA", "EvalStats", "eval_stats", "per_step", "r_cik"]
 
 ALPHA, BETA = 0.2, 0.4
 """The paper's weights of R_CIK (coverage, IoU; the keypoint term gets the rest)."""
@@ -49,14 +49,6 @@ def r_cik(final: Mapping[str, float]) -> float:
     return ALPHA * final["coverage"] + BETA * final["iou"] + (1 - ALPHA - BETA) * r_k
 
 
-def r_cik_interval(values: Sequence[float] | np.ndarray) -> tuple[float, float]:
-    """The 95 % percentile-bootstrap interval of the mean of ``values`` (10,000 resamplings, seed 0)."""
-    values = np.asarray(values, np.float64)
-    rng = np.random.default_rng(0)
-    means = rng.choice(values, (10_000, len(values)), replace=True).mean(1)
-    return float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
-
-
 def _interval(entry: Mapping[str, Any] | None) -> Interval | None:
     if not entry:
         return None
@@ -72,9 +64,7 @@ def eval_stats(summary: Mapping[str, Any]) -> EvalStats:
     finals = [e["final"] for e in episodes]
     cik = None
     if finals and all(k in f for f in finals for k in ("coverage", "iou", "kd_norm")):
-        values = np.array([r_cik(f) for f in finals])
-        low, high = r_cik_interval(values)
-        cik = Interval(float(values.mean()), float(values.std()), low, high, len(values), _LEVEL)
+        cik = mean_interval([r_cik(f) for f in finals], seed=0, level=_LEVEL)
     kinds = [kind for e in episodes for kind in e.get("primitives", [])]
     return EvalStats(episodes=len(episodes), coverage=_interval(final.get("coverage")),
                      iou=_interval(final.get("iou")), kd_m=_interval(final.get("kd")), r_cik=cik,
