@@ -120,7 +120,7 @@ class UnfoldEnv(gymnasium.Env[dict[str, Any], dict[str, Any]]):
         else:  # the state did not change: the terms of before -> before, so every step has the same keys
             values = dict(self._metrics)
             terms = self._parts.reward(task, before, before)[1]
-            reward = 0.0 if stopped else 0.0 - self.config.invalid_penalty
+            reward = 0.0 if stopped else -self.config.invalid_penalty
         self._steps += 1
         success = self._parts.success is not None and self._parts.success(values)
         valid_count = self._valid_count()
