@@ -71,6 +71,11 @@ class TrainConfig:
     policy's config."""
     tensorboard: bool = True
     """Write TensorBoard scalars under ``<run_dir>/tensorboard`` (when tensorboard is installed)."""
+    learner_threads: int = field(default=0, metadata=at_least(0))
+    """Compute threads of the learner (torch intra-op). 0: with Ray workers on a local
+    cluster, the CPUs they leave free, at least one (a learner with two threads on cores that
+    two workers keep busy waits for its second thread at every operation); otherwise torch's
+    default."""
 
 
 @dataclass

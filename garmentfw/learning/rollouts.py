@@ -18,7 +18,7 @@ import os
 import socket
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
@@ -27,6 +27,7 @@ from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.learning.transitions import Transition
 from garmentfw.rollout.forwarding import ForwardingSink
 from garmentfw.rollout.workers import check_shared_sinks, start_ray
+from garmentfw.timing import span, take
 from garmentfw.types import StepRecord, TaskSpec
 
 __all__ = ["EpisodeOutcome", "Job", "LocalRollouts", "RayRollouts", "RolloutWorker",
@@ -81,6 +82,8 @@ class EpisodeOutcome:
     """The one-line error that ended the episode early (its steps so far are kept), or None."""
     worker: str = ""
     """``host:pid`` of the process that ran it (which node of a cluster, which worker)."""
+    timings: Mapping[str, float] = field(default_factory=dict)
+    """The worker's :mod:`garmentfw.timing` totals of the episode (span path -> seconds)."""
 
 
 def recorded(index: int, share: float) -> bool:
@@ -99,7 +102,8 @@ class _Keep(ForwardingSink):
         self.transitions: list[Transition] = []
 
     def write(self, step: StepRecord) -> None:
-        self.transitions.append(Transition.from_step(step))
+        with span("transition"):
+            self.transitions.append(Transition.from_step(step))
         super().write(step)
 
 
@@ -132,12 +136,12 @@ class RolloutWorker:
             return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions), initial={},
                                   final={}, recording=None,
                                   wall_time_s=time.perf_counter() - started, error=str(error),
-                                  worker=self.name)
+                                  worker=self.name, timings=take())
         final = result.step_metrics[-1] if result.step_metrics else result.initial_metrics
         return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions),
                               initial=dict(result.initial_metrics), final=dict(final),
                               recording=result.recording, wall_time_s=result.wall_time_s,
-                              worker=self.name)
+                              worker=self.name, timings=take())
 
     def close(self) -> None:
         """Close the simulator."""
@@ -203,8 +207,9 @@ class RayRollouts:
         if not self._idle:
             raise GarmentfwError("every rollout worker is busy: wait for next() before submitting")
         actor = self._idle.pop()
-        ref = self._ray.put(dict(weights)) if weights is not None else None
-        future = actor.run.remote(job, ref)
+        with span("submit"):
+            ref = self._ray.put(dict(weights)) if weights is not None else None
+            future = actor.run.remote(job, ref)
         self._flight[future] = (actor, job, ref, restarts)
 
     def pending(self) -> int:
@@ -216,10 +221,12 @@ class RayRollouts:
         from ray.exceptions import ActorDiedError, RayActorError
 
         while True:
-            (done,), _ = self._ray.wait(list(self._flight), num_returns=1)
+            with span("wait"):
+                (done,), _ = self._ray.wait(list(self._flight), num_returns=1)
             actor, job, ref, restarts = self._flight.pop(done)
             try:
-                outcome: EpisodeOutcome = self._ray.get(done)
+                with span("transfer"):
+                    outcome: EpisodeOutcome = self._ray.get(done)
             except (RayActorError, ActorDiedError):
                 self._ray.kill(actor, no_restart=True)
                 self._idle.append(self._make())

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -42,9 +43,10 @@ from garmentfw.learning.schedule import EpsilonSchedule
 from garmentfw.registry import ComponentKind
 from garmentfw.rollout.provenance import git_revision, versions
 from garmentfw.rollout.rundir import mark_failed, mark_finished, prepare_run_dir, write_status
+from garmentfw.timing import SPAN_PREFIX, merge, span, take
 from garmentfw.types import TaskSpec
 
-__all__ = ["Progress", "latest_checkpoint", "train"]
+__all__ = ["Progress", "latest_checkpoint", "learner_threads", "train"]
 
 LATEST, FINAL = "latest", "final"
 """Checkpoint folder names under ``<run_dir>/checkpoints``."""
@@ -120,6 +122,18 @@ def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
     return {**data.summary(), **_mean(losses)}
 
 
+def learner_threads(setting: int, workers: int, address: str) -> int:
+    """The learner's compute threads (``train.learner_threads``; 0: leave torch's default).
+
+    ``setting`` 0 with workers on a local Ray cluster: the CPUs they leave free, at least one.
+    """
+    if setting > 0:
+        return setting
+    if workers > 1 and not address:
+        return max(1, (os.cpu_count() or 1) - workers)
+    return 0
+
+
 def _task(sampler: TaskSampler, seed: int, index: int) -> TaskSpec:
     """Training episode ``index``'s task: sampled from the stream (seed, index), or cycled."""
     if isinstance(sampler, TaskSet) and len(sampler) > 0:
@@ -191,6 +205,9 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     from garmentfw.learning.checkpoint import load_checkpoint, save_checkpoint
 
     policy_node = dict(resolved["policy"])
+    threads = learner_threads(settings.learner_threads, workers, address)
+    if threads:
+        torch.set_num_threads(threads)
     learner = _learner(settings, policy_node)
     rollout_config = {**resolved, "policy": {**policy_node, "explore": True}}
     sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, resolved["task"])
@@ -264,7 +281,8 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
             while rollouts is not None and rollouts.pending():
                 outcome: EpisodeOutcome = rollouts.next()
                 in_flight_steps -= max_steps
-                buffer.extend(outcome.transitions)
+                with span("buffer"):
+                    buffer.extend(outcome.transitions)
                 progress.env_steps += len(outcome.transitions)
                 progress.episodes += 1
                 losses = []
@@ -272,11 +290,15 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                     online = progress.updates - progress.offline_updates
                     due = math.floor(progress.env_steps * settings.updates_per_step) - online
                     for _ in range(max(0, due)):
-                        losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
+                        with span("update"):
+                            with span("sample"):
+                                sampled = buffer.sample(settings.batch_size, rng)
+                            losses.append(learner.update(sampled))
                         progress.updates += 1
                         progress.since_push += 1
                 if progress.since_push >= settings.push_every_updates:
-                    weights, progress.since_push = learner.policy_weights(), 0
+                    with span("push"):
+                        weights, progress.since_push = learner.policy_weights(), 0
                 last = _mean(losses) if losses else last
                 elapsed = time.perf_counter() - started
                 row = {"env_steps": progress.env_steps, "updates": progress.updates,
@@ -287,15 +309,20 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                                                 for t in outcome.transitions)),
                        "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
                        "restarts": outcome.restarts, "error": outcome.error, "worker": outcome.worker,
-                       "wall_s": elapsed,
+                       "episode_wall_s": outcome.wall_time_s, "wall_s": elapsed,
                        "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9), **last}
-                log.write(row)
+                # the episode's parts on its worker and the driver's since the last row (seconds)
+                timings = merge(take(), dict(outcome.timings))
+                row.update({SPAN_PREFIX + name: value for name, value in sorted(timings.items())})
+                with span("log"):
+                    log.write(row)
                 bar.update(len(outcome.transitions))
                 bar.set_postfix(updates=progress.updates, loss=f"{last.get('loss', math.nan):.4f}",
                                 eps=f"{row['epsilon']:.2f}", steps_s=f"{row['steps_per_s']:.2f}",
                                 refresh=False)
                 if progress.episodes % settings.checkpoint_every_episodes == 0:
-                    checkpoint(LATEST, full=True)
+                    with span("checkpoint"):
+                        checkpoint(LATEST, full=True)
                     written_at = progress.episodes
                 while (rollouts.pending() < rollouts.slots
                        and progress.env_steps + in_flight_steps < settings.env_steps):

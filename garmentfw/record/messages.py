@@ -206,10 +206,33 @@ def encode_mesh(positions: np.ndarray, triangles: np.ndarray, time_ns: int) -> b
     primitive.pose.orientation.w = 1.0
     primitive.color.r, primitive.color.g, primitive.color.b, primitive.color.a = 0.85, 0.3, 0.25, 1.0
     corners = np.asarray(positions, np.float64)[np.asarray(triangles, np.int64).reshape(-1)]
-    for x, y, z in corners.tolist():
-        point = primitive.points.add()
-        point.x, point.y, point.z = x, y, z
+    primitive.MergeFromString(_points_field(corners))
     return message.SerializeToString()
+
+
+_POINT = np.dtype([("key", "u1"), ("size", "u1"), ("kx", "u1"), ("x", "<f8"), ("ky", "u1"),
+                   ("y", "<f8"), ("kz", "u1"), ("z", "<f8")])
+"""One ``points`` entry of a TriangleListPrimitive on the wire: the field key, the length and
+the Point3 message (keys of x, y, z, each a little-endian double): 29 bytes."""
+
+
+def _points_field(corners: np.ndarray) -> bytes:
+    """The wire bytes of a TriangleListPrimitive's repeated ``points`` field, (K, 3) metres.
+
+    Made in one NumPy pass instead of one protobuf message per point; parsed back with
+    ``MergeFromString``, it gives the same points as adding them one by one.
+    """
+    from foxglove_schemas_protobuf.Point3_pb2 import Point3
+    from foxglove_schemas_protobuf.TriangleListPrimitive_pb2 import TriangleListPrimitive
+
+    fields = Point3.DESCRIPTOR.fields_by_name
+    number = TriangleListPrimitive.DESCRIPTOR.fields_by_name["points"].number
+    wire = np.empty(len(corners), _POINT)
+    wire["key"], wire["size"] = (number << 3) | 2, _POINT.itemsize - 2  # length-delimited
+    for axis, name in enumerate("xyz"):
+        wire[f"k{name}"] = (fields[name].number << 3) | 1  # 64-bit
+        wire[name] = corners[:, axis]
+    return wire.tobytes()
 
 
 def encode_transforms(

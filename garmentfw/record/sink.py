@@ -225,7 +225,7 @@ class McapSink:
         """Write the static record when the target, reach maps or triangles changed; its id."""
         triangles = obs.state.triangles if obs.state is not None else None
         current = (obs.target, obs.reach_maps, triangles)
-        if len(self._static) == 3 and all(a is b for a, b in zip(current, self._static, strict=True)):
+        if len(self._static) == 3 and all(_same(a, b) for a, b in zip(current, self._static, strict=True)):
             return self._statics
         self._static, self._statics = current, self._statics + 1
         target = obs.target
@@ -353,6 +353,11 @@ class McapSink:
         self._last_sample = self._samples
         self._samples += 1
         return self._last_sample
+
+
+def _same(a: Any, b: Any) -> bool:
+    """The same static part: the same object, or two empty mappings (no reach maps)."""
+    return a is b or (isinstance(a, Mapping) and isinstance(b, Mapping) and not a and not b)
 
 
 def _register_schema(writer: Writer, name: str) -> int:

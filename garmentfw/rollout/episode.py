@@ -12,6 +12,7 @@ import numpy as np
 
 from garmentfw.core import EpisodeSink, Metric, Policy, Primitive, Reward, Simulator
 from garmentfw.errors import ConfigError, SimulationError, StopEpisode
+from garmentfw.timing import span
 from garmentfw.types import (
     Direction,
     EpisodeMeta,
@@ -77,8 +78,9 @@ def plain(value: Any) -> Any:
 def measure(metrics: Sequence[Metric], task: TaskSpec, observation: Observation) -> dict[str, float]:
     """Every metric of one state, merged into one mapping."""
     values: dict[str, float] = {}
-    for metric in metrics:
-        values.update({k: float(v) for k, v in metric(task, observation).items()})
+    with span("metrics"):
+        for metric in metrics:
+            values.update({k: float(v) for k, v in metric(task, observation).items()})
     return values
 
 
@@ -120,8 +122,9 @@ def run_episode(
 
     """
     started = time.perf_counter()
-    observation = sim.reset(meta.task)
-    policy.reset(seed=meta.seed)
+    with span("reset"):
+        observation = sim.reset(meta.task)
+        policy.reset(seed=meta.seed)
     initial = measure(metrics, meta.task, observation)
     step_metrics, rewards, kinds, reachable = [], [], [], []
     terminated = False
@@ -131,15 +134,18 @@ def run_episode(
     def on_frame(frame: Frame) -> None:
         frames.append(frame)
         if sink is not None:
-            sink.frame(frame)
+            with span("record"):
+                sink.frame(frame)
 
     if sink is not None:
-        sink.open(meta, episode_dir or Path.cwd())
+        with span("record"):
+            sink.open(meta, episode_dir or Path.cwd())
     try:
         for index in range(max_steps):
             step_started = time.perf_counter()
             try:
-                action = policy.act(observation)
+                with span("decision"):
+                    action = policy.act(observation)
             except StopEpisode as error:  # no valid action, or the policy's task is done
                 stopped = str(error)
                 break
@@ -150,9 +156,10 @@ def run_episode(
                                   f"{action.kind}: {action.kind})")
             frames.clear()
             try:
-                result = primitives[action.kind].execute(
-                    sim, action, on_frame=on_frame if dense else None
-                )
+                with span("primitive"):
+                    result = primitives[action.kind].execute(
+                        sim, action, on_frame=on_frame if dense else None
+                    )
             except SimulationError as error:
                 if not stop_on_divergence:
                     raise
@@ -160,7 +167,8 @@ def run_episode(
                 break
             after = result.observation
             values = measure(metrics, meta.task, after)
-            value, terms = reward(meta.task, observation, after) if reward else (0.0, {})
+            with span("reward"):
+                value, terms = reward(meta.task, observation, after) if reward else (0.0, {})
             terminated = success is not None and success(values)
             step = StepRecord(
                 episode_id=meta.episode_id, index=index, before=observation, action=action,
@@ -170,7 +178,8 @@ def run_episode(
                 wall_time_s=time.perf_counter() - step_started,
             )
             if sink is not None:
-                sink.write(step)
+                with span("record"):
+                    sink.write(step)
             step_metrics.append(values)
             rewards.append(float(value))
             kinds.append(str(action.kind))
@@ -179,7 +188,8 @@ def run_episode(
             if terminated:
                 break
     finally:
-        recording = sink.close() if sink is not None else None
+        with span("record"):
+            recording = sink.close() if sink is not None else None
     return EpisodeResult(
         meta=meta, initial_metrics=initial, step_metrics=tuple(step_metrics), rewards=tuple(rewards),
         primitives=tuple(kinds), wall_time_s=time.perf_counter() - started,

@@ -140,15 +140,36 @@ def transform_images_torch(
         return torch.where(inside_t, values, torch.full_like(values, fill))
     if mode != "bilinear":
         raise ValueError(f"mode must be 'bilinear' or 'nearest', got {mode!r}")
-    grid = torch.as_tensor(transforms.sampling_grid(), dtype=tensor.dtype, device=tensor.device)
+    norm = _normalised_grid(transforms, tensor.dtype, tensor.device)
+    batch = tensor.unsqueeze(0).expand(len(transforms), channels, height, width)
+    if fill == 0.0:
+        return F.grid_sample(batch, norm, mode=mode, padding_mode="zeros", align_corners=True)
+    # Sample (value - fill) with zero padding, then add fill back: a constant border.
+    out = F.grid_sample(batch - fill, norm, mode=mode, padding_mode="zeros", align_corners=True)
+    return out + fill
+
+
+_GRIDS: dict[tuple[int, Any, Any], tuple[TransformSet, Any]] = {}
+
+
+def _normalised_grid(transforms: TransformSet, dtype: Any, device: Any) -> Any:
+    """(K, H, W, 2) ``grid_sample`` grid of the set, made once per set, dtype and device."""
+    import torch
+
+    key = (id(transforms), dtype, device)
+    cached = _GRIDS.get(key)
+    if cached is not None and cached[0] is transforms:
+        return cached[1]
+    height, width = transforms.image_size
+    grid = torch.as_tensor(transforms.sampling_grid(), dtype=dtype, device=device)
     # align_corners=True: -1 and +1 are the centres of the first and last pixels.
     norm = torch.stack(
         [2 * grid[..., 1] / (width - 1) - 1, 2 * grid[..., 0] / (height - 1) - 1], -1
     )
-    batch = tensor.unsqueeze(0).expand(len(transforms), channels, height, width)
-    # Sample (value - fill) with zero padding, then add fill back: a constant border.
-    out = F.grid_sample(batch - fill, norm, mode=mode, padding_mode="zeros", align_corners=True)
-    return out + fill
+    if len(_GRIDS) >= 16:  # a few sets at a time; the oldest goes
+        _GRIDS.pop(next(iter(_GRIDS)))
+    _GRIDS[key] = (transforms, norm)  # the set is kept, so its id is not reused meanwhile
+    return norm
 
 
 def transform_observation(

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 from garmentfw.core import Policy, Primitive, Reward
 from garmentfw.testing.checks import _Checks, _expect
+from garmentfw.timing import SPAN_PREFIX
 from garmentfw.types import EpisodeMeta, PrimitiveKind
 
 if TYPE_CHECKING:
@@ -26,7 +27,8 @@ FAKE_TRAINING = ("sim=fake", "task=fake", "recorder=none", "max_steps=3", "num_w
                  "train.tensorboard=false", "train.offline_updates=0")
 """Overrides of a fast training run on the fake simulator."""
 
-_TIMING = ("wall_s", "steps_per_s")
+_TIMING = ("wall_s", "steps_per_s", "episode_wall_s")
+"""Log fields that are wall times (and the ``time.*`` spans): not compared between runs."""
 
 
 def _train(folder: Path, overrides: Sequence[str]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
@@ -35,7 +37,8 @@ def _train(folder: Path, overrides: Sequence[str]) -> tuple[dict[str, Any], list
 
     result = train(compose_recipe("config", [*FAKE_TRAINING, *overrides]), folder)
     lines = (folder / "train_log.jsonl").read_text().splitlines()
-    rows = [{k: v for k, v in json.loads(line).items() if k not in _TIMING} for line in lines]
+    rows = [{k: v for k, v in json.loads(line).items()
+             if k not in _TIMING and not k.startswith(SPAN_PREFIX)} for line in lines]
     return result, rows
 
 

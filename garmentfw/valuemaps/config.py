@@ -2,19 +2,30 @@
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from garmentfw.errors import ConfigError
-from garmentfw.types import PrimitiveKind
+from garmentfw.types import ByValue, PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 
-__all__ = ["PRIMITIVE_NAMES", "TARGETS", "UNetPreset", "ValueMapConfig", "check_choice"]
+__all__ = ["PRIMITIVE_NAMES", "TARGETS", "Runtime", "UNetPreset", "ValueMapConfig", "check_choice"]
 
 PRIMITIVE_NAMES = {"fling": PrimitiveKind.FLING, "pick_place": PrimitiveKind.PICK_PLACE}
 """Names of the primitives a value-map policy can choose (``policy.primitives``)."""
 TARGETS = ("per_encoder", "weighted")
 """What the executed primitive's maps regress (:class:`garmentfw.valuemaps.ValueMapFitter`)."""
+
+
+class Runtime(enum.StrEnum, metaclass=ByValue):
+    """Which runtime evaluates a value-map policy's network at decision time."""
+
+    TORCH = "torch"
+    """Eager torch on the policy's device."""
+    ONNXRUNTIME = "onnxruntime"
+    """ONNX Runtime's CPU execution provider (:mod:`garmentfw.valuemaps.runtime`); on a
+    CUDA device the policy uses torch."""
 
 
 @dataclass(frozen=True)
@@ -60,7 +71,10 @@ class ValueMapConfig:
     device: str = "auto"
     """Torch device: ``auto`` (CUDA when present), ``cpu`` or ``cuda``."""
     threads: int = field(default=0, metadata=at_least(0))
-    """Torch intra-op threads on the CPU (0: torch's default)."""
+    """Torch (and ONNX Runtime) intra-op threads on the CPU (0: torch's default)."""
+    runtime: Runtime = Runtime.ONNXRUNTIME
+    """Runtime of the network at decision time (``torch`` or ``onnxruntime``); the learner
+    always trains in torch, and both give the same actions (``garmentfw bench runtime``)."""
     init_seed: int = 0
     """Seed of the network's initial weights."""
     learning_rate: float = field(default=1e-3, metadata=positive("1"))
@@ -72,6 +86,11 @@ class ValueMapConfig:
         if unknown or not self.primitives:
             raise ConfigError(f"policy.primitives = {list(self.primitives)}: choose one or both of "
                               f"{list(PRIMITIVE_NAMES)}")
+        try:
+            self.runtime = Runtime[str(self.runtime)]
+        except ValueError:
+            raise ConfigError(f"policy.runtime = {self.runtime!r}; use "
+                              f"{' or '.join(r.value for r in Runtime)}") from None
         if self.device not in ("auto", "cpu", "cuda"):
             raise ConfigError(f"policy.device = {self.device!r}; use auto, cpu or cuda")
 

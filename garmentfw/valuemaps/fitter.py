@@ -18,6 +18,7 @@ import torch.nn.functional as F
 from torch import nn
 
 from garmentfw.learning import KINDS, TERM_PREFIX, Batch, LearnerState
+from garmentfw.timing import span
 from garmentfw.types import PrimitiveKind
 from garmentfw.valuemaps.config import TARGETS, ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs
@@ -71,9 +72,11 @@ class ValueMapFitter:
         if unknown:
             raise ValueError(f"this network has decoders for {[KINDS[k].value for k in self._decoder]}"
                              f" only; the batch holds {[KINDS[k].value for k in unknown]} transitions")
-        inputs = self.inputs.training_batch(self.inputs.batch_images(batch), batch["transform_index"],
-                                            self.device)
-        maps = self.network(inputs)  # (B, E, P, H, W)
+        with span("inputs"):
+            inputs = self.inputs.training_batch(self.inputs.batch_images(batch),
+                                                batch["transform_index"], self.device)
+        with span("forward"):
+            maps = self.network(inputs)  # (B, E, P, H, W)
         index = torch.arange(maps.shape[0], device=self.device)
         decoder = torch.as_tensor([self._decoder[int(k)] for k in batch["kind"]], device=self.device)
         pixel = torch.as_tensor(np.asarray(batch["pixel"], np.int64), device=self.device)
@@ -87,9 +90,10 @@ class ValueMapFitter:
             loss = F.mse_loss(predicted @ self._weights, target @ self._weights)
         else:
             loss = per_encoder.mean()
-        self.optimizer.zero_grad(set_to_none=True)
-        loss.backward()
-        self.optimizer.step()
+        with span("backward"):
+            self.optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            self.optimizer.step()
         losses = {"loss": float(loss.detach())}
         if len(self.encoders) > 1:
             losses.update({f"loss_{name}": float(v)

@@ -36,11 +36,28 @@ def height_above_table(intrinsics: np.ndarray, world_from_camera: np.ndarray,
         depth_m: (H, W) depth along the optical axis, metres.
 
     """
-    height, width = np.shape(depth_m)
-    rows, cols = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")
-    rays = np.stack([cols, rows, np.ones_like(rows)], -1) @ np.linalg.inv(intrinsics).T
     pose = np.asarray(world_from_camera, np.float64)
-    return np.asarray(depth_m, np.float64) * (rays @ pose[2, :3]) + pose[2, 3]
+    return np.asarray(depth_m, np.float64) * _ray_rise(intrinsics, pose, np.shape(depth_m)) + pose[2, 3]
+
+
+_RISES: dict[bytes, np.ndarray] = {}
+
+
+def _ray_rise(intrinsics: np.ndarray, pose: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """(H, W) world z gained per metre of depth along each pixel's ray (made once per camera)."""
+    intrinsics = np.asarray(intrinsics, np.float64)
+    key = intrinsics.tobytes() + pose.tobytes() + np.asarray(shape, np.int64).tobytes()
+    rise = _RISES.get(key)
+    if rise is None:
+        height, width = shape
+        rows, cols = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")
+        rays = np.stack([cols, rows, np.ones_like(rows)], -1) @ np.linalg.inv(intrinsics).T
+        rise = rays @ pose[2, :3]
+        rise.setflags(write=False)
+        if len(_RISES) >= 64:  # a few cameras at a time; the oldest goes
+            _RISES.pop(next(iter(_RISES)))
+        _RISES[key] = rise
+    return rise
 
 
 class ValueMapInputs:

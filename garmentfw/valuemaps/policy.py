@@ -34,10 +34,12 @@ from garmentfw.spatial import (
     sample_valid_action,
     select_action,
 )
+from garmentfw.timing import span
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
 from garmentfw.valuemaps.config import ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs
 from garmentfw.valuemaps.network import load_weights, on_device
+from garmentfw.valuemaps.runtime import OnnxNetwork, inference
 
 __all__ = ["ValueMapPolicy", "checkpoint_path", "resolve_device"]
 
@@ -97,6 +99,7 @@ class ValueMapPolicy:
         self.device = resolve_device(config.device)
         self.inputs, self.transforms = inputs, inputs.transforms
         self.network = on_device(network, self.device).eval()
+        self._infer: Callable[[torch.Tensor], torch.Tensor] | None = None  # made on first use
         self.decoders = tuple(decoders)
         self.allowed = tuple(kind for kind in config.allowed_kinds if kind in self.decoders)
         if not self.allowed:
@@ -127,6 +130,8 @@ class ValueMapPolicy:
     def load_weights(self, weights: Mapping[str, torch.Tensor]) -> None:
         """Load network weights (``state_dict`` names, with or without the ``value.`` prefix)."""
         load_weights(self.network, weights, what="these weights")
+        if isinstance(self._infer, OnnxNetwork):
+            self._infer.reload()
 
     def epsilon(self) -> float:
         """Current exploration rate (0 unless ``config.explore``)."""
@@ -137,10 +142,19 @@ class ValueMapPolicy:
         return observation_masks(self.transforms, observation,
                                  fling_assignments=self.config.fling_assignments)
 
-    @torch.inference_mode()
+    @torch.no_grad()
     def value_maps(self, observation: Observation) -> torch.Tensor:
-        """(K, E, P, H, W) raw maps of every encoder and decoder (predicted reward changes)."""
-        return self.network(self.inputs.decision_batch(observation, self.device))
+        """(K, E, P, H, W) raw maps of every encoder and decoder (predicted reward changes).
+
+        Evaluated by ``config.runtime`` (the ONNX export traces the network: no inference mode).
+        """
+        with span("inputs"):
+            batch = self.inputs.decision_batch(observation, self.device)
+        with span("network"):
+            if self._infer is None:
+                self._infer = inference(self.config.runtime, self.network, batch, self.device,
+                                        self.config.threads or torch.get_num_threads())
+            return self._infer(batch)
 
     def combine(self, raw: torch.Tensor) -> dict[PrimitiveKind, torch.Tensor]:
         """Allowed primitive -> (K, H, W) weighted value map from the raw (K, E, P, H, W) maps."""
@@ -153,7 +167,8 @@ class ValueMapPolicy:
 
     def act(self, observation: Observation) -> PrimitiveAction:
         """The greedy action, or while exploring with probability epsilon a random valid one."""
-        masks = self._untried(observation)
+        with span("masks"):
+            masks = self._untried(observation)
         epsilon = self.epsilon()
         info: dict[str, Any] = {"policy": self.name, "epsilon": epsilon}
         if self.config.explore:
@@ -161,14 +176,16 @@ class ValueMapPolicy:
         if self.config.explore and self._rng.random() < epsilon:
             # a random primitive (the other when it has no valid action)
             order = list(self.allowed) if self._rng.random() < 0.5 else list(reversed(self.allowed))
-            action = sample_valid_action(self.transforms, observation, masks, order, self._rng,
-                                         info={**info, "explored": True})
+            with span("explore"):
+                action = sample_valid_action(self.transforms, observation, masks, order,
+                                             self._rng, info={**info, "explored": True})
         else:
-            action = select_action(self.transforms, observation,
-                                   self.combine(self.value_maps(observation)), masks=masks,
-                                   shoulders_px=self.shoulders_px(observation),
-                                   aom_threshold_px=self._aom_threshold_px,
-                                   info={**info, "explored": False})
+            raw = self.value_maps(observation)
+            with span("select"):
+                action = select_action(self.transforms, observation, self.combine(raw),
+                                       masks=masks, shoulders_px=self.shoulders_px(observation),
+                                       aom_threshold_px=self._aom_threshold_px,
+                                       info={**info, "explored": False})
         index = action.info.get("transformed_pixel")
         if index is not None:
             self._tried.append((action.kind, (int(index[0]), int(index[1]), int(index[2]))))

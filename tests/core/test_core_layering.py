@@ -10,7 +10,7 @@ import garmentfw
 ROOT = Path(garmentfw.__file__).parent
 
 LAYERS = [  # bottom first; a package may import only packages of lower layers
-    {"errors", "lazy"},
+    {"errors", "lazy", "timing"},
     {"__init__", "types", "keys", "validation"},
     {"camera", "core"},
     {"hooks"},

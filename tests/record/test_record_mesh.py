@@ -51,3 +51,32 @@ def test_link_poses_go_to_tf(tmp_path):
     transforms = _messages(_record(episode, tmp_path, McapSinkConfig()), TOPIC.TF)
     links = [t for m in transforms for t in m.transforms if t.child_frame_id == "left/wrist_3_link"]
     assert links and (links[0].translation.x, links[0].translation.y, links[0].translation.z) == (0.5, -0.2, 0.3)
+
+
+def test_the_vectorised_mesh_is_the_message_built_point_by_point():
+    from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+
+    from garmentfw.record import messages
+
+    rng = np.random.default_rng(3)
+    positions = rng.normal(size=(40, 3))
+    positions[0] = (0.0, -0.0, 1e-300)  # zeros and a denormal-scale value survive the wire form
+    triangles = rng.integers(0, 40, size=(25, 3))
+    made = SceneUpdate.FromString(messages.encode_mesh(positions, triangles, 7))
+    expected = SceneUpdate.FromString(messages.encode_mesh(positions, triangles, 7))
+    expected.entities[0].triangles[0].ClearField("points")
+    for x, y, z in positions[triangles.reshape(-1)].tolist():
+        point = expected.entities[0].triangles[0].points.add()
+        point.x, point.y, point.z = x, y, z
+    assert made == expected
+    assert len(made.entities[0].triangles[0].points) == 75
+
+
+def test_the_static_record_is_written_once_per_episode(tmp_path):
+    episode = demo_episode(steps=3, seed=2)
+    assert not episode.steps[0].before.reach_maps  # each observation has its own empty mapping
+    path = _record(episode, tmp_path, McapSinkConfig())
+    with open(path, "rb") as stream:
+        reader = make_reader(stream)
+        statics = [m for _, channel, m in reader.iter_messages() if channel.topic == TOPIC.STATIC]
+    assert len(statics) == 1

@@ -46,8 +46,9 @@ def test_a_resumed_run_continues_exactly(tmp_path):
     _, second = _train(tmp_path, "second", "train.env_steps=48",
                        f"train.resume_from={tmp_path / 'first'}")
     def same(rows):
-        return [{k: v for k, v in row.items() if k not in ("wall_s", "steps_per_s", "worker")}
-                for row in rows]
+        return [{k: v for k, v in row.items()
+                 if k not in ("wall_s", "steps_per_s", "worker", "episode_wall_s")
+                 and not k.startswith("time.")} for row in rows]
 
     assert 6 <= len(first) < len(straight)
     assert same(first + second) == same(straight)  # the same episodes, actions, losses

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from garmentfw.errors import ConfigError
-from garmentfw.valuemaps.config import ValueMapConfig, check_choice
+from garmentfw.valuemaps.config import Runtime, ValueMapConfig, check_choice
 
 __all__ = ["PRESETS", "REWARD_TERM", "FlingBotConfig", "ResidualPreset"]
 
@@ -51,6 +51,8 @@ class FlingBotConfig(ValueMapConfig):
     """FlingBot flings only."""
     preset: str = "cpu"
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""
+    runtime: Runtime = Runtime.TORCH
+    """Eager torch: its residual stack runs slower in ONNX Runtime (``garmentfw bench runtime``)."""
 
     def __post_init__(self) -> None:
         super().__post_init__()

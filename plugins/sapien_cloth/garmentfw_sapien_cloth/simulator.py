@@ -21,6 +21,7 @@ import numpy as np
 from garmentfw.camera import pixel_to_world, top_down_camera
 from garmentfw.core.simulator import FrameCallback
 from garmentfw.errors import GarmentfwError, SimulationError, UnreachableError
+from garmentfw.timing import span
 from garmentfw.types import (
     ArmBase,
     CameraModel,
@@ -150,7 +151,8 @@ class SapienClothSimulator:
             from garmentfw_sapien_cloth.solver import crumple_state
 
             crumpler = ClothSolver(solver.model)  # its own work buffers, the same static model
-            positions = crumple_state(task, solver=crumpler).positions
+            with span("crumple"):
+                positions = crumple_state(task, solver=crumpler).positions
         else:
             positions = mesh.rest_positions
         self._task, self._mesh, self._solver = task, mesh, solver
@@ -174,8 +176,9 @@ class SapienClothSimulator:
     def observe(self) -> Observation:
         """Render the top-down RGB-D observation of the current state."""
         self._require_task()
-        self.scene.set_cloth_vertices(self._cloth_state.positions)
-        picture = self.scene.take(OBSERVATION, with_arms=False)
+        with span("render"):
+            self.scene.set_cloth_vertices(self._cloth_state.positions)
+            picture = self.scene.take(OBSERVATION, with_arms=False)
         return Observation(
             rgb=picture.rgb, depth=picture.depth, mask=picture.cloth_mask, camera=self.camera,
             state=self.state(), joint_positions=self.joint_positions(),
@@ -274,7 +277,8 @@ class SapienClothSimulator:
             count = max(1, math.ceil(float(np.linalg.norm(b - a)) / step))
             samples.append(a + (b - a) * (np.arange(1, count + 1)[:, None] / count))
         dense = np.concatenate(samples)
-        q, ok = self.kinematics[arm].solve_path(dense, self._joints[arm])
+        with span("ik"):
+            q, ok = self.kinematics[arm].solve_path(dense, self._joints[arm])
         return dense, q, ok
 
     def _check(self, arm: str, ok: np.ndarray, what: str) -> None:

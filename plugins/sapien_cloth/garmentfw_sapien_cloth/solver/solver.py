@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from garmentfw.errors import SimulationError
+from garmentfw.timing import add as add_time
 from garmentfw_sapien_cloth.solver import kernels_cpu as _k
 from garmentfw_sapien_cloth.solver.model import (
     ClothControl,
@@ -163,6 +165,7 @@ class ClothSolver:
             path = np.broadcast_to(targets[None], (steps, len(names), 3))
         self._holder[idx] = picker
         force = np.zeros((len(names), 3))
+        builds, started = int(self._cand_state[3]), time.perf_counter()
         done, vmax, self._cand, self._raw = _k.advance(
             state.positions, state.velocities, self._x_prev, self._w, self.model.inv_mass,
             self.model.pairs, self.model.rest_length, self.model.yield_length,
@@ -175,6 +178,9 @@ class ClothSolver:
             cfg.gravity_m_s2, self._decay if dt is None else math.exp(-cfg.damping_per_s * h),
             cfg.iterations, cfg.table_height_m + 0.5 * cfg.thickness_m, cfg.table_friction,
             cfg.thickness_m, cfg.self_friction, cfg.self_collision, cfg.max_speed_m_s)
+        add_time("solver", time.perf_counter() - started)
+        add_time("substeps", 0.0, done)  # counts only: substeps and candidate-list builds
+        add_time("builds", 0.0, int(self._cand_state[3]) - builds)
         self._holder[idx] = -1
         held_weight = np.zeros((len(names), 3))
         if len(idx):
