@@ -111,6 +111,7 @@ class McapSink:
         self._triangles: np.ndarray | None = None
         self._static: tuple[Any, ...] = ()  # the target, reach maps and triangles last written
         self._statics = -1
+        self._frame_pose = self._frame_joints = b""  # what the last TF / joint states showed
 
     # ---- EpisodeSink -------------------------------------------------------------------
 
@@ -150,6 +151,7 @@ class McapSink:
         writer.add_metadata(METADATA_VERSIONS, {str(k): str(v) for k, v in meta.versions.items()})
         self._writer = writer
         self._frames, self._last_after, self._samples, self._time_ns = [], None, 0, 0
+        self._frame_pose = self._frame_joints = b""
         self._stream.flush()
 
     def frame(self, frame: Frame) -> None:
@@ -318,11 +320,16 @@ class McapSink:
         if self.config.mesh and self.config.mesh_frames and self._triangles is not None:
             self._add(TOPIC.MESH, sample, t,
                       msg.encode_mesh(frame.particle_positions, self._triangles, t))
-        self._add(TOPIC.TF, sample, t,
-                  msg.encode_transforms(t, camera=None, grippers=frame.gripper_positions,
-                                           static=False, links=frame.link_poses))
-        if frame.joint_positions:
+        # the robot's views only when it moved since the last frame (Foxglove keeps the last)
+        pose = _key(frame.gripper_positions, frame.link_poses)
+        if pose != self._frame_pose:
+            self._add(TOPIC.TF, sample, t,
+                      msg.encode_transforms(t, camera=None, grippers=frame.gripper_positions,
+                                               static=False, links=frame.link_poses))
+        joints = _key(frame.joint_positions)
+        if frame.joint_positions and joints != self._frame_joints:
             self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(frame.joint_positions, t))
+        self._frame_pose, self._frame_joints = pose, joints
         if frame.rgb is not None:
             self._add(TOPIC.RGB, sample, t,
                       msg.encode_image(frame.rgb, t, frame_id=msg.camera_frame_id()))
@@ -353,6 +360,12 @@ class McapSink:
         self._last_sample = self._samples
         self._samples += 1
         return self._last_sample
+
+
+def _key(*parts: Mapping[str, Any]) -> bytes:
+    """The bytes of named arrays, to tell whether they changed (names and values)."""
+    return b"".join(name.encode() + np.asarray(value, np.float64).tobytes()
+                    for part in parts for name, value in sorted(part.items()))
 
 
 def _same(a: Any, b: Any) -> bool:
