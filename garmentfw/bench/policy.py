@@ -112,8 +112,7 @@ def _decision(policy: ValueMapPolicy, observation: Observation, rounds: int) -> 
     masks_ms, masks = _median_ms(lambda: decider.masks(observation), rounds)
     inputs_ms, batch = _median_ms(
         lambda: decider.inputs.decision_batch(observation, decider.device), rounds)
-    with torch.inference_mode():
-        network_ms, raw = _median_ms(lambda: decider.network(batch), rounds)
+    network_ms, raw = _median_ms(lambda: decider.evaluate(batch), rounds)  # policy.runtime
     shoulders = decider.shoulders_px(observation)
     select_ms, _ = _median_ms(lambda: select_action(
         decider.transforms, observation, decider.combine(raw), masks=masks,

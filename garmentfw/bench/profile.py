@@ -25,12 +25,14 @@ from typing import Any
 
 from garmentfw.timing import SPAN_PREFIX, exclusive
 
-__all__ = ["DRIVER_PARTS", "WORKER_PARTS", "format_profile", "profile", "training_run"]
+__all__ = ["COUNTED", "DRIVER_PARTS", "WORKER_PARTS", "format_profile", "profile", "training_run"]
 
 WORKER_PARTS = ("reset", "decision", "primitive", "metrics", "reward", "record")
 """The top-level spans of a rollout worker's episode."""
 DRIVER_PARTS = ("wait", "transfer", "submit", "buffer", "update", "push", "log", "checkpoint")
 """The top-level spans of the training driver (the learner's process)."""
+COUNTED = ("substeps", "builds")
+"""Spans that only count (the solver's substeps and self-collision candidate-list builds)."""
 
 
 def training_run(policy: str, env_steps: int, run_dir: Path, *, workers: int = 2,
@@ -89,12 +91,22 @@ def _lines(parts: Mapping[str, float], self_s: Mapping[str, float], roots: Itera
            whole: float) -> list[str]:
     lines = []
     for root in roots:
-        for name in sorted(k for k in parts if k == root or k.startswith(root + ".")):
+        for name in sorted(k for k in parts if (k == root or k.startswith(root + "."))
+                           and k.rsplit(".", 1)[-1] not in COUNTED):
             own = self_s.get(name, parts[name])
             lines.append(f"| {name} | "
                          f"{parts[name] * 1e3:.0f} | {own * 1e3:.0f} | "
                          f"{100 * parts[name] / whole:.1f} % |")
     return lines
+
+
+def _counts(calls: Mapping[str, float]) -> str:
+    """The solver's substeps and candidate-list builds per environment step, by phase."""
+    phases = sorted({name.rsplit(".", 1)[0] for name in calls if name.endswith(".substeps")})
+    words = [f"{phase}: {calls[phase + '.substeps']:.0f} solver substeps per step, "
+             f"{calls.get(phase + '.builds', 0.0):.0f} of them rebuilt the self-collision "
+             "candidates" for phase in phases]
+    return "; ".join(words) + "." if words else "No solver substeps were counted."
 
 
 def format_profile(result: Mapping[str, Any], title: str) -> str:
@@ -110,7 +122,7 @@ def format_profile(result: Mapping[str, Any], title: str) -> str:
              f"Rollout worker, {worker * 1e3:.0f} ms per step of its own:", "", *head,
              *_lines(parts, self_s, WORKER_PARTS, worker),
              f"| other | {(worker - worker_sum) * 1e3:.0f} | {(worker - worker_sum) * 1e3:.0f} | "
-             f"{100 * (worker - worker_sum) / worker:.1f} % |", "",
+             f"{100 * (worker - worker_sum) / worker:.1f} % |", "", _counts(result["calls"]), "",
              f"Driver (learner), {driver * 1e3:.0f} ms of wall time per step of the run:", "",
              *head, *_lines(parts, self_s, DRIVER_PARTS, driver),
              f"| other | {(driver - driver_sum) * 1e3:.0f} | {(driver - driver_sum) * 1e3:.0f} | "

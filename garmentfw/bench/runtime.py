@@ -62,10 +62,8 @@ def agreement(name: str, observations: list[Any], *, rounds: int = 3) -> dict[st
         eager.reset(seed=0)
         onnx.reset(seed=0)
         same += _choice(eager.act(observation)) == _choice(onnx.act(observation))
-        with torch.no_grad():
-            torch_ms.append(_ms(lambda b=batch: eager.network(b), rounds))
-        infer = onnx._infer  # made by the first value_maps call
-        onnx_ms.append(_ms(lambda b=batch, f=infer: f(b), rounds))
+        torch_ms.append(_ms(lambda b=batch: eager.evaluate(b), rounds))
+        onnx_ms.append(_ms(lambda b=batch: onnx.evaluate(b), rounds))
     t, o = statistics.median(torch_ms), statistics.median(onnx_ms)
     return {"policy": name, "tasks": len(observations), "network_ms_torch": t,
             "network_ms_onnxruntime": o, "speedup": t / o, "max_abs_diff": worst,

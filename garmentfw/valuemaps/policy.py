@@ -151,10 +151,15 @@ class ValueMapPolicy:
         with span("inputs"):
             batch = self.inputs.decision_batch(observation, self.device)
         with span("network"):
-            if self._infer is None:
-                self._infer = inference(self.config.runtime, self.network, batch, self.device,
-                                        self.config.threads or torch.get_num_threads())
-            return self._infer(batch)
+            return self.evaluate(batch)
+
+    @torch.no_grad()
+    def evaluate(self, batch: torch.Tensor) -> torch.Tensor:
+        """(K, C, H, W) network input -> (K, E, P, H, W) maps, by ``config.runtime``."""
+        if self._infer is None:
+            self._infer = inference(self.config.runtime, self.network, batch, self.device,
+                                    self.config.threads or torch.get_num_threads())
+        return self._infer(batch)
 
     def combine(self, raw: torch.Tensor) -> dict[PrimitiveKind, torch.Tensor]:
         """Allowed primitive -> (K, H, W) weighted value map from the raw (K, E, P, H, W) maps."""
