@@ -56,6 +56,8 @@ SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw report runs/repro --out runs/report",
     ".venv/bin/garmentfw act --rgb rgb.png --depth depth.png --mask mask.png --camera camera.json policy=apsnet policy.checkpoint=cpu",
     ".venv/bin/garmentfw bench workers --policy apsnet",
+    ".venv/bin/garmentfw bench workers --profile --workers 2",
+    ".venv/bin/garmentfw bench runtime",
     "make demo",
     "make test",
 ]

@@ -272,6 +272,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         next_index += 1
         in_flight_steps += max_steps
 
+    take()  # the spans of this run only: drop what this process timed before it
     try:
         while (rollouts is not None and rollouts.pending() < rollouts.slots
                and progress.env_steps + in_flight_steps < settings.env_steps):
