@@ -50,23 +50,10 @@ class OnnxNetwork:
         self._ort = ort
         self._network = network
         self._threads = max(1, int(threads))
-        buffer = io.BytesIO()
-        # exported from a copy with random weights: equal tensors (the ones and zeros of fresh
-        # group norms) would be merged into one initializer, and new weights could not differ
-        traced = copy.deepcopy(network).cpu()
-        generator = torch.Generator().manual_seed(0)
-        with torch.no_grad():
-            for value in traced.state_dict().values():
-                value.copy_(torch.rand(value.shape, generator=generator))
-        with torch.no_grad(), warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # tracer notes on shape checks that hold for any K
-            torch.onnx.export(traced, (example.contiguous().cpu(),), buffer,  # type: ignore[arg-type]
-                              input_names=["images"],
-                              output_names=["maps"], dynamic_axes={"images": {0: "k"}, "maps": {0: "k"}},
-                              do_constant_folding=False, dynamo=False, opset_version=17)
+        model = _exported(network, example)
         import onnx
 
-        self._graph = onnx.load_from_string(buffer.getvalue())
+        self._graph = onnx.load_from_string(model)
         unknown = sorted({t.name for t in self._graph.graph.initializer} - set(network.state_dict()))
         if unknown:  # every initializer must be a weight that new weights replace
             raise RuntimeError(f"the ONNX export has initializers that are no weights: {unknown}")
@@ -107,3 +94,34 @@ def inference(runtime: Runtime, network: nn.Module, example: torch.Tensor, devic
     if runtime is Runtime.ONNXRUNTIME and device.type == "cpu":
         return OnnxNetwork(network, example, threads=threads)
     return network
+
+
+_EXPORTS: dict[tuple[str, ...], bytes] = {}
+
+
+def _exported(network: nn.Module, example: torch.Tensor) -> bytes:
+    """The ONNX graph of ``network`` for inputs shaped like ``example`` (any batch size).
+
+    Traced from a copy with random weights: equal tensors (the ones and zeros of fresh group
+    norms) would be merged into one initializer, and new weights could not differ. The graph
+    does not depend on the weights, so one is kept per architecture (the module's repr, its
+    weight shapes and the input's shape) for the other policies of this process.
+    """
+    shapes = ";".join(f"{k}{tuple(v.shape)}" for k, v in network.state_dict().items())
+    key = (type(network).__qualname__, repr(network), shapes, str(tuple(example.shape[1:])))
+    if key in _EXPORTS:
+        return _EXPORTS[key]
+    traced = copy.deepcopy(network).cpu()
+    generator = torch.Generator().manual_seed(0)
+    with torch.no_grad():
+        for value in traced.state_dict().values():
+            value.copy_(torch.rand(value.shape, generator=generator))
+    buffer = io.BytesIO()
+    with torch.no_grad(), warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # tracer notes on shape checks that hold for any K
+        torch.onnx.export(traced, (example.contiguous().cpu(),), buffer,  # type: ignore[arg-type]
+                          input_names=["images"], output_names=["maps"],
+                          dynamic_axes={"images": {0: "k"}, "maps": {0: "k"}},
+                          do_constant_folding=False, dynamo=False, opset_version=17)
+    _EXPORTS[key] = buffer.getvalue()
+    return _EXPORTS[key]

@@ -83,3 +83,20 @@ def test_the_runtime_is_a_closed_set():
     assert ValueMapConfig().runtime is Runtime.ONNXRUNTIME
     with pytest.raises(ConfigError, match=re.escape("policy.runtime = 'tensorrt'; use torch or onnxruntime")):
         ValueMapConfig(runtime="tensorrt")
+
+
+def test_one_export_serves_every_network_of_an_architecture():
+    from garmentfw.valuemaps import runtime
+
+    images = torch.rand(2, 4, 128, 128)
+    first = seeded(lambda: FactorizedUNet(4, PRESET, encoders=3), 7).eval()
+    OnnxNetwork(first, images)
+    count = len(runtime._EXPORTS)
+    second = seeded(lambda: FactorizedUNet(4, PRESET, encoders=3), 8).eval()
+    onnx = OnnxNetwork(second, torch.rand(6, 4, 128, 128))
+    assert len(runtime._EXPORTS) == count  # the same graph, other weights
+    strided = UNetPreset(widths=(6, 12, 16), stem_stride=2)  # the same weight shapes
+    OnnxNetwork(seeded(lambda: FactorizedUNet(4, strided, encoders=3), 7).eval(), images)
+    assert len(runtime._EXPORTS) == count + 1
+    with torch.no_grad():
+        assert float((onnx(images) - second(images)).abs().max()) <= ONNX_TOLERANCE
