@@ -43,6 +43,8 @@ __all__ = ["PAPER_ENV_STEPS", "main", "measure"]
 
 PAPER_ENV_STEPS = 100_000
 """Environment steps of the paper's training runs."""
+MIN_TRAIN_STEPS = 120
+"""Fewest steps of a training run whose rate can be read (two 10-step episodes after step 100)."""
 
 
 def measure(policies: Sequence[str] = ("apsnet",), workers: Sequence[int] = (1, 2), *,
@@ -116,6 +118,9 @@ def main(argv: list[str] | None = None) -> int:
                           "--workers 1,2,4") from None
     if args.profile and args.train_steps <= 0:
         raise ConfigError("--profile reads a training run: give --train-steps > 100 (e.g. 500)")
+    if 0 < args.train_steps < MIN_TRAIN_STEPS:  # the rate is read after step 100
+        raise ConfigError(f"--train-steps {args.train_steps}: give 0 (no training run) or at "
+                          f"least {MIN_TRAIN_STEPS}, e.g. 500")
     result = measure(args.policy or ["apsnet"], counts,
                      episodes_per_worker=max(1, args.episodes_per_worker), overrides=args.overrides,
                      train_steps=max(0, args.train_steps))

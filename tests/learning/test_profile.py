@@ -56,3 +56,13 @@ def test_the_learner_gets_the_cores_the_workers_leave(monkeypatch):
     assert learner_threads(0, 1, "") == 0  # one worker in this process: torch's default
     assert learner_threads(0, 4, "auto") == 0  # a cluster's workers are elsewhere
     assert learner_threads(3, 2, "") == 3
+
+
+def test_a_training_run_too_short_to_read_is_refused_before_it_runs():
+    from garmentfw.bench.workers import main
+    from garmentfw.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"--train-steps 50: give 0 .* or at least 120"):
+        main(["--train-steps", "50"])
+    with pytest.raises(ConfigError, match="--profile reads a training run"):
+        main(["--profile", "--train-steps", "0"])
