@@ -19,26 +19,18 @@ gives the same action and the maps agree within the tolerance; the command exits
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import statistics
-import time
 from typing import Any
 
 import torch
 
+from garmentfw.bench.policy import _median_ms
 from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
 
 __all__ = ["agreement", "main"]
-
-
-def _ms(function: Any, rounds: int) -> float:
-    times = []
-    for _ in range(rounds):
-        started = time.perf_counter()
-        function()
-        times.append(1e3 * (time.perf_counter() - started))
-    return statistics.median(times)
 
 
 def _choice(action: Any) -> tuple[str, tuple[int, ...]]:
@@ -54,7 +46,9 @@ def agreement(name: str, observations: list[Any], *, rounds: int = 3) -> dict[st
     node = {"name": name, "checkpoint": "cpu", "threads": 1, "device": "cpu"}
     eager = build(ComponentKind.POLICY, {**node, "runtime": "torch"})
     onnx = build(ComponentKind.POLICY, {**node, "runtime": "onnxruntime"})
-    worst, same, torch_ms, onnx_ms = 0.0, 0, [], []
+    worst, same = 0.0, 0
+    torch_ms: list[float] = []
+    onnx_ms: list[float] = []
     for observation in observations:
         batch = eager.inputs.decision_batch(observation, eager.device)
         a, b = eager.value_maps(observation), onnx.value_maps(observation)
@@ -62,8 +56,8 @@ def agreement(name: str, observations: list[Any], *, rounds: int = 3) -> dict[st
         eager.reset(seed=0)
         onnx.reset(seed=0)
         same += _choice(eager.act(observation)) == _choice(onnx.act(observation))
-        torch_ms.append(_ms(lambda b=batch: eager.evaluate(b), rounds))
-        onnx_ms.append(_ms(lambda b=batch: onnx.evaluate(b), rounds))
+        for policy, times in ((eager, torch_ms), (onnx, onnx_ms)):
+            times.append(_median_ms(functools.partial(policy.evaluate, batch), rounds)[0])
     t, o = statistics.median(torch_ms), statistics.median(onnx_ms)
     return {"policy": name, "tasks": len(observations), "network_ms_torch": t,
             "network_ms_onnxruntime": o, "speedup": t / o, "max_abs_diff": worst,
