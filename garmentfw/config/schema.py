@@ -71,6 +71,20 @@ class TrainConfig:
     policy's config."""
     tensorboard: bool = True
     """Write TensorBoard scalars under ``<run_dir>/tensorboard`` (when tensorboard is installed)."""
+    holdout_share: float = field(default=0.1, metadata=between(0, 1))
+    """Share of the transitions (offline data and rollouts) held out of training: the learner
+    never trains on them, and each head's error on them is compared with the mean predictor's
+    (:mod:`garmentfw.learning.heldout`). Chosen by a hash of (seed, episode, step): the same
+    transitions whatever the worker count, and again after a resume. 0: none."""
+    holdout_capacity: int = field(default=500, metadata=at_least(1))
+    """Held-out transitions kept (the newest)."""
+    holdout_every_updates: int = field(default=100, metadata=at_least(1))
+    """Updates between two held-out checks (each a forward pass over ``holdout_eval_size``)."""
+    holdout_eval_size: int = field(default=128, metadata=at_least(1))
+    """Held-out transitions each check evaluates (the newest)."""
+    holdout_warmup_updates: int = field(default=500, metadata=at_least(0))
+    """Updates after which a head that predicts its held-out targets no better than their
+    training mean is reported as a warning (once per head and run)."""
     learner_threads: int = field(default=0, metadata=at_least(0))
     """Compute threads of the learner (torch intra-op). 0: with Ray workers on a local
     cluster, the CPUs they leave free, at least one (a learner with two threads on cores that

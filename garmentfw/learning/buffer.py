@@ -141,6 +141,18 @@ class ReplayBuffer:
         start = self._position if self._size == self._capacity else 0
         return self.get((start + np.arange(self._size)) % self._capacity)
 
+    def columns(self, names: Iterable[str]) -> Batch:
+        """The named columns of every held transition, oldest first (copies; no image read)."""
+        start = self._position if self._size == self._capacity else 0
+        slots = (start + np.arange(self._size)) % self._capacity
+        return {name: np.asarray(self._columns[name][slots]) for name in names
+                if name in self._columns}
+
+    def newest(self, count: int) -> Batch:
+        """The ``count`` most recently added transitions (all when fewer), oldest first."""
+        count = min(int(count), self._size)
+        return self.get((self._position - count + np.arange(count)) % self._capacity)
+
     def memory_bytes(self) -> int:
         """Bytes of the allocated storage (all ``capacity`` slots; 0 before the first add).
 

@@ -8,6 +8,7 @@ A checkpoint is a folder::
     optimizer.safetensors   the optimizer state's tensors (named by their path, state.0.exp_avg)
     rng.safetensors         the torch generator state (uint8), when one was given
     buffer/                 the replay buffer (ReplayBuffer.save), when one was given
+    holdout/                the held-out transitions (ReplayBuffer.save), when given
 
 It is written into a hidden sibling folder and renamed into place, so a crash never leaves a
 half-written checkpoint; a missing, truncated or altered file fails to load with a one-line
@@ -42,6 +43,7 @@ __all__ = ["Checkpoint", "load_checkpoint", "save_checkpoint"]
 
 _FORMAT, _VERSION, _MANIFEST = "garmentfw-checkpoint", 1, "checkpoint.json"
 _WEIGHTS, _OPTIMIZER, _RNG, _BUFFER = "weights.safetensors", "optimizer.safetensors", "rng.safetensors", "buffer"
+_HOLDOUT = "holdout"
 _BIT_GENERATORS = ("PCG64", "PCG64DXSM", "Philox", "SFC64")
 
 
@@ -65,6 +67,8 @@ class Checkpoint:
     """uint8 state of the saved torch generator."""
     buffer: ReplayBuffer | None = None
     """The replay buffer, when one was saved and loading it was asked for."""
+    holdout: ReplayBuffer | None = None
+    """The held-out transitions, when they were saved and loading the buffer was asked for."""
 
     def numpy_rng(self) -> np.random.Generator:
         """A NumPy generator in the saved state.
@@ -125,6 +129,7 @@ def save_checkpoint(
     rng: np.random.Generator | None = None,
     torch_rng: torch.Generator | None = None,
     buffer: ReplayBuffer | None = None,
+    holdout: ReplayBuffer | None = None,
     overwrite: bool = False,
 ) -> Path:
     """Write a checkpoint folder atomically (see the module docstring).
@@ -139,6 +144,7 @@ def save_checkpoint(
         torch_rng: A torch CPU generator whose state to keep (``torch.default_generator`` for
             the global one).
         buffer: The replay buffer to keep (its contents and write position).
+        holdout: The held-out transitions to keep (another buffer).
         overwrite: Replace an existing checkpoint at ``path`` (the old one stays whole until the
             new one is in place).
 
@@ -153,7 +159,8 @@ def save_checkpoint(
             "schedule": schedule.state_dict() if schedule is not None else None,
             "config": dict(config or {}), "versions": _versions(),
             "numpy_rng": _rng_state(rng) if rng is not None else None,
-            "optimizer": skeleton, "buffer": _BUFFER if buffer is not None else None, "files": {},
+            "optimizer": skeleton, "buffer": _BUFFER if buffer is not None else None,
+            "holdout": _HOLDOUT if holdout is not None and len(holdout) else None, "files": {},
         }
         json.dumps(manifest)  # fail before anything is written
     except (TypeError, ValueError) as error:
@@ -168,6 +175,9 @@ def save_checkpoint(
                                        "sha256": _sha256(staging / name)}
         if buffer is not None:
             buffer.save(staging / _BUFFER)
+        if manifest["holdout"] is not None:
+            assert holdout is not None
+            holdout.save(staging / _HOLDOUT)
         write_json(staging / _MANIFEST, manifest)  # last: its presence marks a whole checkpoint
     return Path(path)
 
@@ -208,13 +218,16 @@ def load_checkpoint(path: str | Path, *, load_buffer: bool = True,
         optimizer = unflatten(data["optimizer"], _read_tensors(path, _OPTIMIZER, files[_OPTIMIZER]))
         rng = _read_tensors(path, _RNG, files[_RNG])["torch"] if _RNG in files else None
         schedule = EpsilonSchedule.from_state_dict(data["schedule"]) if data["schedule"] else None
-        buffer = None
+        buffer = holdout = None
         if load_buffer and data["buffer"] is not None:
             buffer = ReplayBuffer.load(path / str(data["buffer"]), directory=buffer_directory)
+        if load_buffer and data.get("holdout") is not None:
+            holdout = ReplayBuffer.load(path / str(data["holdout"]))
         return Checkpoint(
             step=int(data["step"]), learner=LearnerState(weights=weights, optimizer=optimizer),
             schedule=schedule, config=data["config"], versions=data["versions"],
-            numpy_rng_state=data["numpy_rng"], torch_rng_state=rng, buffer=buffer)
+            numpy_rng_state=data["numpy_rng"], torch_rng_state=rng, buffer=buffer,
+            holdout=holdout)
     except CheckpointError:
         raise
     except (KeyError, TypeError, ValueError, ConfigError) as error:

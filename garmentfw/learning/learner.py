@@ -16,13 +16,14 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 if TYPE_CHECKING:
+    import numpy as np
     import torch
 
     from garmentfw.learning.transitions import Batch
     from garmentfw.spatial import TransformSet
     from garmentfw.types import PrimitiveKind
 
-__all__ = ["Learner", "LearnerState", "SpatialLearner"]
+__all__ = ["CheckedLearner", "Learner", "LearnerState", "SpatialLearner"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,3 +67,16 @@ class SpatialLearner(Learner, Protocol):
     """The transform set its policy chooses actions on (offline data, ``train.data``)."""
     kinds: tuple[PrimitiveKind, ...]
     """The primitives its policy chooses: recorded steps of others are not trained on."""
+
+
+@runtime_checkable
+class CheckedLearner(Learner, Protocol):
+    """A learner whose heads can be checked on held-out transitions (:mod:`.heldout`)."""
+
+    def head_targets(self, batch: Batch) -> Mapping[str, np.ndarray]:
+        """Head name -> (B,) what the head regresses, from the batch's reward-term columns only."""
+        ...
+
+    def head_predictions(self, batch: Batch) -> Mapping[str, np.ndarray]:
+        """Head name -> (B,) the head's prediction for each transition (no training, no grad)."""
+        ...

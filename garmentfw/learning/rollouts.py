@@ -22,6 +22,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
+import numpy as np
+
 from garmentfw.core import EpisodeSink
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.learning.transitions import Transition
@@ -84,6 +86,9 @@ class EpisodeOutcome:
     """``host:pid`` of the process that ran it (which node of a cluster, which worker)."""
     timings: Mapping[str, float] = field(default_factory=dict)
     """The worker's :mod:`garmentfw.timing` totals of the episode (span path -> seconds)."""
+    map_spread: Mapping[str, float] = field(default_factory=dict)
+    """Map name -> mean over the episode's greedy decisions of the map's spread over the valid
+    pixels (``info["map_spread"]`` of :class:`garmentfw.valuemaps.ValueMapPolicy`)."""
 
 
 def recorded(index: int, share: float) -> bool:
@@ -100,11 +105,20 @@ class _Keep(ForwardingSink):
     def __init__(self, inner: EpisodeSink | None) -> None:
         super().__init__(inner)
         self.transitions: list[Transition] = []
+        self.spreads: list[Mapping[str, float]] = []
 
     def write(self, step: StepRecord) -> None:
         with span("transition"):
             self.transitions.append(Transition.from_step(step))
+        spread = step.action.info.get("map_spread")
+        if isinstance(spread, Mapping):
+            self.spreads.append(spread)
         super().write(step)
+
+    def map_spread(self) -> dict[str, float]:
+        """Map name -> the mean spread of the greedy decisions kept so far."""
+        names = sorted({name for spread in self.spreads for name in spread})
+        return {name: float(np.mean([s[name] for s in self.spreads if name in s])) for name in names}
 
 
 class RolloutWorker:
@@ -136,12 +150,12 @@ class RolloutWorker:
             return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions), initial={},
                                   final={}, recording=None,
                                   wall_time_s=time.perf_counter() - started, error=str(error),
-                                  worker=self.name, timings=take())
+                                  worker=self.name, timings=take(), map_spread=keep.map_spread())
         final = result.step_metrics[-1] if result.step_metrics else result.initial_metrics
         return EpisodeOutcome(index=job.index, transitions=tuple(keep.transitions),
                               initial=dict(result.initial_metrics), final=dict(final),
                               recording=result.recording, wall_time_s=result.wall_time_s,
-                              worker=self.name, timings=take())
+                              worker=self.name, timings=take(), map_spread=keep.map_spread())
 
     def close(self) -> None:
         """Close the simulator."""

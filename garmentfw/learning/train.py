@@ -3,7 +3,10 @@
 Per finished episode: its transitions go into the replay buffer; the learner then makes as
 many updates as ``updates_per_step`` times the environment steps collected so far asks for
 (once the buffer holds ``warmup_steps``); every ``push_every_updates`` updates the workers get
-the new weights with their next episode; every ``checkpoint_every_episodes`` episodes (and at
+the new weights with their next episode; a ``holdout_share`` of the transitions is held out
+of the buffer, and every ``holdout_every_updates`` updates each head's error on them is logged
+against the mean predictor's (:mod:`garmentfw.learning.heldout`); every
+``checkpoint_every_episodes`` episodes (and at
 the end) ``checkpoints/latest`` is rewritten with the learner, the buffer, the sampling
 generator and the counters. The end also writes ``checkpoints/final`` (weights and config only:
 what a policy loads, ``policy.checkpoint=<run_dir>/checkpoints/final``).
@@ -22,8 +25,9 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,9 +41,11 @@ from garmentfw.config.schema import TrainConfig
 from garmentfw.core import Reward, TaskSampler, TaskSet, seeded_rng
 from garmentfw.errors import ConfigError
 from garmentfw.learning.buffer import ReplayBuffer
-from garmentfw.learning.learner import Learner, LearnerState, SpatialLearner
+from garmentfw.learning.heldout import check_heads, is_held_out, log_row, unlearned_heads, warning_text
+from garmentfw.learning.learner import CheckedLearner, Learner, LearnerState, SpatialLearner
 from garmentfw.learning.rollouts import EpisodeOutcome, Job, LocalRollouts, RayRollouts
 from garmentfw.learning.schedule import EpsilonSchedule
+from garmentfw.learning.transitions import Transition
 from garmentfw.registry import ComponentKind
 from garmentfw.rollout.provenance import git_revision, versions
 from garmentfw.rollout.rundir import mark_failed, mark_finished, prepare_run_dir, write_status
@@ -95,8 +101,22 @@ def _learner(settings: TrainConfig, policy_node: Mapping[str, Any]) -> Learner:
         raise ConfigError(f"no learner for policy '{policy_node.get('name')}': {error}") from None
 
 
+class _Split:
+    """Sends each transition to the replay buffer or, for a held-out share, the held-out buffer."""
+
+    def __init__(self, settings: TrainConfig, seed: int, buffer: ReplayBuffer,
+                 holdout: ReplayBuffer) -> None:
+        self.share, self.seed, self.buffer, self.holdout = settings.holdout_share, seed, buffer, holdout
+
+    def extend(self, transitions: Iterable[Transition]) -> None:
+        for t in transitions:
+            held = is_held_out(self.seed, t.episode_id, t.step_index, self.share)
+            (self.holdout if held else self.buffer).add(t)
+
+
 def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
-               rng: np.random.Generator, progress: Progress, reward: Reward) -> dict[str, Any]:
+               rng: np.random.Generator, progress: Progress, reward: Reward,
+               split: _Split) -> dict[str, Any]:
     """Fill the buffer from ``train.data`` and make the offline updates; returns the log row."""
     if not settings.data:
         return {}
@@ -112,7 +132,7 @@ def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
         raise ConfigError(
             f"train.data holds {len(data.transitions)} transitions, more than "
             f"train.buffer_capacity={buffer.capacity}; raise the capacity or give fewer runs")
-    buffer.extend(data.transitions)
+    split.extend(data.transitions)
     losses = []
     for _ in tqdm(range(settings.offline_updates), desc="offline", unit="update", disable=None):
         losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
@@ -213,25 +233,51 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, resolved["task"])
     buffer_dir = run_dir / "buffer" if settings.buffer_on_disk else None
     buffer = ReplayBuffer(settings.buffer_capacity, directory=buffer_dir)
+    holdout = ReplayBuffer(settings.holdout_capacity)
     rng = np.random.default_rng(np.random.SeedSequence([seed, 0x7B]))
     progress, pushed = Progress(), {}
     last: dict[str, float] = {}  # the latest update's losses, logged with every episode
+    checked: dict[str, float] = {}  # the latest held-out check, logged with every episode
+    warned: list[str] = []  # heads already reported as unlearned
     if settings.resume_from:
         saved = load_checkpoint(latest_checkpoint(settings.resume_from), buffer_directory=buffer_dir)
         learner.load_state(LearnerState(
             weights={k: v for k, v in saved.learner.weights.items() if not k.startswith(PUSHED)},
             optimizer=saved.learner.optimizer))
         buffer = saved.buffer or buffer
+        holdout = saved.holdout or holdout
         rng = saved.numpy_rng()
         if saved.torch_rng_state is not None:
             torch.set_rng_state(saved.torch_rng_state)
         progress = Progress(**saved.config["progress"])
         last = dict(saved.config.get("losses", {}))  # logged until the resumed run's first update
+        checked = dict(saved.config.get("holdout", {}))
+        warned = list(saved.config.get("warned_heads", []))
         pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
                   if k.startswith(PUSHED)}
+    split = _Split(settings, seed, buffer, holdout)
+
+    def check() -> None:
+        """The held-out check of every head; warns once per head that learned nothing."""
+        if not isinstance(learner, CheckedLearner):
+            return
+        checks = check_heads(learner, holdout, buffer, settings.holdout_eval_size)
+        checked.clear()
+        checked.update(log_row(checks))
+        if progress.updates < settings.holdout_warmup_updates:
+            return
+        flagged = unlearned_heads(checks)
+        for result in checks:
+            if result.head in flagged and result.head not in warned:
+                warned.append(result.head)
+                tqdm.write(warning_text(result, progress.updates), file=sys.stderr)
+
     offline = ({} if settings.resume_from else
                _load_data(settings, learner, buffer, rng, progress,
-                          build(ComponentKind.REWARD, resolved["reward"])))
+                          build(ComponentKind.REWARD, resolved["reward"]), split))
+    if offline:
+        check()
+        offline.update(checked)
     schedule = EpsilonSchedule(start=float(policy_node.get("epsilon_start", 1.0)),
                                half_life_steps=float(policy_node.get("epsilon_half_life_steps", 5000)),
                                floor=float(policy_node.get("epsilon_floor", 0.0)))
@@ -244,7 +290,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
     if offline:
         log.write({"env_steps": 0, "updates": progress.updates, "phase": "offline",
                    "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
-                   **offline})
+                   "holdout_size": len(holdout), **offline})
     weights = pushed if settings.resume_from and pushed else learner.policy_weights()
     next_index, in_flight_steps = progress.episodes, 0
     written_at: int | None = None  # episodes done at the last full checkpoint of this run
@@ -252,7 +298,8 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
 
     def checkpoint(name: str, *, full: bool) -> None:
         config = {"progress": progress.__dict__, "run": resolved,
-                  "env_steps": progress.env_steps, "losses": last}
+                  "env_steps": progress.env_steps, "losses": last, "holdout": checked,
+                  "warned_heads": warned}
         state = learner.state()
         if full:  # the weights the workers run with, so a resumed run hands out the same
             state = LearnerState(weights={**state.weights,
@@ -261,7 +308,8 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         save_checkpoint(run_dir / "checkpoints" / name, state, step=progress.updates,
                         schedule=schedule, config=config, rng=rng if full else None,
                         torch_rng=torch.default_generator if full else None,
-                        buffer=buffer if full else None, overwrite=True)
+                        buffer=buffer if full else None, holdout=holdout if full else None,
+                        overwrite=True)
 
     def submit() -> None:
         nonlocal next_index, in_flight_steps
@@ -283,7 +331,7 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                 outcome: EpisodeOutcome = rollouts.next()
                 in_flight_steps -= max_steps
                 with span("buffer"):
-                    buffer.extend(outcome.transitions)
+                    split.extend(outcome.transitions)
                 progress.env_steps += len(outcome.transitions)
                 progress.episodes += 1
                 losses = []
@@ -297,6 +345,9 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                             losses.append(learner.update(sampled))
                         progress.updates += 1
                         progress.since_push += 1
+                        if progress.updates % settings.holdout_every_updates == 0:
+                            with span("holdout"):
+                                check()
                 if progress.since_push >= settings.push_every_updates:
                     with span("push"):
                         weights, progress.since_push = learner.policy_weights(), 0
@@ -311,7 +362,9 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
                        "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
                        "restarts": outcome.restarts, "error": outcome.error, "worker": outcome.worker,
                        "episode_wall_s": outcome.wall_time_s, "wall_s": elapsed,
-                       "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9), **last}
+                       "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9),
+                       "holdout_size": len(holdout), **last, **checked,
+                       **{f"map_spread_{k}": v for k, v in outcome.map_spread.items()}}
                 # the episode's parts on its worker and the driver's since the last row (seconds)
                 timings = merge(take(), dict(outcome.timings))
                 row.update({SPAN_PREFIX + name: value for name, value in sorted(timings.items())})
@@ -335,5 +388,5 @@ def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed:
         log.close()
         if rollouts is not None:
             rollouts.close()
-    return {"progress": progress.__dict__, "losses": last,
-            "checkpoint": str(run_dir / "checkpoints" / FINAL)}
+    return {"progress": progress.__dict__, "losses": last, "holdout": checked,
+            "unlearned_heads": warned, "checkpoint": str(run_dir / "checkpoints" / FINAL)}

@@ -5,7 +5,13 @@ units in their docstrings; :mod:`.observation` wraps them as :class:`garmentfw.c
 """
 
 from garmentfw.metrics.image import coverage, iou, mask_area_m2, pixel_area_map_m2
-from garmentfw.metrics.keypoints import common_keypoints, keypoint_distance, keypoint_distance_sum
+from garmentfw.metrics.keypoints import (
+    common_keypoints,
+    keypoint_distance,
+    keypoint_distance_sum,
+    keypoint_symmetries,
+    symmetric_keypoint_distance,
+)
 from garmentfw.metrics.observation import (
     CoverageMetric,
     DeformableDistanceMetric,
@@ -47,6 +53,7 @@ __all__ = [
     "keypoint_distance",
     "keypoint_distance_sum",
     "keypoint_metrics",
+    "keypoint_symmetries",
     "observation_coverage",
     "mask_area_m2",
     "particle_coverage",
@@ -57,4 +64,5 @@ __all__ = [
     "require_state",
     "require_target",
     "rigid_align_2d",
+    "symmetric_keypoint_distance",
 ]

@@ -7,8 +7,11 @@ keypoints from ``observation.state``. Keys and units:
 - ``coverage``: mask area / flat area (dimensionless); ``coverage_particles``: FlingBot's grid
   coverage (dimensionless);
 - ``iou``: IoU with the canonical target mask, in [0, 1];
-- ``kd``: mean 3-D keypoint distance, metres; ``kd_px``: mean image distance, pixels;
-  ``kd_norm``: ``kd / sqrt(flat area)`` (dimensionless, comparable across garment sizes);
+- ``kd``: mean 3-D keypoint distance by keypoint name, metres; ``kd_px``: mean image distance,
+  pixels; ``kd_norm``: ``kd / sqrt(flat area)`` (dimensionless, comparable across garment sizes);
+- ``kd_sym``: ``kd`` under the best of the target's symmetric keypoint assignments (a face-down
+  garment matched to its mirror image, :func:`garmentfw.metrics.keypoints.keypoint_symmetries`),
+  metres: what the camera can tell; ``kd_sym_norm``: ``kd_sym / sqrt(flat area)``;
 - ``particle_distance``: mean particle distance, metres;
 - ``deformable_distance`` and ``rigid_distance``: Cloth Funnels' parts (dimensionless).
 """
@@ -28,7 +31,11 @@ from garmentfw.metrics.config import (
     UnfoldMetricsConfig,
 )
 from garmentfw.metrics.image import coverage, iou
-from garmentfw.metrics.keypoints import keypoint_distance
+from garmentfw.metrics.keypoints import (
+    keypoint_distance,
+    keypoint_symmetries,
+    symmetric_keypoint_distance,
+)
 from garmentfw.metrics.particles import deformable_distance, particle_coverage, particle_distance
 from garmentfw.types import Direction, GarmentTarget, Observation, PrivilegedState, TaskSpec
 
@@ -48,7 +55,7 @@ __all__ = [
 
 
 _UP, _DOWN = Direction.HIGHER, Direction.LOWER
-_KD = {"kd": _DOWN, "kd_px": _DOWN, "kd_norm": _DOWN}
+_KD = {"kd": _DOWN, "kd_px": _DOWN, "kd_norm": _DOWN, "kd_sym": _DOWN, "kd_sym_norm": _DOWN}
 
 
 def _directions(**keys: Direction) -> Mapping[str, Direction]:
@@ -88,14 +95,19 @@ def require_state(observation: Observation) -> PrivilegedState:
 
 
 def keypoint_metrics(observation: Observation) -> dict[str, float]:
-    """``kd`` (metres), ``kd_px`` (pixels) and ``kd_norm`` of an observation."""
+    """``kd``, ``kd_sym`` (metres), ``kd_px`` (pixels), ``kd_norm``, ``kd_sym_norm`` of an observation."""
     target, state = require_target(observation), require_state(observation)
     kd = keypoint_distance(state.keypoints, target.keypoints_world)
+    symmetries = keypoint_symmetries(target.keypoints_world, target.particle_positions)
+    kd_sym = symmetric_keypoint_distance(state.keypoints, target.keypoints_world, symmetries)
     pixels = {n: world_to_pixel(observation.camera, p) for n, p in state.keypoints.items()}
+    length = math.sqrt(target.flat_area_m2)
     return {
         "kd": kd,
         "kd_px": keypoint_distance(pixels, target.keypoints_pixel),
-        "kd_norm": kd / math.sqrt(target.flat_area_m2),
+        "kd_norm": kd / length,
+        "kd_sym": kd_sym,
+        "kd_sym_norm": kd_sym / length,
     }
 
 
@@ -121,7 +133,7 @@ class IoUMetric:
 
 
 class KeypointDistanceMetric:
-    """``kd`` (m), ``kd_px`` (px), ``kd_norm``: privileged keypoints against their targets."""
+    """``kd``, ``kd_sym`` (m), ``kd_px`` (px), ``kd_norm``, ``kd_sym_norm``: privileged keypoints against their targets."""
 
     directions: Mapping[str, Direction] = _directions(**_KD)
 
@@ -190,6 +202,7 @@ class UnfoldMetrics:
     """APS-Net's table metrics in one call, made of the single metrics above.
 
     Always ``coverage`` and ``iou``; with a privileged state also ``kd``, ``kd_px``, ``kd_norm``,
+    ``kd_sym``, ``kd_sym_norm``,
     ``coverage_particles`` and ``particle_distance`` (skipped on a real robot).
     """
 

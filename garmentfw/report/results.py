@@ -1,7 +1,7 @@
 """The result table of evaluation runs (``garmentfw results NAME=RUN_DIR ...``).
 
 For each finished run (``garmentfw eval``): its episodes, the final-step mean coverage, IoU and
-keypoint distance with their 95 % intervals, ``R_CIK`` with its interval (:mod:`.stats`) and
+keypoint distances (by name, ``kd``, and symmetric, ``kd_sym``) with their 95 % intervals, ``R_CIK`` with its interval (:mod:`.stats`) and
 the share of flings among its steps. With ``paper=True`` a last column gives the paper's
 numbers of the row's name (:data:`PAPER`), coverage and IoU in %, KD in the paper's unstated
 unit. ``garmentfw report`` builds the whole page from the same numbers.
@@ -45,7 +45,7 @@ def row(name: str, run_dir: str | Path, *, paper: bool = False) -> str:
     """One Markdown table row of a run."""
     stats = eval_stats(json.loads((Path(run_dir) / "metrics.json").read_text()))
     cells = [name, str(stats.episodes), _cell(stats.coverage), _cell(stats.iou), _cell(stats.kd_m),
-             _cell(stats.r_cik),
+             _cell(stats.kd_sym_m), _cell(stats.r_cik),
              f"{100.0 * stats.fling_share:.0f}" if stats.fling_share is not None else "-"]
     if paper:
         cells.append(_paper(name))
@@ -66,8 +66,8 @@ def results_table(runs: Sequence[str], *, paper: bool = False) -> str:
             raise ConfigError(f"{item!r}: {path!r} has no metrics.json; give NAME=RUN_DIR of a "
                               "finished garmentfw eval run (NAME without '=')")
         rows.append(row(name, path, paper=paper))
-    head = "| policy | episodes | coverage | IoU | kd (m) | R_CIK | flings (%) |"
-    rule = "|---|---|---|---|---|---|---|"
+    head = "| policy | episodes | coverage | IoU | kd (m) | kd sym (m) | R_CIK | flings (%) |"
+    rule = "|---|---|---|---|---|---|---|---|"
     if paper:
         head, rule = head + " paper: Cov / IoU / KD |", rule + "---|"
     return "\n".join([head, rule, *rows])

@@ -3,8 +3,9 @@
 Coverage, IoU and keypoint distance are the run's own final-step means with their 95 %
 percentile-bootstrap intervals (``metrics.json`` ``final``, as written by the run). ``R_CIK`` of
 each episode's final state is ``alpha r_c + beta r_i + (1 - alpha - beta) r_k`` with ``r_k =
--kd_norm`` clipped to [-1, 0] (alpha 0.2, beta 0.4, as ``CIKReward``, whatever weights the run
-decided with), its mean over the episodes with a percentile-bootstrap 95 % interval
+-kd_sym_norm`` (alpha 0.2, beta 0.4, as ``CIKReward``'s defaults, whatever weights the run
+decided with; a run evaluated before ``kd_sym`` existed uses ``-kd_norm`` clipped to [-1, 0],
+the reward of that time), its mean over the episodes with a percentile-bootstrap 95 % interval
 (:func:`garmentfw.metrics.stats.mean_interval`, 10,000 resamplings, seed 0).
 """
 
@@ -36,7 +37,9 @@ class EvalStats:
     iou: Interval | None
     """Final IoU with the target mask (dimensionless)."""
     kd_m: Interval | None
-    """Final mean keypoint distance, metres."""
+    """Final mean keypoint distance by keypoint name (``kd``), metres."""
+    kd_sym_m: Interval | None
+    """Final symmetric keypoint distance (``kd_sym``: the face-down mirror allowed), metres."""
     r_cik: Interval | None
     """R_CIK of the final states (dimensionless)."""
     fling_share: float | None
@@ -45,7 +48,8 @@ class EvalStats:
 
 def r_cik(final: Mapping[str, float]) -> float:
     """``R_CIK`` of a final state from its metrics (dimensionless)."""
-    r_k = max(-float(final["kd_norm"]), -1.0)
+    symmetric = "kd_sym_norm" in final
+    r_k = -float(final["kd_sym_norm"]) if symmetric else max(-float(final["kd_norm"]), -1.0)
     return ALPHA * final["coverage"] + BETA * final["iou"] + (1 - ALPHA - BETA) * r_k
 
 
@@ -67,7 +71,8 @@ def eval_stats(summary: Mapping[str, Any]) -> EvalStats:
         cik = mean_interval([r_cik(f) for f in finals], seed=0, level=_LEVEL)
     kinds = [kind for e in episodes for kind in e.get("primitives", [])]
     return EvalStats(episodes=len(episodes), coverage=_interval(final.get("coverage")),
-                     iou=_interval(final.get("iou")), kd_m=_interval(final.get("kd")), r_cik=cik,
+                     iou=_interval(final.get("iou")), kd_m=_interval(final.get("kd")),
+                     kd_sym_m=_interval(final.get("kd_sym")), r_cik=cik,
                      fling_share=kinds.count("fling") / len(kinds) if kinds else None)
 
 

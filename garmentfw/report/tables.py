@@ -90,11 +90,11 @@ def _paper_of(key: str) -> PaperNumbers:
 def eval_table(spec: TableSpec, rows: Sequence[RowInput]) -> Table:
     """An evaluation table (coverage, IoU, KD, R_CIK beside the paper's)."""
     with_r_cik = any(_paper_of(r.key).r_cik is not None for r in rows)
-    header = ["row", "episodes", "Cov (%)", "IoU (%)", "KD (m)", "R_CIK", "flings (%)",
+    header = ["row", "episodes", "Cov (%)", "IoU (%)", "KD (m)", "KD sym (m)", "R_CIK", "flings (%)",
               "paper Cov (%)", "paper IoU (%)", "paper KD"] + (["paper R_CIK"] if with_r_cik else []) + [
         "training budget", "run"]
     csv_header = ["row", "label", "status", "run_dir", "episodes",
-                  *(f"{m}_{s}" for m in ("coverage", "iou", "kd_m", "r_cik") for s in ("mean", "low", "high")),
+                  *(f"{m}_{s}" for m in ("coverage", "iou", "kd_m", "kd_sym_m", "r_cik") for s in ("mean", "low", "high")),
                   "fling_share", "paper_coverage_pct", "paper_iou_pct", "paper_kd", "paper_r_cik", "budget"]
     cells: list[tuple[str, ...]] = []
     values: list[tuple[Cell, ...]] = []
@@ -105,16 +105,17 @@ def eval_table(spec: TableSpec, rows: Sequence[RowInput]) -> Table:
         stats = row.eval_stats
         if stats is None:
             status = f"{NOT_RUN} ({row.missing})" if row.missing else NOT_RUN
-            cells.append((label, status, *["-"] * 5, *papers, row.budget or "-", row.run_dir or "-"))
-            values.append((row.key, label, status, row.run_dir, None, *[None] * 13, paper.coverage_pct,
+            cells.append((label, status, *["-"] * 6, *papers, row.budget or "-", row.run_dir or "-"))
+            values.append((row.key, label, status, row.run_dir, None, *[None] * 16, paper.coverage_pct,
                            paper.iou_pct, paper.kd, paper.r_cik, row.budget))
             continue
         share = f"{100.0 * stats.fling_share:.0f}" if stats.fling_share is not None else "-"
         cells.append((label, str(stats.episodes), _cell(stats.coverage, scale=100.0, digits=1),
-                      _cell(stats.iou, scale=100.0, digits=1), _cell(stats.kd_m), _cell(stats.r_cik),
-                      share, *papers, row.budget, row.run_dir))
+                      _cell(stats.iou, scale=100.0, digits=1), _cell(stats.kd_m), _cell(stats.kd_sym_m),
+                      _cell(stats.r_cik), share, *papers, row.budget, row.run_dir))
         values.append((row.key, label, "finished", row.run_dir, stats.episodes, *_values(stats.coverage),
-                       *_values(stats.iou), *_values(stats.kd_m), *_values(stats.r_cik), stats.fling_share,
+                       *_values(stats.iou), *_values(stats.kd_m),
+                       *_values(stats.kd_sym_m), *_values(stats.r_cik), stats.fling_share,
                        paper.coverage_pct, paper.iou_pct, paper.kd, paper.r_cik, row.budget))
     return Table(spec.ident, spec.title, spec.caption, tuple(header), tuple(cells), tuple(csv_header),
                  tuple(values), tuple(r.key for r in rows),

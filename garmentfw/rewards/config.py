@@ -25,8 +25,13 @@ class CIKRewardConfig:
     keypoint_length_m: float = field(default=0.0, metadata=non_negative("m"))
     """Length that normalises the keypoint distance in ``R_K``, metres; 0 uses
     ``sqrt(flat area)`` of the garment."""
-    clip_keypoint_term: bool = True
-    """Clip ``R_K`` to [-1, 0] so that all three terms share a unit range."""
+    clip_keypoint_term: bool = False
+    """Clip ``R_K`` to [-1, 0]. Off by default: with the symmetric keypoint distance the crumpled
+    test piles span -0.5 to -1.3, and a clip would make the worst of them score alike."""
+    keypoint_symmetry: bool = True
+    """Compare each keypoint with its target under the garment's best symmetric assignment
+    (``kd_sym``: a face-down garment matched to its mirror image, which the camera cannot tell
+    apart); False matches by name (``kd``, the paper's)."""
 
     def __post_init__(self) -> None:
         validate(self)

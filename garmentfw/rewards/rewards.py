@@ -31,7 +31,8 @@ class CIKReward:
         c = self.config
         return cik_terms(task, observation, alpha=c.alpha, beta=c.beta,
                          keypoint_length_m=c.keypoint_length_m,
-                         clip_keypoint_term=c.clip_keypoint_term)
+                         clip_keypoint_term=c.clip_keypoint_term,
+                         keypoint_symmetry=c.keypoint_symmetry)
 
     def __call__(
         self, task: TaskSpec, before: Observation, after: Observation

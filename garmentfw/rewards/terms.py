@@ -2,12 +2,15 @@
 
 - ``r_c = C / C_max``: mask coverage (:func:`garmentfw.metrics.coverage`), dimensionless.
 - ``r_i``: IoU with the canonical target mask, in [0, 1].
-- ``r_k = -mean_i ||p_i - p_i*|| / L``: the paper's ``R_K = -sum_i ||p_i - p_i*||`` divided by
-  the number of keypoints (so 4- and 6-keypoint garments compare) and by a garment length ``L``
-  (``sqrt(flat area)`` by default, so the term is dimensionless and size independent), clipped
-  to [-1, 0]. A flat canonical garment scores 0; a keypoint off by one garment length scores -1,
-  so the three terms live on the same unit range and their weights mean what they say.
-- ``r_k_raw = -sum_i ||p_i - p_i*||``: the paper's term, metres, logged for reference.
+- ``r_k = -mean_i ||p_i - p_sigma(i)*|| / L``: the paper's ``R_K = -sum_i ||p_i - p_i*||``
+  divided by the number of keypoints (so 4- and 6-keypoint garments compare) and by a garment
+  length ``L`` (``sqrt(flat area)`` by default, so the term is dimensionless and size
+  independent), with each keypoint compared with its target under the best symmetric
+  assignment ``sigma`` of the garment (the metric ``kd_sym``): a flat garment scores 0 face up
+  and face down, which look the same from above. A keypoint off by one garment length scores
+  -1; crumpled test piles score -0.5 to -1.3. ``keypoint_symmetry=False`` compares by name
+  (``kd``, the paper's matching: a face-down flat shirt then scores about -1.1).
+- ``r_k_raw = -sum_i ||p_i - p_i*||``: the paper's term by name, metres, logged for reference.
 """
 
 from __future__ import annotations
@@ -35,16 +38,17 @@ _COVERAGE, _IOU = CoverageMetric(), IoUMetric()
 
 
 def keypoint_term(
-    observation: Observation, *, length_m: float = 0.0, clip: bool = True
+    observation: Observation, *, length_m: float = 0.0, clip: bool = False, symmetric: bool = True
 ) -> tuple[float, float]:
     """Return ``(r_k, r_k_raw)`` of an observation (see the module docstring).
 
-    ``r_k`` is the ``kd`` of the keypoint metric (:func:`garmentfw.metrics.keypoint_metrics`)
-    over the garment length.
+    ``r_k`` is minus the ``kd_sym`` (``symmetric``) or ``kd`` of the keypoint metric
+    (:func:`garmentfw.metrics.keypoint_metrics`) over the garment length, clipped to [-1, 0]
+    when ``clip``.
     """
     target, state = require_target(observation), require_state(observation)
     length = length_m if length_m > 0 else math.sqrt(target.flat_area_m2)
-    r_k = 0.0 - keypoint_metrics(observation)["kd"] / length
+    r_k = 0.0 - keypoint_metrics(observation)["kd_sym" if symmetric else "kd"] / length
     if clip:
         r_k = max(r_k, -1.0)
     return r_k, -keypoint_distance_sum(state.keypoints, target.keypoints_world)
@@ -57,7 +61,8 @@ def cik_terms(
     alpha: float,
     beta: float,
     keypoint_length_m: float = 0.0,
-    clip_keypoint_term: bool = True,
+    clip_keypoint_term: bool = False,
+    keypoint_symmetry: bool = True,
 ) -> dict[str, float]:
     """``r_c``, ``r_i``, ``r_k``, ``r_k_raw`` and ``r_cik`` of one state.
 
@@ -74,7 +79,8 @@ def cik_terms(
     gamma = 1.0 - alpha - beta
     if gamma != 0.0:
         terms["r_k"], terms["r_k_raw"] = keypoint_term(
-            observation, length_m=keypoint_length_m, clip=clip_keypoint_term
+            observation, length_m=keypoint_length_m, clip=clip_keypoint_term,
+            symmetric=keypoint_symmetry,
         )
     terms["r_cik"] = alpha * terms["r_c"] + beta * terms["r_i"] + gamma * terms["r_k"]
     return terms

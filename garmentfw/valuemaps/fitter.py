@@ -82,6 +82,25 @@ class ValueMapFitter:
         pixel = torch.as_tensor(np.asarray(batch["pixel"], np.int64), device=self.device)
         return maps[index, :, decoder, pixel[:, 0], pixel[:, 1]]
 
+    def head_targets(self, batch: Batch) -> dict[str, np.ndarray]:
+        """Encoder name (and ``value``, the weighted sum, with several) -> (B,) its regressed term.
+
+        Reads only the batch's reward-term columns (:class:`garmentfw.learning.CheckedLearner`).
+        """
+        columns = np.stack([np.asarray(batch[TERM_PREFIX + t], np.float64) for t in self.terms], 1)
+        return self._heads(columns)
+
+    @torch.no_grad()
+    def head_predictions(self, batch: Batch) -> dict[str, np.ndarray]:
+        """Encoder name (and ``value``) -> (B,) prediction at each transition's chosen pixel."""
+        return self._heads(self.predictions(batch).double().cpu().numpy())
+
+    def _heads(self, columns: np.ndarray) -> dict[str, np.ndarray]:
+        heads = {name: columns[:, e] for e, name in enumerate(self.encoders)}
+        if len(self.encoders) > 1:
+            heads["value"] = columns @ self._weights.double().cpu().numpy()
+        return heads
+
     def update(self, batch: Batch) -> Mapping[str, float]:
         """One Adam step; returns ``loss`` and the per-encoder MSE (``loss_<encoder>``)."""
         predicted, target = self.predictions(batch), self.targets(batch)

@@ -84,6 +84,10 @@ class ValueMapPolicy:
         shoulders: Observation -> (2, 2) shoulder keypoints (row, col) the fling grasps snap to
             when both are within ``aom_threshold_px``, or None (no AOM for that observation).
         aom_threshold_px: AOM ``delta``, pixels.
+        encoders: Name of each of the E encoders (``e0``, ``e1``, ... when not given): a greedy
+            action's ``info["map_spread"]`` holds, per encoder and for the weighted ``value``,
+            the standard deviation of its maps over the valid pixels of the allowed primitives
+            (the reward's unit): how much the map tells actions apart.
 
     """
 
@@ -91,8 +95,12 @@ class ValueMapPolicy:
                  weights: Sequence[float], decoders: Sequence[PrimitiveKind], *, name: str,
                  shipped: Path | None = None,
                  shoulders: Callable[[Observation], np.ndarray | None] | None = None,
-                 aom_threshold_px: float = AOM_THRESHOLD_PX) -> None:
+                 aom_threshold_px: float = AOM_THRESHOLD_PX,
+                 encoders: Sequence[str] = ()) -> None:
         self.config, self.name = config, name
+        self.encoders = tuple(encoders) or tuple(f"e{e}" for e in range(len(weights)))
+        if len(self.encoders) != len(weights):
+            raise ValueError(f"{len(self.encoders)} encoder names for {len(weights)} weights")
         self._shoulders, self._aom_threshold_px = shoulders, aom_threshold_px
         if config.threads:
             torch.set_num_threads(config.threads)
@@ -166,6 +174,22 @@ class ValueMapPolicy:
         combined = torch.einsum("kephw,e->kphw", raw, self._weights)
         return {kind: combined[:, self.decoders.index(kind)] for kind in self.allowed}
 
+    def map_spread(self, raw: torch.Tensor, combined: Mapping[PrimitiveKind, torch.Tensor],
+                   masks: ActionMasks) -> dict[str, float]:
+        """Encoder name and ``value`` -> standard deviation of its maps over the valid pixels.
+
+        The pixels of every allowed primitive's map where its mask holds, pooled (the reward's
+        unit; 0 without a valid pixel).
+        """
+        valid = {kind: torch.as_tensor(masks.for_kind(kind), device=raw.device) for kind in self.allowed}
+        spread = {}
+        for e, name in enumerate((*self.encoders, "value")):
+            values = torch.cat([
+                (combined[kind] if name == "value" else raw[:, e, self.decoders.index(kind)])[valid[kind]]
+                for kind in self.allowed])
+            spread[name] = float(values.double().std()) if values.numel() > 1 else 0.0
+        return spread
+
     def shoulders_px(self, observation: Observation) -> np.ndarray | None:
         """(2, 2) shoulder keypoints (row, col) the fling grasps snap to, or None (no AOM)."""
         return self._shoulders(observation) if self._shoulders is not None else None
@@ -187,10 +211,12 @@ class ValueMapPolicy:
         else:
             raw = self.value_maps(observation)
             with span("select"):
-                action = select_action(self.transforms, observation, self.combine(raw),
+                combined = self.combine(raw)
+                action = select_action(self.transforms, observation, combined,
                                        masks=masks, shoulders_px=self.shoulders_px(observation),
                                        aom_threshold_px=self._aom_threshold_px,
-                                       info={**info, "explored": False})
+                                       info={**info, "explored": False,
+                                             "map_spread": self.map_spread(raw, combined, masks)})
         index = action.info.get("transformed_pixel")
         if index is not None:
             self._tried.append((action.kind, (int(index[0]), int(index[1]), int(index[2]))))

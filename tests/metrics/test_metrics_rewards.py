@@ -46,9 +46,12 @@ def test_r_cik_on_hand_made_states():
     assert terms["r_k_raw"] == pytest.approx(-0.2)  # sum of two 0.1 m errors
     assert terms["r_cik"] == pytest.approx(0.2 * 1.0 + 0.4 * 35 / 45 + 0.4 * -0.2)
     assert terms["r_c_before"] == 0.0 and terms["r_i_before"] == 0.0
-    assert terms["r_k_before"] == -1.0  # 0.6 / 0.5 = 1.2, clipped
-    assert terms["r_cik_before"] == pytest.approx(-0.4)
-    assert value == pytest.approx(terms["r_cik"] + 0.4) == terms["delta_r_cik"]
+    assert terms["r_k_before"] == pytest.approx(-1.2)  # 0.6 / 0.5, not clipped by default
+    assert terms["r_cik_before"] == pytest.approx(-0.48)
+    assert value == pytest.approx(terms["r_cik"] + 0.48) == terms["delta_r_cik"]
+    _, clipped = CIKReward(CIKRewardConfig(keypoint_length_m=0.5, clip_keypoint_term=True))(
+        None, before, after)
+    assert clipped["r_k_before"] == -1.0 and clipped["r_cik_before"] == pytest.approx(-0.4)
     absolute, _ = CIKReward(CIKRewardConfig(keypoint_length_m=0.5, delta=False))(
         None, before, after
     )

@@ -116,3 +116,22 @@ def test_weights_of_another_network_fail_in_one_line_naming_a_tensor():
         load_weights(two, {f"value.{k}": v for k, v in three.state_dict().items()}, what="checkpoint X")
     assert "\n" not in str(caught.value)
     load_weights(two, FactorizedUNet(5, TINY, encoders=2).state_dict(), what="the same shape")
+
+
+def test_a_greedy_action_reports_each_maps_spread_over_the_valid_pixels(shirt):
+    policy = _policy()
+    action = policy.act(shirt)
+    spread = action.info["map_spread"]
+    assert set(spread) == {"e0", "e1", "value"}
+    raw, masks = policy.value_maps(shirt), policy.masks(shirt)
+    for e in range(2):
+        pooled = torch.cat([raw[:, e, BOTH.index(k)][torch.as_tensor(masks.for_kind(k))]
+                            for k in BOTH])
+        assert spread[f"e{e}"] == pytest.approx(float(pooled.double().std()), rel=1e-5) and spread[f"e{e}"] > 0
+    combined = policy.combine(raw)
+    value = torch.cat([combined[k][torch.as_tensor(masks.for_kind(k))] for k in BOTH])
+    assert spread["value"] == pytest.approx(float(value.double().std()), rel=1e-5)
+    with pytest.raises(ValueError, match="encoder names"):
+        inputs = ValueMapInputs(transform_set("apsnet"))
+        ValueMapPolicy(ValueMapConfig(), FactorizedUNet(inputs.channels, TINY, encoders=2), inputs,
+                       [0.5, 0.5], BOTH, name="tiny", encoders=["only_one"])

@@ -77,4 +77,5 @@ class APSNetPolicy(ValueMapPolicy):
                                                 self.config.keypoint_checkpoint))
         super().__init__(self.config, build_network(self.config), build_inputs(self.config),
                          weights, KIND_ORDER, name="apsnet", shipped=SHIPPED,
-                         shoulders=shoulders, aom_threshold_px=self.config.aom_threshold_px)
+                         shoulders=shoulders, aom_threshold_px=self.config.aom_threshold_px,
+                         encoders=[name for name, _ in self.config.active_encoders()])

@@ -25,17 +25,29 @@ def _train(tmp_path, name, *overrides):
 
 
 def test_a_short_run_learns_and_writes_its_checkpoints(tmp_path):
-    result, rows = _train(tmp_path, "run", "train.env_steps=96", "train.tensorboard=true")
+    result, rows = _train(tmp_path, "run", "train.env_steps=96", "train.tensorboard=true",
+                          "train.holdout_every_updates=20")
     assert result["progress"]["env_steps"] >= 96 and result["progress"]["updates"] >= 40
     assert len(rows) == result["progress"]["episodes"]
     assert rows[-1]["epsilon"] < rows[0]["epsilon"] <= 1.0
-    assert rows[-1]["buffer_size"] == result["progress"]["env_steps"]
+    held = rows[-1]["holdout_size"]
+    assert 1 <= held <= 0.25 * result["progress"]["env_steps"]  # a tenth, by hash
+    assert rows[-1]["buffer_size"] + held == result["progress"]["env_steps"]
+    for head in ("coverage", "iou", "keypoint", "value"):  # checked against the mean predictor
+        assert rows[-1][f"holdout_mse_{head}"] >= 0.0 and rows[-1][f"holdout_mean_mse_{head}"] >= 0.0
+        assert rows[-1][f"holdout_ratio_{head}"] == pytest.approx(
+            rows[-1][f"holdout_mse_{head}"] / rows[-1][f"holdout_mean_mse_{head}"])
+    spread = [row for row in rows if "map_spread_value" in row]  # episodes with greedy steps
+    assert spread and all(row[f"map_spread_{m}"] >= 0.0 for row in spread
+                          for m in ("coverage", "iou", "keypoint", "value"))
+    assert 1 <= rows[-1]["holdout_count"] <= held  # as many as were held out at the last check
     losses = [row["loss"] for row in rows if "loss" in row]
     assert losses and all(loss >= 0.0 for loss in losses)
     final = load_checkpoint(tmp_path / "run" / "checkpoints" / "final", load_buffer=False)
     assert final.buffer is None and final.config["env_steps"] == result["progress"]["env_steps"]
     latest = load_checkpoint(tmp_path / "run" / "checkpoints" / "latest")
     assert latest.buffer is not None and len(latest.buffer) == rows[-1]["buffer_size"]
+    assert latest.holdout is not None and len(latest.holdout) == held
     assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "finished"
     assert list((tmp_path / "run" / "tensorboard").glob("events.out.tfevents.*"))
 
@@ -138,13 +150,14 @@ def test_training_on_recorded_runs_alone_and_then_online(tmp_path):
                                   "offline_updates": 12}
     (row,) = rows
     assert row["phase"] == "offline" and row["offline_episodes"] == 3
-    assert row["offline_transitions"] == row["buffer_size"] >= 3
+    assert row["offline_transitions"] == row["buffer_size"] + row["holdout_size"] >= 3
     assert row["offline_encoded"] == row["offline_transitions"]  # scripted acts off the grid
     assert row["loss"] >= 0.0
     both, rows = _train(tmp_path, "both", "train.env_steps=24", f"train.data=[{recorded}]",
                         "train.offline_updates=4", "train.updates_per_step=0.5")
     assert both["progress"]["updates"] == 4 + 12  # the online updates are not delayed
-    assert rows[-1]["buffer_size"] == rows[0]["buffer_size"] + 24
+    assert (rows[-1]["buffer_size"] + rows[-1]["holdout_size"]
+            == rows[0]["buffer_size"] + rows[0]["holdout_size"] + 24)
 
 
 def test_training_on_an_exported_lerobot_dataset_matches_its_mcap(tmp_path, monkeypatch):

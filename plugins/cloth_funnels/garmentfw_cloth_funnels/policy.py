@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from garmentfw.valuemaps import ValueMapPolicy
-from garmentfw_cloth_funnels.configuration import ClothFunnelsConfig
+from garmentfw_cloth_funnels.configuration import ENCODERS, ClothFunnelsConfig
 from garmentfw_cloth_funnels.modeling import KIND_ORDER, build_inputs, build_network
 
 __all__ = ["SHIPPED", "ClothFunnelsPolicy"]
@@ -24,4 +24,4 @@ class ClothFunnelsPolicy(ValueMapPolicy):
         self.config: ClothFunnelsConfig = config or ClothFunnelsConfig()
         super().__init__(self.config, build_network(self.config), build_inputs(self.config),
                          self.config.encoder_weights(), KIND_ORDER, name="cloth_funnels",
-                         shipped=SHIPPED)
+                         shipped=SHIPPED, encoders=list(ENCODERS))

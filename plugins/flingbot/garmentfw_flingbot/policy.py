@@ -23,4 +23,5 @@ class FlingBotPolicy(ValueMapPolicy):
     def __init__(self, config: FlingBotConfig | None = None) -> None:
         self.config: FlingBotConfig = config or FlingBotConfig()
         super().__init__(self.config, build_network(self.config), build_inputs(self.config),
-                         [1.0], KIND_ORDER, name="flingbot", shipped=SHIPPED)
+                         [1.0], KIND_ORDER, name="flingbot", shipped=SHIPPED,
+                         encoders=["coverage"])

@@ -1,0 +1,127 @@
+"""Learnability checks: does each head predict transitions it never trained on better than a mean.
+
+A share of the transitions (``train.holdout_share``) goes to a held-out buffer instead of the
+replay buffer; :func:`is_held_out` picks them by a hash of (seed, episode, step), so the split
+does not depend on the worker count or on a resume. Every ``train.holdout_every_updates``
+updates :func:`check_heads` compares, per head of a :class:`~.learner.CheckedLearner`, the
+mean squared error of its predictions on the newest held-out transitions with that of the
+*mean predictor* (the mean of the head's targets over the replay buffer, what a head that
+learned nothing about the image would say):
+
+- ``holdout_mse_<head>``: the head's held-out MSE (the target's unit squared);
+- ``holdout_mean_mse_<head>``: the mean predictor's;
+- ``holdout_ratio_<head>``: their ratio (below 1: the head learned something the image shows;
+  0.8 or less: at least 20 % better than the mean).
+
+A head whose ratio is :data:`UNLEARNED_RATIO` or more after ``train.holdout_warmup_updates``
+is reported once (:func:`unlearned_heads`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+
+import numpy as np
+
+from garmentfw.learning.buffer import ReplayBuffer
+from garmentfw.learning.learner import CheckedLearner
+from garmentfw.learning.transitions import TERM_PREFIX
+
+__all__ = ["HOLDOUT_PREFIX", "UNLEARNED_RATIO", "HeadCheck", "check_heads", "is_held_out", "log_row",
+           "unlearned_heads", "warning_text"]
+
+UNLEARNED_RATIO = 0.95
+"""A head whose held-out MSE is this share of the mean predictor's or more learned nothing the
+held-out images show (less than 5 % better than the mean: within the noise of a few hundred
+held-out transitions)."""
+HOLDOUT_PREFIX = "holdout_"
+"""Prefix of the held-out check's keys in ``train_log.jsonl`` and TensorBoard."""
+
+_BATCH = 32  # held-out transitions per forward pass
+
+
+def is_held_out(seed: int, episode_id: str, step_index: int, share: float) -> bool:
+    """Whether transition ``step_index`` of ``episode_id`` is held out in a run of ``seed``.
+
+    A uniform draw from the BLAKE2 hash of the three, below ``share`` in [0, 1].
+    """
+    if share <= 0.0:
+        return False
+    digest = hashlib.blake2b(f"{seed}/{episode_id}/{step_index}".encode(), digest_size=8).digest()
+    return int.from_bytes(digest, "little") / 2.0**64 < share
+
+
+@dataclass(frozen=True)
+class HeadCheck:
+    """One head's held-out errors."""
+
+    head: str
+    """Head name (an encoder of the learner)."""
+    mse: float
+    """Mean squared error of the head on the held-out transitions (target unit squared)."""
+    mean_mse: float
+    """Mean squared error of the training targets' mean on the same transitions."""
+    count: int
+    """Held-out transitions evaluated."""
+
+    @property
+    def ratio(self) -> float:
+        """``mse / mean_mse`` (inf when the held-out targets are all the training mean)."""
+        return self.mse / self.mean_mse if self.mean_mse > 0 else float("inf")
+
+
+def check_heads(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuffer,
+                size: int) -> tuple[HeadCheck, ...]:
+    """Each head on the newest ``size`` held-out transitions against the training mean.
+
+    Returns nothing when either buffer is empty.
+    """
+    if not len(holdout) or not len(train):
+        return ()
+    terms = [name for name in (train.schema.columns() if train.schema else {})
+             if name.startswith(TERM_PREFIX)]
+    means = {head: float(np.mean(values))
+             for head, values in learner.head_targets(train.columns(terms)).items()}
+    batch = holdout.newest(size)
+    count = len(batch["kind"])
+    predicted: dict[str, list[np.ndarray]] = {}
+    targets: dict[str, list[np.ndarray]] = {}
+    for start in range(0, count, _BATCH):
+        part = {name: column[start:start + _BATCH] for name, column in batch.items()}
+        for head, values in learner.head_predictions(part).items():
+            predicted.setdefault(head, []).append(np.asarray(values, np.float64))
+        for head, values in learner.head_targets(part).items():
+            targets.setdefault(head, []).append(np.asarray(values, np.float64))
+    checks = []
+    for head, parts in predicted.items():
+        guess, truth = np.concatenate(parts), np.concatenate(targets[head])
+        checks.append(HeadCheck(head=head, mse=float(np.mean((guess - truth) ** 2)),
+                                mean_mse=float(np.mean((means[head] - truth) ** 2)), count=count))
+    return tuple(checks)
+
+
+def log_row(checks: tuple[HeadCheck, ...]) -> dict[str, float]:
+    """The ``holdout_*`` keys of a training log row."""
+    row: dict[str, float] = {}
+    for check in checks:
+        row[f"{HOLDOUT_PREFIX}mse_{check.head}"] = check.mse
+        row[f"{HOLDOUT_PREFIX}mean_mse_{check.head}"] = check.mean_mse
+        row[f"{HOLDOUT_PREFIX}ratio_{check.head}"] = check.ratio
+    if checks:
+        row[f"{HOLDOUT_PREFIX}count"] = float(checks[0].count)
+    return row
+
+
+def unlearned_heads(checks: tuple[HeadCheck, ...], *, ratio: float = UNLEARNED_RATIO) -> list[str]:
+    """Names of the heads that do no better than the mean predictor (``ratio`` or above)."""
+    return [c.head for c in checks if not c.ratio < ratio]
+
+
+def warning_text(check: HeadCheck, updates: int) -> str:
+    """The one-line warning of a head that learned nothing the held-out transitions show."""
+    return (f"warning: head '{check.head}' predicts held-out transitions no better than their mean "
+            f"after {updates} updates (MSE {check.mse:.3g} vs {check.mean_mse:.3g} for the mean, "
+            f"{check.count} transitions): its map is noise at decision time; check that its reward "
+            "term depends only on what the observation shows")
+
