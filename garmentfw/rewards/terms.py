@@ -9,7 +9,7 @@
   assignment ``sigma`` of the garment (the metric ``kd_sym``): a flat garment scores 0 face up
   and face down, which look the same from above. A keypoint off by one garment length scores
   -1; crumpled test piles score -0.5 to -1.3. ``keypoint_symmetry=False`` compares by name
-  (``kd``, the paper's matching: a face-down flat shirt then scores about -1.1).
+  (``kd``, the paper's matching: a face-down flat long sleeve then scores -1.04).
 - ``r_k_raw = -sum_i ||p_i - p_i*||``: the paper's term by name, metres, logged for reference.
 """
 

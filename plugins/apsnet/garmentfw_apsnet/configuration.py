@@ -13,12 +13,15 @@ from garmentfw.errors import ConfigError
 from garmentfw.validation import between, non_negative
 from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
 
-__all__ = ["ENCODERS", "PRESETS", "TARGETS", "APSNetConfig"]
+__all__ = ["ENCODERS", "PRESETS", "REGRESS", "TARGETS", "APSNetConfig"]
 
 ENCODERS = ("coverage", "iou", "keypoint")
 """The three encoders in network order; each predicts the change of its own reward term
 (``delta_r_c``, ``delta_r_i``, ``delta_r_k`` of :class:`garmentfw.rewards.CIKReward`)."""
 
+
+REGRESS = ("delta", "after")
+"""What the heads regress (``APSNetConfig.regress``)."""
 
 PRESETS: dict[str, UNetPreset] = {
     "paper": UNetPreset(widths=(32, 64, 128, 256, 256), stem_stride=1),
@@ -54,6 +57,11 @@ class APSNetConfig(ValueMapConfig):
     """``per_encoder``: each encoder's head of the executed primitive regresses its own reward
     change (delta R_C, delta R_I, delta R_K); ``weighted``: the weighted value regresses
     delta R_CIK, as the paper's Eq. in Appendix A writes it."""
+    regress: str = "delta"
+    """What each head regresses: ``delta``, the change of its term over the action (the paper's
+    delta R); ``after``, the term's value after the action (r_c, r_i, r_k). Both rank the
+    actions of one decision alike (the value before is the same for all); ``after`` does not
+    ask the network for the state before, whose world pose the rotated input may not show."""
     aom: bool = True
     """Snap predicted fling grasps to the shoulder keypoints when both are within
     ``aom_threshold_px`` (the Action Optimized Module)."""
@@ -69,6 +77,7 @@ class APSNetConfig(ValueMapConfig):
         super().__post_init__()
         check_choice("preset", self.preset, PRESETS)
         check_choice("target", self.target, TARGETS)
+        check_choice("regress", self.regress, REGRESS)
         if self.alpha + self.beta > 1.0:
             raise ConfigError(f"policy.alpha + policy.beta = {self.alpha + self.beta} must be <= 1")
         if not any(self.encoder_weights()):

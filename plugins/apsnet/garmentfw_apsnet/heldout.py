@@ -1,12 +1,19 @@
-"""``python -m garmentfw_apsnet.heldout DATA...``: held-out value error of input variants.
+"""``python -m garmentfw_apsnet.heldout DATA... [--compare inputs|keypoint]``: held-out value error of variants.
 
-Whether an input option helps (``coordinate_channels``), measured on recorded data instead of
-on whole training runs: the transitions of the recorded runs ``DATA`` (``train.data``'s
-loader, :func:`garmentfw.learning.load_offline`) are split by episode (every ``1/--holdout``-th
-episode of each run held out), one cpu-preset learner per variant is trained for ``--updates``
-Adam steps on batches of ``--batch`` drawn from the rest (the same draws for every variant),
-and the mean squared error of each encoder's head on the held-out transitions is printed every
-``--every`` updates, beside the error of predicting the training mean. Lower is better.
+Whether an option helps the heads learn, measured on recorded data instead of on whole
+training runs: the transitions of the recorded runs ``DATA`` (``train.data``'s loader,
+:func:`garmentfw.learning.load_offline`) are split by episode (every ``1/--holdout``-th episode
+of each run held out), one cpu-preset learner per variant is trained for ``--updates`` Adam
+steps on batches of ``--batch`` drawn from the rest (the same draws for every variant), and the
+mean squared error of each encoder's head on the held-out transitions is printed every
+``--every`` updates, beside the error of predicting the training mean (per variant: the targets
+may differ). Lower is better; what counts is each head's error relative to its mean's.
+
+Variants: ``--compare inputs`` (:data:`VARIANTS`): masked RGB-D with and without coordinate
+channels, the recorded rewards; ``--compare keypoint`` (:data:`KEYPOINT_VARIANTS`): the steps
+re-scored with the keypoint term matched by name and by the garment's symmetry
+(``CIKRewardConfig.keypoint_symmetry``); ``--compare target`` (:data:`TARGET_VARIANTS`): the
+heads regress each term's change or its value after the action (``APSNetConfig.regress``).
 """
 
 from __future__ import annotations
@@ -21,14 +28,23 @@ import torch
 
 from garmentfw.learning import ReplayBuffer, load_offline
 from garmentfw.learning.transitions import Transition, stack_transitions
+from garmentfw.rewards import CIKReward, CIKRewardConfig
 from garmentfw.spatial import transform_set
 from garmentfw_apsnet.configuration import APSNetConfig
 from garmentfw_apsnet.learner import APSNetLearner
 
-__all__ = ["heldout_errors", "main", "split_by_episode"]
+__all__ = ["KEYPOINT_VARIANTS", "TARGET_VARIANTS", "VARIANTS", "Variant", "heldout_errors", "input_variants", "main",
+           "split_by_episode"]
+
+Variant = tuple[Sequence[Sequence[Transition]], APSNetConfig]
+"""A variant's recorded runs (their transitions, as scored) and the learner's config."""
 
 VARIANTS = {"rgbd": False, "rgbd+coordinates": True}
-"""Variant name -> its ``coordinate_channels``."""
+"""Input variant name -> its ``coordinate_channels``."""
+KEYPOINT_VARIANTS = {"keypoints by name": False, "keypoints by symmetry": True}
+"""Keypoint variant name -> the reward's ``keypoint_symmetry``."""
+TARGET_VARIANTS = {"regress delta": "delta", "regress after": "after"}
+"""Target variant name -> ``APSNetConfig.regress``."""
 
 
 def split_by_episode(runs: Sequence[Sequence[Transition]], holdout: int
@@ -55,23 +71,29 @@ def _errors(learner: APSNetLearner, held: Sequence[Transition], chunk: int = 64)
     return total / len(held)
 
 
-def heldout_errors(runs: Sequence[Sequence[Transition]], *, updates: int, batch_size: int,
+def input_variants(runs: Sequence[Sequence[Transition]]) -> dict[str, Variant]:
+    """:data:`VARIANTS` on the same transitions."""
+    return {name: (runs, APSNetConfig(preset="cpu", coordinate_channels=coordinates))
+            for name, coordinates in VARIANTS.items()}
+
+
+def heldout_errors(variants: dict[str, Variant], *, updates: int, batch_size: int,
                    every: int, holdout: int, seed: int) -> dict[str, Any]:
-    """Held-out MSE per encoder after every ``every`` updates, for each of :data:`VARIANTS`."""
-    train, held = split_by_episode(runs, holdout)
-    if not train or not held:
-        raise ValueError(f"{len(train)} training and {len(held)} held-out transitions: record more episodes")
-    buffer = ReplayBuffer(len(train))
-    buffer.extend(train)
-    result: dict[str, Any] = {"train": len(train), "held_out": len(held), "variants": {}}
-    baseline = APSNetLearner(APSNetConfig(preset="cpu"))
-    mean = baseline.targets(stack_transitions(train)).mean(0)
-    held_targets = torch.cat([baseline.targets(stack_transitions(held[i:i + 64]))
-                              for i in range(0, len(held), 64)])
-    result["encoders"] = list(baseline.encoders)
-    result["predict_mean"] = ((held_targets - mean) ** 2).mean(0).tolist()
-    for name, coordinates in VARIANTS.items():
-        learner = APSNetLearner(APSNetConfig(preset="cpu", coordinate_channels=coordinates))
+    """Held-out MSE per encoder after every ``every`` updates, and the mean's, for each variant."""
+    result: dict[str, Any] = {"variants": {}, "predict_mean": {}}
+    for name, (runs, config) in variants.items():
+        train, held = split_by_episode(runs, holdout)
+        if not train or not held:
+            raise ValueError(f"{len(train)} training and {len(held)} held-out transitions: "
+                             "record more episodes")
+        buffer = ReplayBuffer(len(train))
+        buffer.extend(train)
+        learner = APSNetLearner(config)
+        mean = learner.targets(stack_transitions(train)).mean(0)
+        held_targets = torch.cat([learner.targets(stack_transitions(held[i:i + 64]))
+                                  for i in range(0, len(held), 64)])
+        result.update(train=len(train), held_out=len(held), encoders=list(learner.encoders))
+        result["predict_mean"][name] = ((held_targets - mean) ** 2).mean(0).tolist()
         rng = np.random.default_rng(seed)
         curve = []
         for update in range(1, updates + 1):
@@ -94,23 +116,42 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--every", type=int, default=200)
     parser.add_argument("--holdout", type=int, default=5, help="hold out every N-th episode")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--compare", choices=("inputs", "keypoint", "target"), default="inputs",
+                        help="the variants: input channels, or the keypoint term's matching")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     transforms = transform_set("apsnet")
-    runs = [load_offline([source], transforms).transitions for source in args.data]
-    result = heldout_errors(runs, updates=args.updates, batch_size=args.batch, every=args.every,
-                            holdout=max(2, args.holdout), seed=args.seed)
+    if args.compare == "inputs":
+        variants = input_variants([load_offline([source], transforms).transitions
+                                   for source in args.data])
+    elif args.compare == "target":
+        runs = [load_offline([source], transforms, reward=CIKReward()).transitions
+                for source in args.data]
+        variants = {name: (runs, APSNetConfig(preset="cpu", regress=regress))
+                    for name, regress in TARGET_VARIANTS.items()}
+    else:
+        variants = {}
+        for name, symmetric in KEYPOINT_VARIANTS.items():
+            reward = CIKReward(CIKRewardConfig(keypoint_symmetry=symmetric))
+            runs = [load_offline([source], transforms, reward=reward).transitions
+                    for source in args.data]
+            variants[name] = (runs, APSNetConfig(preset="cpu"))
+    result = heldout_errors(variants, updates=args.updates, batch_size=args.batch,
+                            every=args.every, holdout=max(2, args.holdout), seed=args.seed)
     if args.json:
         print(json.dumps(result))
         return 0
     heads = result["encoders"]
     print(f"{result['train']} training, {result['held_out']} held-out transitions; "
           f"held-out MSE per head ({', '.join(heads)})")
-    print(f"{'predict the mean':24s}" + "".join(f"{v:10.5f}" for v in result["predict_mean"]))
     for name, curve in result["variants"].items():
+        mean = result["predict_mean"][name]
+        print(f"{name + ': the mean':32s}" + "".join(f"{v:10.5f}" for v in mean))
         for point in curve:
             label = f"{name} @{point['updates']}"
-            print(f"{label:24s}" + "".join(f"{v:10.5f}" for v in point["mse"]))
+            print(f"{label:32s}" + "".join(f"{v:10.5f}" for v in point["mse"])
+                  + "   ratio " + " ".join(f"{v / m:.2f}" for v, m in zip(point["mse"], mean,
+                                                                          strict=True)))
     return 0
 
 

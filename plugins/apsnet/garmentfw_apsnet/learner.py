@@ -14,10 +14,12 @@ from garmentfw.valuemaps import ValueMapFitter
 from garmentfw_apsnet.configuration import APSNetConfig
 from garmentfw_apsnet.modeling import KIND_ORDER, build_inputs, build_network
 
-__all__ = ["TERMS", "APSNetLearner"]
+__all__ = ["AFTER_TERMS", "TERMS", "APSNetLearner"]
 
 TERMS = {"coverage": "delta_r_c", "iou": "delta_r_i", "keypoint": "delta_r_k"}
 """Encoder -> the reward term (of :class:`garmentfw.rewards.CIKReward`) it predicts."""
+AFTER_TERMS = {"coverage": "r_c", "iou": "r_i", "keypoint": "r_k"}
+"""Encoder -> the term it predicts with ``regress=after`` (the value after the action)."""
 
 
 class APSNetLearner(ValueMapFitter):
@@ -25,6 +27,7 @@ class APSNetLearner(ValueMapFitter):
 
     def __init__(self, config: APSNetConfig | None = None) -> None:
         self.config = config or APSNetConfig()
-        encoders = [(name, TERMS[name], weight) for name, weight in self.config.active_encoders()]
+        terms = AFTER_TERMS if self.config.regress == "after" else TERMS
+        encoders = [(name, terms[name], weight) for name, weight in self.config.active_encoders()]
         super().__init__(self.config, build_network(self.config), build_inputs(self.config),
                          encoders, KIND_ORDER, target=self.config.target)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from garmentfw_apsnet.heldout import heldout_errors, split_by_episode
+from garmentfw_apsnet.heldout import heldout_errors, input_variants, split_by_episode
 
 from garmentfw.config.recipes import compose_recipe
 from garmentfw.learning import load_offline
@@ -20,9 +20,11 @@ def test_held_out_errors_of_each_variant_on_recorded_episodes(tmp_path):
     assert held and {t.episode_id for t in held} == {"episode_0003"}  # the 4th of 4 held out
     assert len(train) + len(held) == len(transitions)
     assert {t.episode_id for t in held}.isdisjoint({t.episode_id for t in train})
-    result = heldout_errors([transitions], updates=4, batch_size=4, every=2, holdout=4, seed=0)
+    result = heldout_errors(input_variants([transitions]), updates=4, batch_size=4, every=2,
+                            holdout=4, seed=0)
     assert result["encoders"] == ["coverage", "iou", "keypoint"]
     for curve in result["variants"].values():
         assert [p["updates"] for p in curve] == [2, 4]
         assert all(np.isfinite(p["mse"]).all() and min(p["mse"]) >= 0 for p in curve)
-    assert set(result["variants"]) == {"rgbd", "rgbd+coordinates"}
+    assert set(result["variants"]) == set(result["predict_mean"]) == {"rgbd", "rgbd+coordinates"}
+    assert result["predict_mean"]["rgbd"] == result["predict_mean"]["rgbd+coordinates"]

@@ -31,6 +31,17 @@ def test_targets_are_each_encoders_reward_change(batch):
     assert np.abs(targets).max() > 0.0  # the steps changed the garment
 
 
+def test_regress_after_targets_each_terms_value_after_the_step(batch):
+    after = APSNetLearner(APSNetConfig(regress="after")).targets(batch).numpy()
+    for column, term in enumerate(("r_c", "r_i", "r_k")):
+        assert np.allclose(after[:, column], batch[f"term.{term}"])
+        assert np.allclose(after[:, column] - batch[f"term.{term}_before"],
+                           batch[f"term.delta_{term}"], atol=1e-6)
+    heads = APSNetLearner(APSNetConfig(regress="after")).head_targets(batch)
+    assert set(heads) == {"coverage", "iou", "keypoint", "value"}
+    assert np.allclose(heads["value"], after @ np.array([0.2, 0.4, 0.4]))
+
+
 def test_the_learner_fits_a_fixed_batch(batch):
     learner = APSNetLearner()
     first = learner.update(batch)["loss"]
