@@ -17,6 +17,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
+from garmentfw.errors import ConfigError
 from garmentfw.learning import KINDS, TERM_PREFIX, Batch, LearnerState
 from garmentfw.timing import span
 from garmentfw.types import PrimitiveKind
@@ -62,7 +63,13 @@ class ValueMapFitter:
         self._decoder = {KINDS.index(kind): list(decoders).index(kind) for kind in decoders}
 
     def targets(self, batch: Batch) -> torch.Tensor:
-        """(B, E) the reward terms each encoder regresses."""
+        """(B, E) the reward terms each encoder regresses.
+
+        Raises:
+            ConfigError: The batch has no such term (another reward scored it).
+
+        """
+        self._check_terms(batch)
         columns = [batch[TERM_PREFIX + term] for term in self.terms]
         return torch.as_tensor(np.stack(columns, 1), dtype=torch.float32, device=self.device)
 
@@ -82,11 +89,20 @@ class ValueMapFitter:
         pixel = torch.as_tensor(np.asarray(batch["pixel"], np.int64), device=self.device)
         return maps[index, :, decoder, pixel[:, 0], pixel[:, 1]]
 
+    def _check_terms(self, batch: Batch) -> None:
+        missing = [t for t in self.terms if TERM_PREFIX + t not in batch]
+        if missing:
+            have = sorted(k.removeprefix(TERM_PREFIX) for k in batch if k.startswith(TERM_PREFIX))
+            raise ConfigError(f"the learner regresses {missing}, which the transitions' reward does "
+                              f"not give (it gives {have}); choose the reward that makes them "
+                              "(reward=cik, coverage or funnels)")
+
     def head_targets(self, batch: Batch) -> dict[str, np.ndarray]:
         """Encoder name (and ``value``, the weighted sum, with several) -> (B,) its regressed term.
 
         Reads only the batch's reward-term columns (:class:`garmentfw.learning.CheckedLearner`).
         """
+        self._check_terms(batch)
         columns = np.stack([np.asarray(batch[TERM_PREFIX + t], np.float64) for t in self.terms], 1)
         return self._heads(columns)
 

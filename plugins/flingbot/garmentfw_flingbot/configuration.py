@@ -53,6 +53,10 @@ class FlingBotConfig(ValueMapConfig):
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""
     runtime: Runtime = Runtime.TORCH
     """Eager torch: its residual stack runs slower in ONNX Runtime (``garmentfw bench runtime``)."""
+    reward_term: str = REWARD_TERM
+    """The reward term its one map regresses, a key of the transitions' reward terms:
+    ``delta_coverage`` (FlingBot, with ``reward=coverage``) or e.g. ``delta_r_cik`` (with
+    ``reward=cik``: FlingBot's network and transforms on APS-Net's reward)."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -60,6 +64,11 @@ class FlingBotConfig(ValueMapConfig):
         if tuple(self.primitives) != ("fling",):
             raise ConfigError(f"policy.primitives = {list(self.primitives)}: FlingBot flings only "
                               "(use policy=sfling or policy=apsnet for pick-and-place)")
+
+    @property
+    def head_name(self) -> str:
+        """Name of the one map: ``coverage`` for FlingBot's own term, else the term's name."""
+        return "coverage" if self.reward_term == REWARD_TERM else self.reward_term
 
     @property
     def network(self) -> ResidualPreset:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from garmentfw.valuemaps import ValueMapFitter
-from garmentfw_flingbot.configuration import REWARD_TERM, FlingBotConfig
+from garmentfw_flingbot.configuration import FlingBotConfig
 from garmentfw_flingbot.modeling import KIND_ORDER, build_inputs, build_network
 
 __all__ = ["FlingBotLearner"]
@@ -15,4 +15,4 @@ class FlingBotLearner(ValueMapFitter):
     def __init__(self, config: FlingBotConfig | None = None) -> None:
         self.config = config or FlingBotConfig()
         super().__init__(self.config, build_network(self.config), build_inputs(self.config),
-                         [("coverage", REWARD_TERM, 1.0)], KIND_ORDER)
+                         [(self.config.head_name, self.config.reward_term, 1.0)], KIND_ORDER)

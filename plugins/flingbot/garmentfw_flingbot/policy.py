@@ -24,4 +24,4 @@ class FlingBotPolicy(ValueMapPolicy):
         self.config: FlingBotConfig = config or FlingBotConfig()
         super().__init__(self.config, build_network(self.config), build_inputs(self.config),
                          [1.0], KIND_ORDER, name="flingbot", shipped=SHIPPED,
-                         encoders=["coverage"])
+                         encoders=[self.config.head_name])

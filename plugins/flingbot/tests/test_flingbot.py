@@ -62,6 +62,18 @@ def test_the_learner_regresses_the_change_of_coverage():
     assert last["loss"] < 0.1 * first and set(last) == {"loss"}
 
 
+def test_the_learner_can_regress_another_reward_term_and_says_when_it_is_missing():
+    from garmentfw.rewards import CIKReward
+
+    batch = fake_transitions(lambda: FlingBotPolicy(FlingBotConfig(explore=True)),
+                             {PrimitiveKind.FLING: Fling()}, CIKReward())
+    learner = FlingBotLearner(FlingBotConfig(reward_term="delta_r_cik"))
+    assert np.allclose(learner.targets(batch).numpy()[:, 0], batch["term.delta_r_cik"])
+    assert set(learner.head_targets(batch)) == {"delta_r_cik"}
+    with pytest.raises(ConfigError, match=r"regresses \['delta_coverage'\].*reward=cik"):
+        FlingBotLearner().targets(batch)
+
+
 def test_flingbot_trains_and_resumes_exactly(tmp_path):
     check_training(["+train=flingbot_cpu"], tmp_path)
 
