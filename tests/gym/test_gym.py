@@ -102,7 +102,7 @@ def test_a_step_reports_the_metrics_and_the_raw_reward_terms():
     after = env.observation
     assert after is not before and info["action_valid"] and info["executed"] and info["reachable"]
     expected = build(ComponentKind.METRIC, {"name": "unfold"})(task, after)
-    assert set(info["metrics"]) == {"coverage", "iou", "kd", "kd_px", "kd_norm",
+    assert set(info["metrics"]) == {"coverage", "iou", "kd", "kd_px", "kd_norm", "kd_sym", "kd_sym_norm",
                                     "coverage_particles", "particle_distance"}
     assert info["metrics"] == pytest.approx(dict(expected), abs=0)
     value, terms = build(ComponentKind.REWARD, {"name": "cik"})(task, before, after)
