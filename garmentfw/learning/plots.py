@@ -1,8 +1,10 @@
 """Training curves of ``garmentfw train`` runs, from their ``train_log.jsonl``.
 
-``python -m garmentfw.learning.plots RUN_DIR OUT.png``: three panels over environment steps,
-the final coverage of each training episode (dots) with its moving mean, the mean loss of each
-episode's updates (per encoder when the learner reports them), and epsilon.
+``python -m garmentfw.learning.plots RUN_DIR OUT.png``: panels over environment steps, the
+final coverage of each training episode (dots) with its moving mean, the mean loss of each
+episode's updates (per encoder when the learner reports them), epsilon, and (when the run held
+transitions out) each head's held-out MSE over the mean predictor's
+(:mod:`garmentfw.learning.heldout`; below 1 the head learned something).
 
 ``python -m garmentfw.learning.plots --compare NAME=RUN_DIR[,RESUMED_DIR] ... OUT.png``: one
 panel, the moving mean of the training episodes' final coverage of each named run (a run and
@@ -59,7 +61,8 @@ def plot_training(run_dir: str | Path, out: str | Path, *, window: int = 20) -> 
     steps = np.array([r["env_steps"] for r in rows], float)
     final = np.array([r.get("coverage_final", np.nan) for r in rows], float)
     initial = np.array([r.get("coverage_initial", np.nan) for r in rows], float)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+    ratios = sorted({k for r in rows for k in r if k.startswith("holdout_ratio_")})
+    fig, axes = plt.subplots(1, 4 if ratios else 3, figsize=(20 if ratios else 15, 4))
     axes[0].plot(steps, final, ".", alpha=0.3, label="final coverage (episode)")
     if len(rows) >= 2:
         axes[0].plot(steps[len(steps) - len(_moving(final, window)):], _moving(final, window),
@@ -78,6 +81,16 @@ def plot_training(run_dir: str | Path, out: str | Path, *, window: int = 20) -> 
         axes[1].legend(fontsize=8)
     axes[2].plot(steps, [r.get("epsilon", np.nan) for r in rows])
     axes[2].set(xlabel="environment steps", ylabel="epsilon", title="exploration")
+    for key in ratios:
+        x = np.array([r["env_steps"] for r in rows if key in r], float)
+        y = np.array([r[key] for r in rows if key in r], float)
+        axes[3].plot(x, y, label=key.removeprefix("holdout_ratio_"))
+    if ratios:
+        axes[3].axhline(1.0, color="k", ls="--", lw=1, label="the mean predictor")
+        axes[3].axhline(0.8, color="grey", ls=":", lw=1, label="20 % better")
+        axes[3].set(xlabel="environment steps", ylabel="held-out MSE / the mean's",
+                    title="held-out check per head")
+        axes[3].legend(fontsize=8)
     return save_figure(fig, out)
 
 

@@ -14,6 +14,11 @@ def test_training_curves_are_drawn_from_the_log(tmp_path):
     out = plot_training(tmp_path, tmp_path / "curves.png")
     image = cv2.imread(str(out))
     assert image is not None and image.shape[1] > 2 * image.shape[0]  # three panels side by side
+    for i, row in enumerate(rows):
+        row.update(holdout_ratio_coverage=1.2 - 0.02 * i, holdout_ratio_keypoint=1.0)
+    (tmp_path / "train_log.jsonl").write_text("\n".join(json.dumps(r) for r in rows))
+    wide = cv2.imread(str(plot_training(tmp_path, tmp_path / "heldout.png")))
+    assert wide.shape[1] > 4 * wide.shape[0] and wide.shape[1] > image.shape[1]  # a fourth panel
     (tmp_path / "train_log.jsonl").write_text("")
     with pytest.raises(ValueError, match="no episode"):
         plot_training(tmp_path, tmp_path / "empty.png")
