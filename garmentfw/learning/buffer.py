@@ -136,15 +136,18 @@ class ReplayBuffer:
         """
         return self.get(self.sample_indices(batch_size, rng))
 
+    def _held_slots(self) -> np.ndarray:
+        """Slots of every held transition, oldest first."""
+        start = self._position if self._size == self._capacity else 0
+        return (start + np.arange(self._size)) % self._capacity
+
     def contents(self) -> Batch:
         """Every held transition, oldest first."""
-        start = self._position if self._size == self._capacity else 0
-        return self.get((start + np.arange(self._size)) % self._capacity)
+        return self.get(self._held_slots())
 
     def columns(self, names: Iterable[str]) -> Batch:
         """The named columns of every held transition, oldest first (copies; no image read)."""
-        start = self._position if self._size == self._capacity else 0
-        slots = (start + np.arange(self._size)) % self._capacity
+        slots = self._held_slots()
         return {name: np.asarray(self._columns[name][slots]) for name in names
                 if name in self._columns}
 
