@@ -7,17 +7,17 @@ the worker returns the episode's transitions and a few numbers of it. Every epis
 through the run's recorder unless it falls outside ``record_share``.
 
 :class:`LocalRollouts` runs the jobs in this process, one at a time, in order (the
-deterministic path). :class:`RayRollouts` keeps one job in flight per Ray actor; a worker that
-dies is replaced and its episode run again from the start.
+deterministic path). :class:`RayRollouts` keeps one job in flight per Ray actor on the pool that
+evaluation uses too (:class:`garmentfw.rollout.pool.WorkerPool`): a worker that dies is
+replaced and its episode run again from the start.
 """
 
 from __future__ import annotations
 
-import contextlib
 import os
 import socket
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
@@ -28,7 +28,7 @@ from garmentfw.core import EpisodeSink
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.learning.transitions import Transition
 from garmentfw.rollout.forwarding import ForwardingSink
-from garmentfw.rollout.workers import check_shared_sinks, start_ray
+from garmentfw.rollout.pool import WorkerPool, check_shared_sinks, import_ray
 from garmentfw.timing import span, take
 from garmentfw.types import StepRecord, TaskSpec
 
@@ -193,22 +193,17 @@ class LocalRollouts:
 
 
 class RayRollouts:
-    """One job in flight per Ray actor; a dead actor is replaced and its job rerun."""
+    """One job in flight per Ray actor; a dead actor is replaced and its job rerun.
+
+    The pool is :class:`garmentfw.rollout.pool.WorkerPool`, evaluation's too.
+    """
 
     def __init__(self, resolved: Mapping[str, Any], run_dir: Path, record_share: float,
                  num_workers: int, *, address: str = "", worker: type = RolloutWorker) -> None:
         check_shared_sinks(resolved)
-        try:
-            import ray
-        except ModuleNotFoundError:
-            raise ConfigError("num_workers > 1 needs Ray: pip install 'ray==2.60.0' (or use "
-                              "num_workers=1)") from None
-        self._ray = ray
-        self._started_here = start_ray(num_workers, address)
-        self._make: Callable[[], Any] = lambda: ray.remote(num_cpus=1, max_restarts=0)(worker).remote(
-            dict(resolved), str(run_dir), record_share)
-        self._idle: list[Any] = [self._make() for _ in range(num_workers)]
-        self._flight: dict[Any, tuple[Any, Job, Any, int]] = {}
+        self._pool = WorkerPool(worker, (dict(resolved), str(run_dir), record_share), num_workers,
+                                address=address)
+        self._ray = import_ray()
         self._slots = num_workers
 
     @property
@@ -216,49 +211,24 @@ class RayRollouts:
         """Jobs that may be in flight at once (one per worker)."""
         return self._slots
 
-    def submit(self, job: Job, weights: Mapping[str, Any] | None, *, restarts: int = 0) -> None:
+    def submit(self, job: Job, weights: Mapping[str, Any] | None) -> None:
         """Hand a job to an idle worker (``weights`` are put in the object store once)."""
-        if not self._idle:
-            raise GarmentfwError("every rollout worker is busy: wait for next() before submitting")
-        actor = self._idle.pop()
         with span("submit"):
             ref = self._ray.put(dict(weights)) if weights is not None else None
-            future = actor.run.remote(job, ref)
-        self._flight[future] = (actor, job, ref, restarts)
+        self._pool.submit(job, job, ref)
 
     def pending(self) -> int:
         """Jobs in flight."""
-        return len(self._flight)
+        return self._pool.pending()
 
     def next(self) -> EpisodeOutcome:
         """The next finished episode (in completion order); a dead worker is replaced."""
-        from ray.exceptions import ActorDiedError, RayActorError
-
-        while True:
-            with span("wait"):
-                (done,), _ = self._ray.wait(list(self._flight), num_returns=1)
-            actor, job, ref, restarts = self._flight.pop(done)
-            try:
-                with span("transfer"):
-                    outcome: EpisodeOutcome = self._ray.get(done)
-            except (RayActorError, ActorDiedError):
-                self._ray.kill(actor, no_restart=True)
-                self._idle.append(self._make())
-                self.submit(job, self._ray.get(ref) if ref is not None else None,
-                            restarts=restarts + 1)
-                continue
-            self._idle.append(actor)
-            if restarts:
-                outcome = EpisodeOutcome(**{**outcome.__dict__, "restarts": restarts})
-            return outcome
+        finished = self._pool.next()
+        outcome: EpisodeOutcome = finished.result
+        if finished.restarts:
+            outcome = EpisodeOutcome(**{**outcome.__dict__, "restarts": finished.restarts})
+        return outcome
 
     def close(self) -> None:
         """Close and stop every worker (and the local Ray cluster started here)."""
-        actors = [a for a, *_ in self._flight.values()] + self._idle
-        with contextlib.suppress(Exception):  # a worker that cannot close is killed below
-            self._ray.get([a.close.remote() for a in self._idle], timeout=60)
-        for actor in actors:
-            self._ray.kill(actor)
-        if self._started_here:
-            self._ray.shutdown()
-
+        self._pool.close()
