@@ -9,6 +9,7 @@ __all__ = [
     "CheckpointError",
     "ConfigError",
     "GarmentfwError",
+    "Interrupted",
     "MalformedActionError",
     "MissingKeypointsError",
     "NoValidActionError",
@@ -24,6 +25,15 @@ __all__ = [
 
 class GarmentfwError(Exception):
     """Base of every error a user can cause."""
+
+
+class Interrupted(GarmentfwError):
+    """A run stopped by SIGINT or SIGTERM after saving what it had; the message says how to go on."""
+
+    def __init__(self, message: str, *, exit_code: int = 130) -> None:
+        super().__init__(message)
+        self.exit_code = exit_code
+        """The process exit code (130 for SIGINT, 143 for SIGTERM)."""
 
 
 class PluginConflictError(GarmentfwError):

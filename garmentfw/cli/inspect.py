@@ -13,11 +13,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``inspect`` subcommand."""
     parser = subparsers.add_parser(
         "inspect",
-        help="show an episode file's topics, counts, duration and metadata, or recover it",
-        description="Print the topics, message counts, duration and metadata of an MCAP episode. "
-        "With --recover IN OUT, write every complete chunk of a truncated file to a valid OUT.",
+        help="show an episode file's topics, counts, duration and metadata, a run directory's "
+        "state, or recover a file",
+        description="Print the topics, message counts, duration and metadata of an MCAP episode; "
+        "for a run directory, its status (interrupted when its process is gone) and its last "
+        "complete episode. With --recover IN OUT, write every complete chunk of a truncated file "
+        "to a valid OUT.",
     )
-    parser.add_argument("file", nargs="?", type=Path, help="episode .mcap file")
+    parser.add_argument("file", nargs="?", type=Path, help="episode .mcap file or run directory")
     parser.add_argument("--recover", nargs=2, type=Path, metavar=("IN", "OUT"),
                         help="write the complete chunks of IN to OUT")
     parser.add_argument("--strip", type=Path, metavar="PNG",
@@ -43,6 +46,11 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     if args.file is None:
         raise RecordingError("inspect needs FILE, or --recover IN OUT")
+    if args.file.is_dir():
+        from garmentfw.rollout.runstate import describe_run
+
+        print(describe_run(args.file))
+        return 0
     print(describe(args.file))
     if args.strip:
         from garmentfw.record.strip import render_strip

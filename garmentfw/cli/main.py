@@ -14,7 +14,8 @@ from collections.abc import Sequence
 
 import garmentfw
 import garmentfw.cli as cli_package
-from garmentfw.errors import GarmentfwError
+from garmentfw.errors import GarmentfwError, Interrupted
+from garmentfw.rollout.signals import EXIT_CODES, terminate_as_interrupt
 
 _NOT_SUBCOMMANDS = {"main", "common"}
 
@@ -43,13 +44,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        with terminate_as_interrupt():
+            return int(args.func(args) or 0)
+    except Interrupted as error:
+        print(f"garmentfw: interrupted: {error}", file=sys.stderr)
+        return error.exit_code
     except GarmentfwError as error:
         print(f"garmentfw: error: {error}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("garmentfw: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as stop:
+        name = str(stop) or "SIGINT"
+        print(f"garmentfw: interrupted ({name})", file=sys.stderr)
+        return EXIT_CODES.get(name, 130)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from garmentfw.config.recipes import DEFAULT_RECIPE, compose_recipe, find_recipe, sweep_variants
-from garmentfw.errors import GarmentfwError
+from garmentfw.errors import GarmentfwError, Interrupted
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -57,7 +57,8 @@ def hydra_job(recipe: str, overrides: list[str], job: Callable[[DictConfig, Path
               multirun: bool = False, prog: str = "garmentfw") -> int:
     """Run ``job(cfg, run_dir)`` as a Hydra app on the composed recipe; returns the exit code.
 
-    A :class:`GarmentfwError` inside the job prints one line and exits with 2.
+    A :class:`GarmentfwError` inside the job prints one line and exits with 2
+    (:class:`~garmentfw.errors.Interrupted`: with its exit code, 130 or 143).
     """
     import hydra
     from hydra.core.hydra_config import HydraConfig
@@ -68,6 +69,9 @@ def hydra_job(recipe: str, overrides: list[str], job: Callable[[DictConfig, Path
     def app(cfg: DictConfig) -> None:
         try:
             job(cfg, Path(HydraConfig.get().runtime.output_dir))
+        except Interrupted as error:
+            print(f"garmentfw: interrupted: {error}", file=sys.stderr)
+            raise SystemExit(error.exit_code) from None
         except GarmentfwError as error:
             print(f"garmentfw: error: {error}", file=sys.stderr)
             raise SystemExit(2) from None

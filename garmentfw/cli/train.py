@@ -7,6 +7,7 @@ The default recipe with the training settings of ``recipes/train/<NAME>.yaml`` (
 from __future__ import annotations
 
 import argparse
+import shlex
 from pathlib import Path
 
 from omegaconf import DictConfig
@@ -45,13 +46,29 @@ def training_overrides(overrides: list[str]) -> list[str]:
     return [f"+train={name}", *rest]
 
 
+def resume_command(overrides: list[str], run_dir: Path, recipe: str = DEFAULT_RECIPE) -> str:
+    """The ``garmentfw train`` command that continues the run in ``run_dir`` in a new folder."""
+    kept = [o for o in overrides
+            if not o.lstrip("+~").startswith(("train.resume_from=", "hydra.run.dir="))]
+    folder = run_dir.with_name(f"{run_dir.name}-resumed")
+    parts = ["garmentfw", "train", *([f"--recipe={recipe}"] if recipe != DEFAULT_RECIPE else []),
+             *kept, f"train.resume_from={run_dir}", f"hydra.run.dir={folder}"]
+    return " ".join(shlex.quote(part) for part in parts)
+
+
 def _train(args: argparse.Namespace) -> int:
+    from garmentfw.errors import Interrupted
     from garmentfw.learning.train import train
 
     overrides = training_overrides(list(args.overrides))
 
     def job(cfg: DictConfig, run_dir: Path) -> None:
-        result = train(cfg, run_dir)
+        try:
+            result = train(cfg, run_dir)
+        except Interrupted as stop:
+            head = str(stop).split("; resume", 1)[0]
+            command = resume_command(list(args.overrides), run_dir, args.recipe)
+            raise Interrupted(f"{head}; resume: {command}", exit_code=stop.exit_code) from None
         done = result["progress"]
         print(f"run directory: {run_dir} ({done['env_steps']} env steps, {done['updates']} "
               f"updates; checkpoint {result['checkpoint']})")

@@ -39,7 +39,7 @@ from tqdm import tqdm
 from garmentfw.config import build
 from garmentfw.config.schema import TrainConfig
 from garmentfw.core import Reward, TaskSampler, TaskSet, seeded_rng
-from garmentfw.errors import ConfigError
+from garmentfw.errors import ConfigError, Interrupted
 from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.heldout import check_heads, is_held_out, log_row, unlearned_heads, warning_text
 from garmentfw.learning.learner import CheckedLearner, Learner, LearnerState, SpatialLearner
@@ -49,6 +49,7 @@ from garmentfw.learning.transitions import Transition
 from garmentfw.registry import ComponentKind
 from garmentfw.rollout.provenance import git_revision, versions
 from garmentfw.rollout.rundir import mark_failed, mark_finished, prepare_run_dir, write_status
+from garmentfw.rollout.signals import StopRequest
 from garmentfw.timing import SPAN_PREFIX, merge, span, take
 from garmentfw.types import TaskSpec
 
@@ -114,10 +115,9 @@ class _Split:
             (self.holdout if held else self.buffer).add(t)
 
 
-def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
-               rng: np.random.Generator, progress: Progress, reward: Reward,
+def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer, reward: Reward,
                split: _Split) -> dict[str, Any]:
-    """Fill the buffer from ``train.data`` and make the offline updates; returns the log row."""
+    """Fill the buffer from ``train.data``; returns the data's summary for the log."""
     if not settings.data:
         return {}
     from garmentfw.learning.offline import load_offline
@@ -133,13 +133,26 @@ def _load_data(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
             f"train.data holds {len(data.transitions)} transitions, more than "
             f"train.buffer_capacity={buffer.capacity}; raise the capacity or give fewer runs")
     split.extend(data.transitions)
+    return data.summary()
+
+
+def _offline_updates(settings: TrainConfig, learner: Learner, buffer: ReplayBuffer,
+                     rng: np.random.Generator, progress: Progress, stop: StopRequest
+                     ) -> dict[str, float]:
+    """The updates on ``train.data`` alone still due (all, or the rest after a resume).
+
+    Stops early, between two updates, when a stop was requested. Returns the mean losses.
+    """
     losses = []
-    for _ in tqdm(range(settings.offline_updates), desc="offline", unit="update", disable=None):
-        losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
-        progress.updates += 1
-        progress.offline_updates += 1
-        progress.since_push += 1
-    return {**data.summary(), **_mean(losses)}
+    with tqdm(total=settings.offline_updates, initial=progress.offline_updates, desc="offline",
+              unit="update", disable=None) as bar:
+        while progress.offline_updates < settings.offline_updates and stop.signal is None:
+            losses.append(learner.update(buffer.sample(settings.batch_size, rng)))
+            progress.updates += 1
+            progress.offline_updates += 1
+            progress.since_push += 1
+            bar.update()
+    return _mean(losses)
 
 
 def learner_threads(setting: int, workers: int, address: str) -> int:
@@ -220,173 +233,251 @@ def train(cfg: DictConfig, run_dir: Path) -> dict[str, Any]:
 
 def _train(resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed: int,
            workers: int, address: str) -> dict[str, Any]:
-    import torch
+    with StopRequest() as stop:
+        return _Run(resolved, run_dir, settings, seed, workers, address, stop).run()
 
-    from garmentfw.learning.checkpoint import load_checkpoint, save_checkpoint
 
-    policy_node = dict(resolved["policy"])
-    threads = learner_threads(settings.learner_threads, workers, address)
-    if threads:
-        torch.set_num_threads(threads)
-    learner = _learner(settings, policy_node)
-    rollout_config = {**resolved, "policy": {**policy_node, "explore": True}}
-    sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, resolved["task"])
-    buffer_dir = run_dir / "buffer" if settings.buffer_on_disk else None
-    buffer = ReplayBuffer(settings.buffer_capacity, directory=buffer_dir)
-    holdout = ReplayBuffer(settings.holdout_capacity)
-    rng = np.random.default_rng(np.random.SeedSequence([seed, 0x7B]))
-    progress, pushed = Progress(), {}
-    last: dict[str, float] = {}  # the latest update's losses, logged with every episode
-    checked: dict[str, float] = {}  # the latest held-out check, logged with every episode
-    warned: list[str] = []  # heads already reported as unlearned
-    if settings.resume_from:
-        saved = load_checkpoint(latest_checkpoint(settings.resume_from), buffer_directory=buffer_dir)
-        learner.load_state(LearnerState(
+class _Run:
+    """One training run's state and its steps: resume, offline updates, rollouts, checkpoints."""
+
+    def __init__(self, resolved: dict[str, Any], run_dir: Path, settings: TrainConfig, seed: int,
+                 workers: int, address: str, stop: StopRequest) -> None:
+        import torch
+
+        self.resolved, self.run_dir, self.settings, self.seed = resolved, run_dir, settings, seed
+        self.workers, self.address, self.stop = workers, address, stop
+        self.policy_node = dict(resolved["policy"])
+        threads = learner_threads(settings.learner_threads, workers, address)
+        if threads:
+            torch.set_num_threads(threads)
+        self.learner = _learner(settings, self.policy_node)
+        self.sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, resolved["task"])
+        self.buffer_dir = run_dir / "buffer" if settings.buffer_on_disk else None
+        self.buffer = ReplayBuffer(settings.buffer_capacity, directory=self.buffer_dir)
+        self.holdout = ReplayBuffer(settings.holdout_capacity)
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 0x7B]))
+        self.progress = Progress()
+        self.pushed: dict[str, Any] = {}  # the weights the workers ran with at the resume point
+        self.last: dict[str, float] = {}  # the latest update's losses, logged with every episode
+        self.checked: dict[str, float] = {}  # the latest held-out check, logged with every episode
+        self.warned: list[str] = []  # heads already reported as unlearned
+        node = self.policy_node
+        self.schedule = EpsilonSchedule(start=float(node.get("epsilon_start", 1.0)),
+                                        half_life_steps=float(node.get("epsilon_half_life_steps", 5000)),
+                                        floor=float(node.get("epsilon_floor", 0.0)))
+        self.max_steps = int(resolved.get("max_steps", 10))
+        self.weights: Mapping[str, Any] = {}
+        self.next_index, self.in_flight_steps = 0, 0
+        self.written_at: int | None = None  # episodes done at the last full checkpoint of this run
+        if settings.resume_from:
+            self._resume(settings.resume_from)
+        self.split = _Split(settings, seed, self.buffer, self.holdout)
+
+    def _resume(self, source: str) -> None:
+        """Continue from a saved full checkpoint: learner, buffers, generators, counters."""
+        import torch
+
+        from garmentfw.learning.checkpoint import load_checkpoint
+
+        saved = load_checkpoint(latest_checkpoint(source), buffer_directory=self.buffer_dir)
+        self.learner.load_state(LearnerState(
             weights={k: v for k, v in saved.learner.weights.items() if not k.startswith(PUSHED)},
             optimizer=saved.learner.optimizer))
-        buffer = saved.buffer or buffer
-        holdout = saved.holdout or holdout
-        rng = saved.numpy_rng()
+        self.buffer = saved.buffer or self.buffer
+        self.holdout = saved.holdout or self.holdout
+        self.rng = saved.numpy_rng()
         if saved.torch_rng_state is not None:
             torch.set_rng_state(saved.torch_rng_state)
-        progress = Progress(**saved.config["progress"])
-        last = dict(saved.config.get("losses", {}))  # logged until the resumed run's first update
-        checked = dict(saved.config.get("holdout", {}))
-        warned = list(saved.config.get("warned_heads", []))
-        pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
-                  if k.startswith(PUSHED)}
-    split = _Split(settings, seed, buffer, holdout)
+        self.progress = Progress(**saved.config["progress"])
+        self.last = dict(saved.config.get("losses", {}))  # logged until the first update here
+        self.checked = dict(saved.config.get("holdout", {}))
+        self.warned = list(saved.config.get("warned_heads", []))
+        self.pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
+                       if k.startswith(PUSHED)}
 
-    def check() -> None:
+    def check(self) -> None:
         """The held-out check of every head; warns once per head that learned nothing."""
-        if not isinstance(learner, CheckedLearner):
+        if not isinstance(self.learner, CheckedLearner):
             return
-        checks = check_heads(learner, holdout, buffer, settings.holdout_eval_size)
-        checked.clear()
-        checked.update(log_row(checks))
-        if progress.updates < settings.holdout_warmup_updates:
+        checks = check_heads(self.learner, self.holdout, self.buffer, self.settings.holdout_eval_size)
+        self.checked.clear()
+        self.checked.update(log_row(checks))
+        if self.progress.updates < self.settings.holdout_warmup_updates:
             return
         flagged = unlearned_heads(checks)
         for result in checks:
-            if result.head in flagged and result.head not in warned:
-                warned.append(result.head)
-                tqdm.write(warning_text(result, progress.updates), file=sys.stderr)
+            if result.head in flagged and result.head not in self.warned:
+                self.warned.append(result.head)
+                tqdm.write(warning_text(result, self.progress.updates), file=sys.stderr)
 
-    offline = ({} if settings.resume_from else
-               _load_data(settings, learner, buffer, rng, progress,
-                          build(ComponentKind.REWARD, resolved["reward"]), split))
-    if offline:
-        check()
-        offline.update(checked)
-    schedule = EpsilonSchedule(start=float(policy_node.get("epsilon_start", 1.0)),
-                               half_life_steps=float(policy_node.get("epsilon_half_life_steps", 5000)),
-                               floor=float(policy_node.get("epsilon_floor", 0.0)))
-    rollouts: LocalRollouts | RayRollouts | None = None
-    if progress.env_steps < settings.env_steps:
-        rollouts = (RayRollouts(rollout_config, run_dir, settings.record_share, workers, address=address)
-                    if workers > 1 else LocalRollouts(rollout_config, run_dir, settings.record_share))
-    max_steps = int(resolved.get("max_steps", 10))
-    log = _Log(run_dir, settings.tensorboard)
-    if offline:
-        log.write({"env_steps": 0, "updates": progress.updates, "phase": "offline",
-                   "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
-                   "holdout_size": len(holdout), **offline})
-    weights = pushed if settings.resume_from and pushed else learner.policy_weights()
-    next_index, in_flight_steps = progress.episodes, 0
-    written_at: int | None = None  # episodes done at the last full checkpoint of this run
-    started, first_step = time.perf_counter(), progress.env_steps
+    def checkpoint(self, name: str, *, full: bool) -> None:
+        """Write ``checkpoints/<name>`` (full: everything a resume needs; else weights only)."""
+        import torch
 
-    def checkpoint(name: str, *, full: bool) -> None:
-        config = {"progress": progress.__dict__, "run": resolved,
-                  "env_steps": progress.env_steps, "losses": last, "holdout": checked,
-                  "warned_heads": warned}
-        state = learner.state()
+        from garmentfw.learning.checkpoint import save_checkpoint
+
+        config = {"progress": self.progress.__dict__, "run": self.resolved,
+                  "env_steps": self.progress.env_steps, "losses": self.last,
+                  "holdout": self.checked, "warned_heads": self.warned}
+        state = self.learner.state()
         if full:  # the weights the workers run with, so a resumed run hands out the same
             state = LearnerState(weights={**state.weights,
-                                          **{PUSHED + k: v for k, v in weights.items()}},
+                                          **{PUSHED + k: v for k, v in self.weights.items()}},
                                  optimizer=state.optimizer)
-        save_checkpoint(run_dir / "checkpoints" / name, state, step=progress.updates,
-                        schedule=schedule, config=config, rng=rng if full else None,
+        save_checkpoint(self.run_dir / "checkpoints" / name, state, step=self.progress.updates,
+                        schedule=self.schedule, config=config, rng=self.rng if full else None,
                         torch_rng=torch.default_generator if full else None,
-                        buffer=buffer if full else None, holdout=holdout if full else None,
-                        overwrite=True)
+                        buffer=self.buffer if full else None,
+                        holdout=self.holdout if full else None, overwrite=True)
+        if full:
+            self.written_at = self.progress.episodes
 
-    def submit() -> None:
-        nonlocal next_index, in_flight_steps
-        assert rollouts is not None
-        job = Job(index=next_index, task=_task(sampler, seed, next_index), seed=seed,
-                  env_steps=progress.env_steps)
-        rollouts.submit(job, weights)
-        next_index += 1
-        in_flight_steps += max_steps
+    def offline(self) -> dict[str, Any]:
+        """Load ``train.data`` (a new run) and make the offline updates still due.
 
-    take()  # the spans of this run only: drop what this process timed before it
-    try:
-        while (rollouts is not None and rollouts.pending() < rollouts.slots
-               and progress.env_steps + in_flight_steps < settings.env_steps):
-            submit()
-        with tqdm(total=settings.env_steps, initial=progress.env_steps, unit="step",
+        Returns the offline log row's fields (empty when there was nothing offline to do).
+        """
+        settings, progress = self.settings, self.progress
+        row: dict[str, Any] = {}
+        if not settings.resume_from:
+            row = _load_data(settings, self.learner, self.buffer,
+                             build(ComponentKind.REWARD, self.resolved["reward"]), self.split)
+        due = (settings.data and progress.env_steps == 0
+               and progress.offline_updates < settings.offline_updates)
+        if due:
+            row.update(_offline_updates(settings, self.learner, self.buffer, self.rng, progress,
+                                        self.stop))
+            self.pushed = {}  # the workers start from the weights after the offline updates
+        if row and self.stop.signal is None:
+            self.check()
+            row.update(self.checked)
+        return row
+
+    def run(self) -> dict[str, Any]:
+        """Offline updates, then the rollouts; checkpoints; returns the final counters."""
+        offline = self.offline()
+        rollouts: LocalRollouts | RayRollouts | None = None
+        log = _Log(self.run_dir, self.settings.tensorboard)
+        try:
+            if self.stop.signal is None and self.progress.env_steps < self.settings.env_steps:
+                config = {**self.resolved, "policy": {**self.policy_node, "explore": True}}
+                rollouts = (RayRollouts(config, self.run_dir, self.settings.record_share,
+                                        self.workers, address=self.address)
+                            if self.workers > 1 else
+                            LocalRollouts(config, self.run_dir, self.settings.record_share))
+                self.stop.install()  # after Ray's init, which sets its own SIGTERM handler
+            if offline and self.stop.signal is None:
+                log.write({"env_steps": 0, "updates": self.progress.updates, "phase": "offline",
+                           "buffer_size": len(self.buffer),
+                           "buffer_mib": self.buffer.memory_bytes() / 2**20,
+                           "holdout_size": len(self.holdout), **offline})
+            self.weights = self.pushed or self.learner.policy_weights()
+            self.next_index = self.progress.episodes
+            try:
+                self._rollouts(rollouts, log)
+            except KeyboardInterrupt:
+                if self.stop.signal is None or self.stop.forced:
+                    raise
+            if self.stop.signal is not None:
+                if self.written_at != self.progress.episodes:
+                    self.checkpoint(LATEST, full=True)
+                raise self._interrupted()
+            if self.written_at != self.progress.episodes:  # not written after the last episode
+                self.checkpoint(LATEST, full=True)
+            self.checkpoint(FINAL, full=False)
+        finally:
+            log.close()
+            if rollouts is not None:
+                rollouts.close()
+        return {"progress": self.progress.__dict__, "losses": self.last, "holdout": self.checked,
+                "unlearned_heads": self.warned,
+                "checkpoint": str(self.run_dir / "checkpoints" / FINAL)}
+
+    def _interrupted(self) -> Interrupted:
+        done = self.progress
+        return Interrupted(
+            f"{self.stop.signal} at {done.env_steps} env steps ({done.episodes} episodes, "
+            f"{done.updates} updates); {self.run_dir / 'checkpoints' / LATEST} holds them: resume "
+            f"with the same garmentfw train command and train.resume_from={self.run_dir} "
+            "hydra.run.dir=NEW_DIR", exit_code=self.stop.exit_code)
+
+    def _submit(self, rollouts: LocalRollouts | RayRollouts) -> None:
+        """Hand out every job the free slots and the step budget allow."""
+        while (rollouts.pending() < rollouts.slots
+               and self.progress.env_steps + self.in_flight_steps < self.settings.env_steps):
+            job = Job(index=self.next_index, task=_task(self.sampler, self.seed, self.next_index),
+                      seed=self.seed, env_steps=self.progress.env_steps)
+            rollouts.submit(job, self.weights)
+            self.next_index += 1
+            self.in_flight_steps += self.max_steps
+
+    def _rollouts(self, rollouts: LocalRollouts | RayRollouts | None, log: _Log) -> None:
+        """Episodes until the step budget is spent (or a stop is requested)."""
+        take()  # the spans of this run only: drop what this process timed before it
+        if rollouts is None:
+            return
+        self._submit(rollouts)
+        started, first_step = time.perf_counter(), self.progress.env_steps
+        with tqdm(total=self.settings.env_steps, initial=self.progress.env_steps, unit="step",
                   desc="train", disable=None) as bar:
-            while rollouts is not None and rollouts.pending():
-                outcome: EpisodeOutcome = rollouts.next()
-                in_flight_steps -= max_steps
-                with span("buffer"):
-                    split.extend(outcome.transitions)
-                progress.env_steps += len(outcome.transitions)
-                progress.episodes += 1
-                losses = []
-                if len(buffer) >= max(settings.warmup_steps, settings.batch_size):
-                    online = progress.updates - progress.offline_updates
-                    due = math.floor(progress.env_steps * settings.updates_per_step) - online
-                    for _ in range(max(0, due)):
-                        with span("update"):
-                            with span("sample"):
-                                sampled = buffer.sample(settings.batch_size, rng)
-                            losses.append(learner.update(sampled))
-                        progress.updates += 1
-                        progress.since_push += 1
-                        if progress.updates % settings.holdout_every_updates == 0:
-                            with span("holdout"):
-                                check()
-                if progress.since_push >= settings.push_every_updates:
-                    with span("push"):
-                        weights, progress.since_push = learner.policy_weights(), 0
-                last = _mean(losses) if losses else last
-                elapsed = time.perf_counter() - started
-                row = {"env_steps": progress.env_steps, "updates": progress.updates,
-                       "episode": outcome.index, "epsilon": schedule.value(progress.env_steps),
-                       "coverage_initial": outcome.initial.get("coverage", math.nan),
-                       "coverage_final": outcome.final.get("coverage", math.nan),
-                       "delta_r_cik": float(sum(t.reward_terms.get("delta_r_cik", 0.0)
-                                                for t in outcome.transitions)),
-                       "buffer_size": len(buffer), "buffer_mib": buffer.memory_bytes() / 2**20,
-                       "restarts": outcome.restarts, "error": outcome.error, "worker": outcome.worker,
-                       "episode_wall_s": outcome.wall_time_s, "wall_s": elapsed,
-                       "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9),
-                       "holdout_size": len(holdout), **last, **checked,
-                       **{f"map_spread_{k}": v for k, v in outcome.map_spread.items()}}
-                # the episode's parts on its worker and the driver's since the last row (seconds)
-                timings = merge(take(), dict(outcome.timings))
-                row.update({SPAN_PREFIX + name: value for name, value in sorted(timings.items())})
+            while rollouts.pending():
+                with self.stop.interruptible():
+                    outcome: EpisodeOutcome = rollouts.next()
+                self.in_flight_steps -= self.max_steps
+                row = self._episode(outcome, started, first_step)
                 with span("log"):
                     log.write(row)
                 bar.update(len(outcome.transitions))
-                bar.set_postfix(updates=progress.updates, loss=f"{last.get('loss', math.nan):.4f}",
+                bar.set_postfix(updates=self.progress.updates,
+                                loss=f"{self.last.get('loss', math.nan):.4f}",
                                 eps=f"{row['epsilon']:.2f}", steps_s=f"{row['steps_per_s']:.2f}",
                                 refresh=False)
-                if progress.episodes % settings.checkpoint_every_episodes == 0:
+                if self.progress.episodes % self.settings.checkpoint_every_episodes == 0:
                     with span("checkpoint"):
-                        checkpoint(LATEST, full=True)
-                    written_at = progress.episodes
-                while (rollouts.pending() < rollouts.slots
-                       and progress.env_steps + in_flight_steps < settings.env_steps):
-                    submit()
-        if written_at != progress.episodes:  # not written after the last episode already
-            checkpoint(LATEST, full=True)
-        checkpoint(FINAL, full=False)
-    finally:
-        log.close()
-        if rollouts is not None:
-            rollouts.close()
-    return {"progress": progress.__dict__, "losses": last, "holdout": checked,
-            "unlearned_heads": warned, "checkpoint": str(run_dir / "checkpoints" / FINAL)}
+                        self.checkpoint(LATEST, full=True)
+                if self.stop.signal is not None:
+                    return
+                self._submit(rollouts)
+
+    def _episode(self, outcome: EpisodeOutcome, started: float, first_step: int) -> dict[str, Any]:
+        """Add a finished episode, make the updates it makes due, push; returns its log row."""
+        settings, progress = self.settings, self.progress
+        with span("buffer"):
+            self.split.extend(outcome.transitions)
+        progress.env_steps += len(outcome.transitions)
+        progress.episodes += 1
+        losses = []
+        if len(self.buffer) >= max(settings.warmup_steps, settings.batch_size):
+            online = progress.updates - progress.offline_updates
+            due = math.floor(progress.env_steps * settings.updates_per_step) - online
+            for _ in range(max(0, due)):
+                with span("update"):
+                    with span("sample"):
+                        sampled = self.buffer.sample(settings.batch_size, self.rng)
+                    losses.append(self.learner.update(sampled))
+                progress.updates += 1
+                progress.since_push += 1
+                if progress.updates % settings.holdout_every_updates == 0:
+                    with span("holdout"):
+                        self.check()
+        if progress.since_push >= settings.push_every_updates:
+            with span("push"):
+                self.weights, progress.since_push = self.learner.policy_weights(), 0
+        self.last = _mean(losses) if losses else self.last
+        elapsed = time.perf_counter() - started
+        row = {"env_steps": progress.env_steps, "updates": progress.updates,
+               "episode": outcome.index, "epsilon": self.schedule.value(progress.env_steps),
+               "coverage_initial": outcome.initial.get("coverage", math.nan),
+               "coverage_final": outcome.final.get("coverage", math.nan),
+               "delta_r_cik": float(sum(t.reward_terms.get("delta_r_cik", 0.0)
+                                        for t in outcome.transitions)),
+               "buffer_size": len(self.buffer), "buffer_mib": self.buffer.memory_bytes() / 2**20,
+               "restarts": outcome.restarts, "error": outcome.error, "worker": outcome.worker,
+               "episode_wall_s": outcome.wall_time_s, "wall_s": elapsed,
+               "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9),
+               "holdout_size": len(self.holdout), **self.last, **self.checked,
+               **{f"map_spread_{k}": v for k, v in outcome.map_spread.items()}}
+        # the episode's parts on its worker and the driver's since the last row (seconds)
+        timings = merge(take(), dict(outcome.timings))
+        row.update({SPAN_PREFIX + name: value for name, value in sorted(timings.items())})
+        return row

@@ -1,18 +1,23 @@
 """The run directory: created and checked before anything runs, its status in ``run.json``.
 
-``run.json`` holds the run's provenance plus ``status``: ``running`` while it runs, then
-``finished`` (``metrics.json`` is complete) or ``failed`` (with ``error``, the one-line
-message), so a failed run never looks like a finished one.
+``run.json`` holds the run's provenance, the ``process`` that runs it (``pid``, ``host``,
+``started``: its start in clock ticks since boot, Linux only) and ``status``: ``running`` while it
+runs, then ``finished`` (``metrics.json`` is complete), ``interrupted`` (SIGINT or SIGTERM;
+``error`` says how to go on) or ``failed`` (with ``error``, the one-line message), so a failed
+run never looks like a finished one. A run whose process is gone without a word (killed, the
+machine went down) still says ``running``; :func:`run_state` tells it apart.
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
+import os
+import socket
 from pathlib import Path
 from typing import Any
 
-from garmentfw.errors import ConfigError
+from garmentfw.errors import ConfigError, Interrupted
 from garmentfw.validation import check_output_dir
 
 __all__ = [
@@ -21,7 +26,9 @@ __all__ = [
     "mark_failed",
     "mark_finished",
     "prepare_run_dir",
+    "process_start",
     "read_status",
+    "this_process",
     "write_status",
 ]
 
@@ -67,9 +74,29 @@ def _check_subfolders(path: Path, hint: str) -> None:
             raise ConfigError(f"{path / name} exists and is not a folder; move it away or {hint}")
 
 
+def process_start(pid: int) -> int | None:
+    """When process ``pid`` started, in clock ticks since boot (Linux ``/proc``), or None.
+
+    Tells a process from a later one that was given the same pid.
+    """
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return int(fields[19])  # field 22 of stat(5), counted after the command name
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def this_process() -> dict[str, Any]:
+    """``pid``, ``host`` and ``started`` (:func:`process_start`; None off Linux) of this process."""
+    return {"pid": os.getpid(), "host": socket.gethostname(), "started": process_start(os.getpid())}
+
+
 def write_status(run_dir: Path, provenance: dict[str, Any], status: str, **extra: Any) -> None:
-    """Write ``run.json``: ``provenance`` plus ``status`` (running, finished, failed)."""
-    record = {**provenance, "status": status, **extra}
+    """Write ``run.json``: ``provenance``, this ``process`` and the ``status``.
+
+    The status is ``running``, ``finished``, ``interrupted`` or ``failed``.
+    """
+    record = {**provenance, "process": this_process(), "status": status, **extra}
     tmp = run_dir / "run.json.tmp"
     tmp.write_text(json.dumps(record, indent=2))
     tmp.replace(run_dir / "run.json")
@@ -90,12 +117,18 @@ def mark_finished(run_dir: Path, provenance: dict[str, Any]) -> None:
 
 
 def mark_failed(run_dir: Path, provenance: dict[str, Any], error: BaseException) -> None:
-    """Record that the run failed, with the error's first line; recorded episodes stay.
+    """Record that the run failed or was interrupted, with the error's first line.
+
+    Recorded episodes stay.
 
     Best effort: when ``run.json`` cannot be written (the folder went away or read-only), the
     original error is what the caller reports, so this one is dropped.
     """
-    message = (str(error).splitlines() or [type(error).__name__])[0]
-    reason = "interrupted" if isinstance(error, KeyboardInterrupt) else message
+    message = (str(error).splitlines() or [""])[0]
+    if isinstance(error, KeyboardInterrupt):
+        reason, status = f"interrupted ({message or 'SIGINT'})", "interrupted"
+    else:
+        reason = message or type(error).__name__
+        status = "interrupted" if isinstance(error, Interrupted) else "failed"
     with contextlib.suppress(OSError):
-        write_status(run_dir, provenance, "failed", error=reason)
+        write_status(run_dir, provenance, status, error=reason)

@@ -1,6 +1,7 @@
-"""Faults a long run meets: a worker killed during an evaluation."""
+"""Faults a long run meets: a worker killed during an evaluation, a run whose process is gone."""
 
 import json
+import os
 import sys
 
 from omegaconf import OmegaConf
@@ -97,3 +98,37 @@ def test_a_worker_that_dies_on_every_try_ends_the_run_in_one_line(tmp_path):
     message = str(error.value)
     assert "\n" not in message and "killed its worker 4 times" in message
     assert "num_workers=1" in message
+
+
+def test_a_run_whose_process_is_gone_reads_interrupted_with_its_last_complete_episode(tmp_path,
+                                                                                       capsys):
+    import signal
+    import subprocess
+
+    run_dir = tmp_path / "run"
+    assert main(["run", *FAKE, "recorder=mcap", f"hydra.run.dir={run_dir}"]) == 0
+    episodes = sorted((run_dir / "episodes").glob("*.mcap"))
+    assert len(episodes) == 5
+    cut = episodes[-1].read_bytes()
+    episodes[-1].write_bytes(cut[: len(cut) // 2])  # the episode in flight when it was killed
+    child = subprocess.Popen([sys.executable, "-c", (
+        "import json, sys, time; from pathlib import Path; "
+        "from garmentfw.rollout.rundir import write_status; "
+        "write_status(Path(sys.argv[1]), {'seed': 0}, 'running'); print('ok', flush=True); "
+        "time.sleep(120)"), str(run_dir)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout is not None and child.stdout.readline().strip() == "ok"
+        capsys.readouterr()
+        assert main(["inspect", str(run_dir)]) == 0
+        alive = capsys.readouterr().out.splitlines()
+        assert alive[0] == f"{run_dir}: running (process {child.pid} on {os.uname().nodename})"
+    finally:
+        os.kill(child.pid, signal.SIGKILL)
+        child.wait(timeout=30)
+    assert json.loads((run_dir / "run.json").read_text())["status"] == "running"
+    assert main(["inspect", str(run_dir)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == (f"{run_dir}: interrupted (its process {child.pid} on "
+                        f"{os.uname().nodename} is gone)")
+    assert lines[1] == "run.json says: running"
+    assert lines[2] == f"complete episodes: 4, the last {episodes[-2].name}"
