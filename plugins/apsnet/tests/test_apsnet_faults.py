@@ -70,9 +70,10 @@ def test_a_stopped_run_saves_a_checkpoint_and_resumes_exactly(tmp_path, stop, co
 
 
 def test_a_stop_during_the_offline_updates_resumes_them(tmp_path, monkeypatch):
+    from garmentfw_apsnet.learner import APSNetLearner
+
     from garmentfw.errors import Interrupted
     from garmentfw.rollout.runner import run_recipe
-    from garmentfw_apsnet.learner import APSNetLearner
 
     recorded = tmp_path / "scripted"
     run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=scripted", "episodes=3",
