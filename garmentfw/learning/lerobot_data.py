@@ -95,12 +95,61 @@ def _features(root: Path) -> dict[str, Any]:
     return features
 
 
+_AGAIN = "copy it again whole, or export it again with `garmentfw export lerobot`"
+
+
+def _check_files(root: Path) -> None:
+    """Every file the dataset's metadata names is there (lerobot would go to the Hub for it).
+
+    Raises:
+        ConfigError: In one line, naming the first missing or unreadable file.
+
+    """
+    import pyarrow.parquet as pq
+
+    info = json.loads((root / "meta" / "info.json").read_text())
+    tasks, episodes = root / "meta" / "tasks.parquet", sorted((root / "meta" / "episodes").rglob("*.parquet"))
+    for path in (tasks, *([] if episodes else [root / "meta" / "episodes" / "chunk-000" / "file-000.parquet"])):
+        if not path.is_file():
+            raise ConfigError(f"the LeRobot dataset {root} lacks {path.relative_to(root)}; {_AGAIN}")
+    keys = {"data": info.get("data_path")}
+    keys.update({f"videos/{name}": info.get("video_path") for name, feature in info["features"].items()
+                 if feature.get("dtype") == "video"})
+    for part in episodes:
+        try:
+            table = pq.read_table(part).to_pydict()
+        except (OSError, ValueError) as error:
+            raise ConfigError(f"the LeRobot dataset {root} has an unreadable "
+                              f"{part.relative_to(root)} ({error}); {_AGAIN}") from None
+        for prefix, template in keys.items():
+            if not template or f"{prefix}/chunk_index" not in table:
+                continue
+            video_key = prefix.removeprefix("videos/")
+            for chunk, file in zip(table[f"{prefix}/chunk_index"], table[f"{prefix}/file_index"],
+                                   strict=True):
+                path = root / template.format(chunk_index=chunk, file_index=file, video_key=video_key)
+                if not path.is_file():
+                    raise ConfigError(f"the LeRobot dataset {root} lacks "
+                                      f"{path.relative_to(root)}, which its episodes name; {_AGAIN}")
+
+
 def _open(root: Path) -> Any:
-    """The dataset opened with lerobot's ``LeRobotDataset``: offline, depth in metres."""
+    """The dataset opened with lerobot's ``LeRobotDataset``: offline, depth in metres.
+
+    Raises:
+        ConfigError: In one line, when a file is missing or lerobot cannot read the dataset.
+
+    """
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
+    _check_files(root)
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    return LeRobotDataset(_REPO_ID, root=root, depth_output_unit="m", video_backend="pyav")
+    try:
+        return LeRobotDataset(_REPO_ID, root=root, depth_output_unit="m", video_backend="pyav")
+    except Exception as error:  # lerobot, datasets and pyarrow raise many kinds
+        first = (str(error).strip().splitlines() or [type(error).__name__])[0]
+        raise ConfigError(f"the LeRobot dataset {root} cannot be read ({type(error).__name__}: "
+                          f"{first[:200]}); {_AGAIN}") from None
 
 
 def _columns(dataset: Any) -> dict[str, np.ndarray]:

@@ -158,3 +158,62 @@ def test_an_old_export_and_no_transform_set_are_refused(run, tmp_path):
     small = transform_set("apsnet", image_size=(64, 64))
     with pytest.raises(ConfigError, match=r"image_size=\(128, 128\)"):
         lerobot_transitions(sparse, small, max_error_px=1.0)
+
+
+def _same_transitions(got, want):
+    assert len(got) <= len(want)
+    for a, b in zip(got, want, strict=False):
+        assert (a.episode_id, a.step_index, a.kind, a.transform_index, a.pixel) == (
+            b.episode_id, b.step_index, b.kind, b.transform_index, b.pixel)
+        assert a.reward == b.reward and np.array_equal(a.rgb, b.rgb)
+
+
+def test_an_mcap_cut_at_100_offsets_trains_on_its_complete_steps_or_is_refused(run, tmp_path):
+    from garmentfw.learning import load_offline
+
+    mcap, _, _ = run
+    source = sorted((mcap / "episodes").glob("*.mcap"))[0]
+    whole = source.read_bytes()
+    want = load_offline([source], TRANSFORMS, max_error_px=1.0).transitions
+    offsets = np.random.default_rng(3).integers(0, len(whole), 100)
+    kept, refused = [], 0
+    for offset in offsets:
+        cut = tmp_path / f"cut-{offset}.mcap"
+        cut.write_bytes(whole[:offset])
+        try:
+            got = load_offline([cut], TRANSFORMS, max_error_px=1.0).transitions
+        except ConfigError as error:
+            assert "\n" not in str(error) and str(cut) in str(error), error
+            refused += 1
+        else:
+            _same_transitions(got, want)  # a prefix of the whole file's, every step complete
+            kept.append(len(got))
+        cut.unlink()
+    assert refused + len(kept) == 100 and kept and min(kept) < len(want)
+
+
+def test_a_lerobot_dataset_missing_a_file_is_refused_in_one_line(run, tmp_path):
+    import shutil
+
+    from garmentfw.learning import load_offline
+
+    _, sparse, _ = run
+    want = load_offline([sparse], TRANSFORMS, max_error_px=1.0).transitions
+    files = sorted(p.relative_to(sparse) for p in sparse.rglob("*") if p.is_file())
+    assert len(files) >= 4
+    refused = set()
+    for missing in files:
+        copy = tmp_path / "copy"
+        shutil.copytree(sparse, copy)
+        (copy / missing).unlink()
+        try:
+            got = load_offline([copy], TRANSFORMS, max_error_px=1.0).transitions
+        except ConfigError as error:
+            assert "\n" not in str(error), (missing, error)
+            refused.add(str(missing))
+        else:  # a file the transitions do not need (the card, the statistics)
+            assert len(got) == len(want), missing
+            _same_transitions(got, want)
+        shutil.rmtree(copy)
+    assert {"meta/info.json", "meta/tasks.parquet", "meta/episodes/chunk-000/file-000.parquet",
+            "data/chunk-000/file-000.parquet"} <= refused
