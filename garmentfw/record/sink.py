@@ -7,11 +7,14 @@ a valid file. ``log_time`` is the simulated time in integer nanoseconds, never d
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import errno
 import json
 import os
 import re
-from collections.abc import Mapping
+import shutil
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
@@ -43,7 +46,7 @@ from garmentfw.types import (
     crumple_to_mapping,
 )
 
-__all__ = ["McapSink", "episode_filename", "task_to_json"]
+__all__ = ["McapSink", "episode_filename", "task_to_json", "write_error"]
 
 # topic -> schema name; protobuf schemas carry their FileDescriptorSet, JSON ones a JSON schema
 _CHANNELS = {
@@ -91,6 +94,32 @@ def task_to_json(task: TaskSpec) -> str:
     return msg.dumps(fields).decode()
 
 
+_FULL = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG)
+"""Errors of a full disk, a full quota and a file-size limit."""
+
+
+def write_error(path: Path | None, error: OSError) -> str:
+    """One line for a failed write of the episode file ``path``: what, where, how much space.
+
+    A full disk names the free space there and the size of the largest episode already in the
+    folder (what each episode still to run needs).
+    """
+    where = path if path is not None else Path(".")
+    if error.errno not in _FULL:
+        return f"cannot write {where}: {error.strerror or error}"
+    folder = where.parent
+    try:
+        free = shutil.disk_usage(folder).free
+        sizes = [p.stat().st_size for p in folder.glob("*.mcap")]
+    except OSError:
+        free, sizes = 0, []
+    episode = max(sizes, default=0)
+    return (f"cannot write {where}: {error.strerror} ({free / 2**20:.2f} MiB free there; an "
+            f"episode takes about {episode / 2**20:.2f} MiB): free that much per episode still to "
+            "record, or write the run elsewhere with hydra.run.dir=<folder>; the episodes before "
+            "it are complete")
+
+
 class McapSink:
     """Implements :class:`garmentfw.core.EpisodeSink` with one MCAP file per episode."""
 
@@ -102,6 +131,7 @@ class McapSink:
         self._writer: Writer | None = None
         self._stream: IO[bytes] | None = None
         self._path: Path | None = None
+        self._failed = False
         self._channels: dict[str, int] = {}
         self._frames: list[Frame] = []
         self._last_after: Observation | None = None
@@ -124,10 +154,17 @@ class McapSink:
         self._triangles = None
         self._static, self._statics = (), -1
         self._path = directory / episode_filename(meta.episode_id)
+        self._failed = False
         try:
-            self._stream = open(self._path, "wb")  # noqa: SIM115 - closed in close()
-        except OSError as error:
-            raise RecordingError(f"cannot create {self._path}: {error.strerror}") from error
+            with self._writing():
+                self._open_writer(meta)
+        except RecordingError:
+            self.close()  # the caller has no episode to close: what was begun goes
+            raise
+
+    def _open_writer(self, meta: EpisodeMeta) -> None:
+        assert self._path is not None
+        self._stream = open(self._path, "wb")  # noqa: SIM115 - closed in close()
         # data CRCs cover what chunk CRCs do not (header, metadata, message indexes)
         writer = Writer(self._stream, chunk_size=self.config.chunk_size_bytes,
                         compression=_COMPRESSION[self.config.compression], enable_data_crcs=True)
@@ -169,6 +206,11 @@ class McapSink:
         """
         if self._writer is None:
             raise RecordingError("McapSink.write() before open(); open an episode first")
+        with self._writing():
+            self._write(step)
+
+    def _write(self, step: StepRecord) -> None:
+        assert self._writer is not None
         if step.before is not self._last_after:
             before = self._observation(step.before, step.index)
         else:
@@ -198,16 +240,40 @@ class McapSink:
             os.fsync(self._stream.fileno())
 
     def close(self) -> Path | None:
-        """Write the summary and indexes; returns the file (None if no episode was open)."""
+        """Write the summary and indexes; returns the file (None if no episode was open).
+
+        After a failed write (a full disk) the file is only closed: its complete steps stay
+        readable (``garmentfw inspect --recover``), and None is returned.
+        """
+        if self._failed:
+            with contextlib.suppress(OSError):
+                if self._stream is not None:
+                    self._stream.close()
+            with contextlib.suppress(OSError):
+                if self._path is not None and self._path.stat().st_size == 0:
+                    self._path.unlink()  # not one byte was written: nothing to keep
+            self._writer, self._stream, self._failed = None, None, False
+            return None
         if self._writer is None:
             return None
         try:
-            self._writer.finish()
+            with self._writing():
+                self._writer.finish()
         finally:
             if self._stream is not None:
-                self._stream.close()
+                with contextlib.suppress(OSError):
+                    self._stream.close()
             self._writer, self._stream = None, None
         return self._path
+
+    @contextlib.contextmanager
+    def _writing(self) -> Iterator[None]:
+        """Turn a failed write into one line that names the file and the space it needs."""
+        try:
+            yield
+        except OSError as error:
+            self._failed = True
+            raise RecordingError(write_error(self._path, error)) from None
 
     # ---- messages ----------------------------------------------------------------------
 

@@ -11,6 +11,7 @@ machine went down) still says ``running``; :func:`run_state` tells it apart.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import socket
@@ -94,12 +95,23 @@ def this_process() -> dict[str, Any]:
 def write_status(run_dir: Path, provenance: dict[str, Any], status: str, **extra: Any) -> None:
     """Write ``run.json``: ``provenance``, this ``process`` and the ``status``.
 
-    The status is ``running``, ``finished``, ``interrupted`` or ``failed``.
+    The status is ``running``, ``finished``, ``interrupted`` or ``failed``. Written to a new
+    file that then replaces the old; on a full disk the old file is rewritten in place.
     """
     record = {**provenance, "process": this_process(), "status": status, **extra}
+    text = json.dumps(record, indent=2)
     tmp = run_dir / "run.json.tmp"
-    tmp.write_text(json.dumps(record, indent=2))
-    tmp.replace(run_dir / "run.json")
+    try:
+        tmp.write_text(text)
+        tmp.replace(run_dir / "run.json")
+    except OSError as error:
+        tmp.unlink(missing_ok=True)
+        if error.errno not in (errno.ENOSPC, errno.EDQUOT) or not (run_dir / "run.json").is_file():
+            raise
+        # a full disk has no block for a new file: rewrite the old one in the blocks it holds
+        with (run_dir / "run.json").open("r+") as stream:
+            stream.write(text)
+            stream.truncate()
 
 
 def read_status(run_dir: Path) -> str | None:

@@ -1,5 +1,7 @@
 """Faults a long run meets: a worker killed during an evaluation, a run whose process is gone."""
 
+import contextlib
+import errno
 import json
 import os
 import sys
@@ -132,3 +134,62 @@ def test_a_run_whose_process_is_gone_reads_interrupted_with_its_last_complete_ep
                         f"{os.uname().nodename} is gone)")
     assert lines[1] == "run.json says: running"
     assert lines[2] == f"complete episodes: 4, the last {episodes[-2].name}"
+
+
+class _Budget:
+    """A file whose writes fail with ENOSPC once the files of its disk hold ``left[0]`` bytes."""
+
+    def __init__(self, stream, left):
+        self._stream, self._left = stream, left
+
+    def write(self, data):
+        if len(data) > self._left[0]:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        self._left[0] -= len(data)
+        return self._stream.write(data)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def _small_disk(tmp_path, monkeypatch, size_bytes):
+    """A folder on a filesystem of ``size_bytes`` (a tmpfs where this may mount one, else the
+    episode files' writes fail once they hold that much in all)."""
+    import subprocess
+
+    mount = tmp_path / "small"
+    mount.mkdir()
+    made = os.environ.get("GARMENTFW_TEST_NO_MOUNT") is None and subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size_bytes}", "tmpfs", str(mount)],
+                          capture_output=True).returncode == 0
+    if not made:
+        import garmentfw.record.sink as sink
+
+        left = [size_bytes]
+        monkeypatch.setattr(sink, "open", lambda path, mode: _Budget(open(path, mode), left),  # noqa: SIM115
+                            raising=False)
+    try:
+        yield mount
+    finally:
+        if made:
+            subprocess.run(["umount", "-l", str(mount)], check=True)  # lazy: hydra keeps run.log open
+
+
+def test_a_full_disk_while_recording_is_one_line_and_keeps_the_episodes_before(tmp_path, capsys,
+                                                                                monkeypatch):
+    from garmentfw.record import read_episode
+
+    with _small_disk(tmp_path, monkeypatch, 200 * 1024) as disk:
+        run_dir = disk / "run"
+        code = main(["run", *FAKE, "recorder=mcap", f"hydra.run.dir={run_dir}"])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 2 and len(err) == 1, err
+        episodes = sorted((run_dir / "episodes").glob("*.mcap"))
+        assert 2 <= len(episodes) < 5 and all(p.stat().st_size for p in episodes)
+        assert err[0].startswith(f"garmentfw: error: cannot write {run_dir / 'episodes'}")
+        assert "MiB free there; an episode takes about 0.06 MiB" in err[0]
+        for path in episodes[:-1]:  # all but the one being written when the disk filled
+            assert len(read_episode(path).steps) == 2  # whole and readable
+        run = json.loads((run_dir / "run.json").read_text())
+        assert run["status"] == "failed" and run["error"] == err[0].removeprefix("garmentfw: error: ")
+        assert not (run_dir / "run.json.tmp").exists() and not (run_dir / "metrics.json").exists()
