@@ -24,7 +24,7 @@ def garmentfw_register_simulators() -> dict[str, ComponentFactory]:
 
 @hookimpl
 def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench sim``, ``bench unfold`` and ``bench cloth`` (the ``bench`` package)."""
+    """``garmentfw bench sim``, ``unfold``, ``cloth`` and ``soak`` (the ``bench`` package)."""
     return {
         "sim": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.sim:main",
@@ -37,5 +37,9 @@ def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
         "cloth": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.cloth:main",
             summary="cloth substeps/s vs Newton XPBD (CPU, self-collision); --fidelity vs VBD",
+        ),
+        "soak": ComponentFactory(
+            target="garmentfw_sapien_cloth.bench.soak:main",
+            summary="N random valid primitives over every garment category: divergences named",
         ),
     }
