@@ -31,6 +31,7 @@ QUICK = [  # run in this order, exactly as written (later ones read what earlier
     ".venv/bin/garmentfw run sim=fake sim.spacing_m=0.02 seed=3",
     ".venv/bin/garmentfw run sim=fake hydra.run.dir=runs/quick",
     ".venv/bin/garmentfw inspect runs/quick/episodes/episode_0000.mcap",
+    ".venv/bin/garmentfw inspect runs/quick",
     ".venv/bin/garmentfw export lerobot runs/quick out/ --repo-id me/unfold",
     ".venv/bin/garmentfw garments show --out garments.png",
     ".venv/bin/garmentfw spatial show --out spatial.png",

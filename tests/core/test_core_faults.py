@@ -193,3 +193,31 @@ def test_a_full_disk_while_recording_is_one_line_and_keeps_the_episodes_before(t
         run = json.loads((run_dir / "run.json").read_text())
         assert run["status"] == "failed" and run["error"] == err[0].removeprefix("garmentfw: error: ")
         assert not (run_dir / "run.json.tmp").exists() and not (run_dir / "metrics.json").exists()
+
+
+def test_sigterm_during_an_evaluation_marks_the_run_interrupted_and_keeps_its_episodes(tmp_path):
+    import signal
+    import subprocess
+    import time
+
+    from garmentfw.record import read_episode
+
+    run_dir = tmp_path / "run"
+    args = [a for a in FAKE if not a.startswith(("task.count", "max_steps"))]
+    child = subprocess.Popen(
+        [sys.executable, "-c", "import sys; from garmentfw.cli.main import main; "
+         "sys.exit(main(sys.argv[1:]))", "run", *args, "task.count=400", "max_steps=3",
+         "recorder=mcap", f"hydra.run.dir={run_dir}"], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while len(list((run_dir / "episodes").glob("*.mcap"))) < 3:
+        assert child.poll() is None and time.monotonic() < deadline
+        time.sleep(0.05)
+    child.send_signal(signal.SIGTERM)
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == 143 and err.strip().splitlines()[-1] == "garmentfw: interrupted (SIGTERM)"
+    run = json.loads((run_dir / "run.json").read_text())
+    assert run["status"] == "interrupted" and run["error"] == "interrupted (SIGTERM)"
+    episodes = sorted((run_dir / "episodes").glob("*.mcap"))
+    for path in episodes[:-1]:  # the last may be the one in flight
+        assert len(read_episode(path).steps) == 3
+    assert not (run_dir / "metrics.json").exists()
