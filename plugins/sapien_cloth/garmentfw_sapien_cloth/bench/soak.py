@@ -69,6 +69,7 @@ def _episode_setup(settings: Settings, index: int) -> tuple[Any, int]:
 
 def run_one(sim: Any, settings: Settings, index: int) -> EpisodeLine:
     """Episode ``index`` of the soak on ``sim`` (deterministic: the same line every time)."""
+    from garmentfw.core import Primitive
     from garmentfw.errors import GarmentfwError
     from garmentfw.policies import RandomPolicy
     from garmentfw.primitives import Fling, PickPlace
@@ -78,7 +79,8 @@ def run_one(sim: Any, settings: Settings, index: int) -> EpisodeLine:
     task, policy_seed = _episode_setup(settings, index)
     started = time.perf_counter()
     meta = EpisodeMeta(episode_id=f"soak_{index:05d}", task=task, seed=policy_seed)
-    primitives = {PrimitiveKind.FLING: Fling(), PrimitiveKind.PICK_PLACE: PickPlace()}
+    primitives: dict[PrimitiveKind, Primitive] = {PrimitiveKind.FLING: Fling(),
+                                                  PrimitiveKind.PICK_PLACE: PickPlace()}
     try:
         result = run_episode(sim=sim, policy=RandomPolicy(), primitives=primitives, meta=meta,
                              metrics=[], reward=None, sink=None, max_steps=settings.steps,
