@@ -9,7 +9,13 @@ against the mean predictor's (:mod:`garmentfw.learning.heldout`); every
 ``checkpoint_every_episodes`` episodes (and at
 the end) ``checkpoints/latest`` is rewritten with the learner, the buffer, the sampling
 generator and the counters. The end also writes ``checkpoints/final`` (weights and config only:
-what a policy loads, ``policy.checkpoint=<run_dir>/checkpoints/final``).
+what a policy loads, ``policy.checkpoint=<run_dir>/checkpoints/final``). A checkpoint's
+config holds the resolved config of the run that began the training (``run``: its
+``train.data`` and settings, whichever run wrote the checkpoint) and every resume since
+(``resumes``: the checkpoint it continued, its run directory, its first environment step).
+SIGINT or SIGTERM stops a run cleanly (:class:`garmentfw.rollout.signals.StopRequest`): the
+episode in hand is finished, ``checkpoints/latest`` written and
+:class:`garmentfw.errors.Interrupted` raised with the resume command.
 
 With one worker (``num_workers=1``) the episodes run here in order and a run is reproducible:
 resuming from a checkpoint (``train.resume_from``) continues with the same next episodes,
@@ -269,6 +275,8 @@ class _Run:
         self.weights: Mapping[str, Any] = {}
         self.next_index, self.in_flight_steps = 0, 0
         self.written_at: int | None = None  # episodes done at the last full checkpoint of this run
+        self.origin: dict[str, Any] = resolved  # the config of the run that began the training
+        self.resumes: list[dict[str, Any]] = []  # where and when it was resumed
         if settings.resume_from:
             self._resume(settings.resume_from)
         self.split = _Split(settings, seed, self.buffer, self.holdout)
@@ -294,6 +302,10 @@ class _Run:
         self.warned = list(saved.config.get("warned_heads", []))
         self.pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
                        if k.startswith(PUSHED)}
+        self.origin = dict(saved.config.get("run") or self.resolved)
+        self.resumes = [*saved.config.get("resumes", []),
+                        {"from": str(source), "run_dir": str(self.run_dir),
+                         "env_steps": self.progress.env_steps}]
 
     def check(self) -> None:
         """The held-out check of every head; warns once per head that learned nothing."""
@@ -316,7 +328,7 @@ class _Run:
 
         from garmentfw.learning.checkpoint import save_checkpoint
 
-        config = {"progress": self.progress.__dict__, "run": self.resolved,
+        config = {"progress": self.progress.__dict__, "run": self.origin, "resumes": self.resumes,
                   "env_steps": self.progress.env_steps, "losses": self.last,
                   "holdout": self.checked, "warned_heads": self.warned}
         state = self.learner.state()
@@ -342,7 +354,8 @@ class _Run:
         if not settings.resume_from:
             row = _load_data(settings, self.learner, self.buffer,
                              build(ComponentKind.REWARD, self.resolved["reward"]), self.split)
-        due = (settings.data and progress.env_steps == 0
+        # before the first episode the buffers hold train.data alone (of this run or the resumed)
+        due = (progress.env_steps == 0 and len(self.buffer) + len(self.holdout) > 0
                and progress.offline_updates < settings.offline_updates)
         if due:
             row.update(_offline_updates(settings, self.learner, self.buffer, self.rng, progress,

@@ -130,7 +130,8 @@ def _info(role: str, kind: ComponentKind, node: Mapping[str, Any], task_category
     policy = run.get("policy") or {}
     train = {**(run.get("train") or {}), "preset": policy.get("preset"),
              "epsilon_half_life_steps": policy.get("epsilon_half_life_steps"),
-             "category": (run.get("task") or {}).get("category")} if run else {}
+             "category": (run.get("task") or {}).get("category"),
+             "resumed_from": [str(r.get("from")) for r in config.get("resumes") or []]} if run else {}
     detector = ({k: config.get(k) for k in ("epochs", "dataset", "preset", "batch_size", "learning_rate")}
                 if "epochs" in config else {})
     return CheckpointInfo(role, name, checkpoint, folder, weights, recorded,
@@ -206,6 +207,8 @@ def recipe_text(info: CheckpointInfo) -> str:
             f"epsilon half-life {float(t.get('epsilon_half_life_steps') or 0):g} steps")
     if t.get("offline_updates"):
         text += f", first {int(t['offline_updates']):,} updates offline on {data or 'recorded runs'}"
-    if t.get("resume_from"):
-        text += f", resumed from {t['resume_from']}"
+    resumed = [str(r) for r in t.get("resumed_from") or []] or (
+        [str(t["resume_from"])] if t.get("resume_from") else [])
+    if resumed:
+        text += f", resumed from {', '.join(resumed)}"
     return text

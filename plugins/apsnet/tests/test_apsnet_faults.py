@@ -111,3 +111,28 @@ def test_a_stop_during_the_offline_updates_resumes_them(tmp_path, monkeypatch):
     b = load_checkpoint(second / "checkpoints" / "final", load_buffer=False)
     for name, tensor in a.learner.weights.items():
         assert torch.equal(tensor, b.learner.weights[name]), name
+
+
+def test_a_resumed_run_keeps_the_original_config_and_data_in_its_checkpoints(tmp_path):
+    from garmentfw.report.checkpoints import checkpoints_of, recipe_text
+    from garmentfw.rollout.runner import run_recipe
+
+    recorded = tmp_path / "scripted"
+    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=scripted", "episodes=2",
+                                         "max_steps=3", "num_workers=1", "snapshots=false"]),
+               recorded)
+    base = ["+train=apsnet_cpu", *SHORT, "train.offline_updates=5"]
+    train(compose_recipe("config", [*base, f"train.data=[{recorded}]", "train.env_steps=9"]),
+          tmp_path / "first")
+    train(compose_recipe("config", [*base, "train.env_steps=18",
+                                    f"train.resume_from={tmp_path / 'first'}"]), tmp_path / "second")
+    final = load_checkpoint(tmp_path / "second" / "checkpoints" / "final", load_buffer=False)
+    run = final.config["run"]["train"]
+    assert run["data"] == [str(recorded)] and run["resume_from"] == "" and run["env_steps"] == 9
+    (resume,) = final.config["resumes"]
+    assert resume["from"] == str(tmp_path / "first") and resume["run_dir"] == str(tmp_path / "second")
+    assert resume["env_steps"] >= 9
+    (info,) = checkpoints_of({"policy": {"name": "apsnet", "checkpoint": str(
+        tmp_path / "second" / "checkpoints" / "final")}})
+    assert f"first 5 updates offline on {recorded}" in recipe_text(info)
+    assert f"resumed from {tmp_path / 'first'}" in recipe_text(info)
