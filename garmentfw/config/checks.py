@@ -2,12 +2,15 @@
 
 The top-level keys are checked against :class:`~garmentfw.config.schema.RunConfig`'s declared
 ranges, each selected component's fields against its config dataclass
-(:mod:`garmentfw.validation`), and each metric name against the registry.
+(:mod:`garmentfw.validation`; a config may check more, e.g. that its checkpoint exists and
+fits), each metric name against the registry, and the paths of ``train.data`` and
+``train.resume_from``.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 from typing import Any
 
 from omegaconf import Container, DictConfig, OmegaConf
@@ -15,6 +18,7 @@ from omegaconf import Container, DictConfig, OmegaConf
 from garmentfw import registry
 from garmentfw.config.schema import RunConfig
 from garmentfw.config.store import component_config
+from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
 from garmentfw.validation import validate_values
 
@@ -44,6 +48,20 @@ def check_recipe(cfg: DictConfig) -> None:
         component_config(ComponentKind.PRIMITIVE, node, path=f"primitives.{slot}")
     for name in cfg.get("metrics") or ():
         registry.get(ComponentKind.METRIC, str(name))
+    if isinstance(cfg.get("train"), DictConfig):
+        _check_train(cfg.train)
+
+
+def _check_train(node: DictConfig) -> None:
+    """The paths ``train.data`` and ``train.resume_from`` name exist (what each holds is read later)."""
+    from garmentfw.learning._files import latest_checkpoint
+
+    for path in node.get("data") or ():
+        if not Path(str(path)).exists():
+            raise ConfigError(f"train.data: {path} does not exist; give recorded runs (MCAP run "
+                              "directories, folders or files, or LeRobot datasets)")
+    if node.get("resume_from"):
+        latest_checkpoint(str(node.resume_from))
 
 
 def _plain(value: Any) -> Any:

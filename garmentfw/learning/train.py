@@ -46,6 +46,7 @@ from garmentfw.config import build
 from garmentfw.config.schema import TrainConfig
 from garmentfw.core import Reward, TaskSampler, TaskSet, seeded_rng
 from garmentfw.errors import ConfigError, Interrupted
+from garmentfw.learning._files import FINAL, LATEST, latest_checkpoint
 from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.heldout import check_heads, is_held_out, log_row, unlearned_heads, warning_text
 from garmentfw.learning.learner import CheckedLearner, Learner, LearnerState, SpatialLearner
@@ -61,8 +62,6 @@ from garmentfw.types import TaskSpec
 
 __all__ = ["Progress", "latest_checkpoint", "learner_threads", "train"]
 
-LATEST, FINAL = "latest", "final"
-"""Checkpoint folder names under ``<run_dir>/checkpoints``."""
 PUSHED = "pushed."
 """Prefix, in a full checkpoint's weights, of the weights the workers were last given."""
 
@@ -81,21 +80,6 @@ class Progress:
     """Updates since the workers last got weights."""
     offline_updates: int = 0
     """Updates made on ``train.data`` alone before the first rollout (part of ``updates``)."""
-
-
-def latest_checkpoint(path: str | Path) -> Path:
-    """A checkpoint folder, or a training run directory's ``checkpoints/latest``.
-
-    Raises:
-        ConfigError: Neither exists.
-
-    """
-    path = Path(path)
-    for candidate in (path, path / "checkpoints" / LATEST):
-        if (candidate / "checkpoint.json").is_file():
-            return candidate
-    raise ConfigError(f"train.resume_from = {str(path)!r} is neither a checkpoint folder nor a "
-                      "training run directory with checkpoints/latest")
 
 
 def _learner(settings: TrainConfig, policy_node: Mapping[str, Any]) -> Learner:

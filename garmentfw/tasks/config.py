@@ -3,11 +3,24 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from garmentfw.types import Difficulty, Split
 from garmentfw.validation import at_least, positive, validate
 
 __all__ = ["EasyTasksConfig", "GeneratedTasksConfig", "StoredTasksConfig"]
+
+
+def _check_category(category: str) -> None:
+    """``category`` names a registered garment template (built in or a plugin's)."""
+    from garmentfw import registry
+    from garmentfw.errors import ConfigError, UnknownComponentError
+    from garmentfw.registry import ComponentKind
+
+    try:
+        registry.get(ComponentKind.GARMENT, category)
+    except UnknownComponentError as error:
+        raise ConfigError(f"task.category = {category!r}: {error}") from None
 
 
 @dataclass
@@ -27,6 +40,7 @@ class GeneratedTasksConfig:
 
     def __post_init__(self) -> None:
         validate(self)
+        _check_category(self.category)
 
 
 @dataclass
@@ -42,6 +56,15 @@ class StoredTasksConfig:
     flat: bool = False
     """Start every task's garment flat in its canonical pose instead of its stored crumpled
     state (the same garments, masses and stiffnesses): folding "from a flat garment"."""
+
+    def __post_init__(self) -> None:
+        validate(self)
+        _check_category(self.category)
+        if self.path and not Path(self.path).expanduser().is_file():
+            from garmentfw.errors import ConfigError
+
+            raise ConfigError(f"task.path = {self.path!r} is not a file; give a stored task set "
+                              "(.npz, garmentfw tasks) or leave it empty for the shipped one")
 
 
 @dataclass

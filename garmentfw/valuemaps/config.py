@@ -5,6 +5,8 @@ from __future__ import annotations
 import enum
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.types import ByValue, PrimitiveKind
@@ -48,7 +50,17 @@ def check_choice(key: str, value: str, choices: Iterable[str]) -> None:
 
 @dataclass
 class ValueMapConfig:
-    """Policy and learner settings common to the value-map methods (each method adds its own)."""
+    """Policy and learner settings common to the value-map methods (each method adds its own).
+
+    Made when the recipe is composed: an unknown transform set and a checkpoint that is
+    missing, unreadable or of another network fail then, in one line
+    (:func:`garmentfw.valuemaps.checkpoints.check_checkpoint`).
+    """
+
+    SHIPPED: ClassVar[Path | None] = None
+    """Folder of the checkpoints the method's package ships (``policy.checkpoint=cpu``)."""
+    ARCHITECTURE: ClassVar[tuple[str, ...]] = ()
+    """Fields that shape the network: a checkpoint trained with other values cannot load."""
 
     transforms: str = "apsnet"
     """Transform set preset (:data:`garmentfw.spatial.PRESETS`)."""
@@ -93,6 +105,13 @@ class ValueMapConfig:
                               f"{' or '.join(r.value for r in Runtime)}") from None
         if self.device not in ("auto", "cpu", "cuda"):
             raise ConfigError(f"policy.device = {self.device!r}; use auto, cpu or cuda")
+        from garmentfw.spatial.transforms import PRESETS as TRANSFORM_SETS
+
+        check_choice("transforms", self.transforms, TRANSFORM_SETS)
+        if self.checkpoint:
+            from garmentfw.valuemaps.checkpoints import check_checkpoint
+
+            check_checkpoint(self)
 
     @property
     def allowed_kinds(self) -> tuple[PrimitiveKind, ...]:

@@ -36,6 +36,7 @@ from garmentfw.spatial import (
 )
 from garmentfw.timing import span
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind
+from garmentfw.valuemaps.checkpoints import checkpoint_path
 from garmentfw.valuemaps.config import ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs
 from garmentfw.valuemaps.network import load_weights, on_device
@@ -49,25 +50,6 @@ def resolve_device(name: str) -> torch.device:
     if name == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     return torch.device(name)
-
-
-def checkpoint_path(name: str, shipped: Path | None = None) -> Path:
-    """A checkpoint folder: ``name`` itself when it exists, else the one shipped under ``shipped``.
-
-    Raises:
-        ConfigError: Neither exists.
-
-    """
-    path = Path(name).expanduser()
-    if path.exists():
-        return path
-    if shipped is not None and (shipped / name).is_dir():
-        return shipped / name
-    names = (sorted(p.name for p in shipped.iterdir() if p.is_dir())
-             if shipped is not None and shipped.is_dir() else [])
-    raise ConfigError(f"policy.checkpoint = {name!r} is neither a folder nor a shipped checkpoint "
-                      f"(shipped: {', '.join(names) or 'none'}); give the checkpoint folder "
-                      "garmentfw train wrote (<run_dir>/checkpoints/final)")
 
 
 class ValueMapPolicy:

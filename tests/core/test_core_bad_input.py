@@ -74,6 +74,24 @@ def test_out_of_range_value_is_one_line_before_anything_runs(cli, tmp_path, over
     assert not (tmp_path / "run").exists()
 
 
+KNOWN_AT_COMPOSITION = [
+    (["task=crumpled", "task.category=hat"], "task.category = 'hat': unknown garment template 'hat'"),
+    (["task=stored", "task.path=/no/such/tasks.npz"], "task.path = '/no/such/tasks.npz' is not a file"),
+    (["task=stored", "task.category=hat"], "task.category = 'hat'"),
+    (["train.data=[/no/such/run]"], "train.data: /no/such/run does not exist"),
+    (["train.resume_from=/no/such/run"], "train.resume_from = '/no/such/run' is neither a checkpoint"),
+]
+
+
+@pytest.mark.parametrize(("overrides", "expected"), KNOWN_AT_COMPOSITION)
+def test_names_and_paths_known_at_composition_fail_there(cli, tmp_path, overrides, expected):
+    fake = [o for o in FAKE if not o.startswith("task=")]
+    code, err = cli("run", *fake, *overrides, f"hydra.run.dir={tmp_path}/run")
+    assert code == 2
+    _one_line(err, expected)
+    assert not (tmp_path / "run").exists()
+
+
 SAPIEN_FIELDS = [
     ("sim.grasp_radius_m=-1", "sim.grasp_radius_m = -1.0 is out of range: must be > 0 m"),
     ("sim.table_width_m=-1", "sim.table_width_m = -1.0 is out of range: must be > 0 m"),

@@ -8,6 +8,8 @@ well under a second on two CPU cores (measured by ``garmentfw bench policy``).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.validation import between, non_negative
@@ -38,6 +40,10 @@ class APSNetConfig(ValueMapConfig):
     rate) are :class:`garmentfw.valuemaps.ValueMapConfig`'s; ``primitives=[pick_place]`` is the
     paper's p&p baseline and ``primitives=[fling]`` its S-fling.
     """
+
+    SHIPPED: ClassVar[Path | None] = Path(__file__).resolve().parent / "checkpoints"
+    ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset", "coordinate_channels", "iou_reward",
+                                               "keypoint_reward")
 
     preset: str = "cpu"
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""

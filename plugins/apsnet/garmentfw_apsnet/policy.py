@@ -27,7 +27,7 @@ from garmentfw_apsnet.modeling import KIND_ORDER, build_inputs, build_network
 __all__ = ["SHIPPED", "APSNetPolicy", "DetectedShoulders", "checkpoint_path",
            "privileged_shoulders_px"]
 
-SHIPPED = Path(__file__).resolve().parent / "checkpoints"
+SHIPPED = APSNetConfig.SHIPPED
 """Checkpoints shipped with the package, by name (``policy.checkpoint=cpu``)."""
 
 

@@ -10,6 +10,8 @@ residual, the minimum over the x-flipped goal, divided by sqrt(area)).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar
 
 from garmentfw.validation import between
 from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
@@ -33,6 +35,9 @@ class ClothFunnelsConfig(ValueMapConfig):
 
     The common ones are :class:`garmentfw.valuemaps.ValueMapConfig`'s.
     """
+
+    SHIPPED: ClassVar[Path | None] = Path(__file__).resolve().parent / "checkpoints"
+    ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset", "coordinate_channels", "height")
 
     transforms: str = "cloth_funnels"
     """Transform set preset: linspace(-180, 180, 17) x scales 1-3, flings on the 9 in [-90, 90]."""

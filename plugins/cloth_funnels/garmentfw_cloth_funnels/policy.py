@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from garmentfw.valuemaps import ValueMapPolicy
 from garmentfw_cloth_funnels.configuration import ENCODERS, ClothFunnelsConfig
 from garmentfw_cloth_funnels.modeling import KIND_ORDER, build_inputs, build_network
 
 __all__ = ["SHIPPED", "ClothFunnelsPolicy"]
 
-SHIPPED = Path(__file__).resolve().parent / "checkpoints"
+SHIPPED = ClothFunnelsConfig.SHIPPED
 """Checkpoints shipped with the package, by name (``policy.checkpoint=cpu``)."""
 
 

@@ -8,6 +8,8 @@ that outputs one value map per transformed image, and is trained on the change o
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.valuemaps.config import Runtime, ValueMapConfig, check_choice
@@ -44,6 +46,9 @@ class FlingBotConfig(ValueMapConfig):
 
     The common ones are :class:`garmentfw.valuemaps.ValueMapConfig`'s.
     """
+
+    SHIPPED: ClassVar[Path | None] = Path(__file__).resolve().parent / "checkpoints"
+    ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset",)
 
     transforms: str = "flingbot"
     """Transform set preset: ``flingbot``, 17 rotations over [-90, 90] deg x scales 1.0-2.75."""

@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from garmentfw.valuemaps import ValueMapPolicy
 from garmentfw_flingbot.configuration import FlingBotConfig
 from garmentfw_flingbot.modeling import KIND_ORDER, build_inputs, build_network
 
 __all__ = ["SHIPPED", "FlingBotPolicy"]
 
-SHIPPED = Path(__file__).resolve().parent / "checkpoints"
+SHIPPED = FlingBotConfig.SHIPPED
 """Checkpoints shipped with the package, by name (``policy.checkpoint=cpu``)."""
 
 
