@@ -5,9 +5,9 @@ from __future__ import annotations
 import shutil
 
 import pytest
+from garmentfw_apsnet.configuration import APSNetConfig
 
 from garmentfw.cli.main import main
-from garmentfw_apsnet.configuration import APSNetConfig
 
 SHIPPED = APSNetConfig.SHIPPED
 FAKE = ["sim=fake", "task=fake", "reward=none", "recorder=none", "episodes=1", "max_steps=1",
