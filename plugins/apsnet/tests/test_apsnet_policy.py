@@ -137,7 +137,7 @@ def test_the_shipped_checkpoint_loads_by_name_and_a_wrong_name_says_what_is_ship
     assert not torch.equal(trained.network.state_dict()[name], fresh.network.state_dict()[name])
     assert trained.act(shirt_obs).kind in (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
     APSNetPolicy(APSNetConfig(checkpoint="cpu", alpha=1 / 3, beta=0.0))  # w/o IoU, at decision time
-    with pytest.raises(ConfigError, match="trained with policy.keypoint_reward=True"):  # 3 encoders
+    with pytest.raises(ConfigError, match=r"trained with policy\.keypoint_reward=True"):  # 3 encoders
         APSNetConfig(checkpoint="cpu", keypoint_reward=False)
     with pytest.raises(ConfigError, match="shipped: cpu"):
         checkpoint_path("no_such_checkpoint")
