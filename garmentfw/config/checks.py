@@ -22,12 +22,32 @@ from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
 from garmentfw.validation import validate_values
 
-__all__ = ["check_recipe"]
+__all__ = ["FINAL", "LATEST", "NONE", "check_recipe", "latest_checkpoint"]
 
 NONE = "none"
-"""Component name that selects no component (``reward=none``, ``recorder=none``)."""
+"""The registered component of a kind that does nothing (``reward=none``, ``recorder=none``):
+the one definition, used by the runner and the Gymnasium environment too."""
 _SINGLE = {kind.group: kind for kind in ComponentKind}
 """Top-level keys that hold one component node (``sim``, ``policy``, ...)."""
+
+
+LATEST, FINAL = "latest", "final"
+"""Checkpoint folder names under a training run's ``checkpoints/`` (``garmentfw train``)."""
+
+
+def latest_checkpoint(path: str | Path) -> Path:
+    """A checkpoint folder, or a training run directory's ``checkpoints/latest``.
+
+    Raises:
+        ConfigError: Neither exists.
+
+    """
+    path = Path(path)
+    for candidate in (path, path / "checkpoints" / LATEST):
+        if (candidate / "checkpoint.json").is_file():
+            return candidate
+    raise ConfigError(f"train.resume_from = {str(path)!r} is neither a checkpoint folder nor a "
+                      "training run directory with checkpoints/latest")
 
 
 def check_recipe(cfg: DictConfig) -> None:
@@ -54,8 +74,6 @@ def check_recipe(cfg: DictConfig) -> None:
 
 def _check_train(node: DictConfig) -> None:
     """The paths ``train.data`` and ``train.resume_from`` name exist (what each holds is read later)."""
-    from garmentfw.learning._files import latest_checkpoint
-
     for path in node.get("data") or ():
         if not Path(str(path)).exists():
             raise ConfigError(f"train.data: {path} does not exist; give recorded runs (MCAP run "

@@ -17,14 +17,14 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from garmentfw.config import build
-from garmentfw.config.checks import check_recipe
+from garmentfw.config.checks import NONE, check_recipe
 from garmentfw.config.schema import SuccessConfig
 from garmentfw.core import Metric, Primitive, Reward, Simulator, TaskSampler
 from garmentfw.errors import ConfigError
 from garmentfw.gym.config import UnfoldEnvConfig
 from garmentfw.registry import ComponentKind
-from garmentfw.rollout.episode import Success
 from garmentfw.rollout.runner import success_condition
+from garmentfw.rollout.step import Success
 from garmentfw.rollout.summary import directions_of
 from garmentfw.types import PrimitiveKind
 
@@ -32,8 +32,6 @@ __all__ = ["MAP_PRIMITIVES", "EnvComponents", "build_components", "recipe_node"]
 
 MAP_PRIMITIVES = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
 """The primitives a spatial action map decodes (:func:`garmentfw.spatial.action_offsets_px`)."""
-NONE = "none"
-"""The registered reward that gives nothing (``reward=none``)."""
 
 
 @dataclass(frozen=True, eq=False)

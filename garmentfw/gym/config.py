@@ -15,6 +15,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from garmentfw.config.schema import OnDiverge
 from garmentfw.errors import ConfigError
 from garmentfw.types import ByValue
 from garmentfw.validation import at_least, non_negative, parse_choice, positive, validate
@@ -75,9 +76,10 @@ class UnfoldEnvConfig:
     holds is ``terminated``. None or an empty metric: only ``max_steps`` ends an episode."""
     max_steps: int = field(default=10, metadata=at_least(1, "steps"))
     """Steps (decisions) per episode; the last one is ``truncated`` unless it succeeded."""
-    on_diverge: str = "error"
-    """``error``: a diverging simulation raises :class:`garmentfw.errors.SimulationError`;
-    ``stop``: the step is ``truncated`` with ``info["stopped"]`` and the state before it."""
+    on_diverge: OnDiverge = OnDiverge.ERROR
+    """As a recipe's (:class:`garmentfw.config.schema.OnDiverge`): ``error``, a diverging
+    simulation raises :class:`garmentfw.errors.SimulationError`; ``stop``, the step is
+    ``truncated`` with ``info["stopped"]`` and the state before it."""
     transforms: str = "apsnet"
     """Transform set preset of the action map (:data:`garmentfw.spatial.PRESETS`)."""
     fling_assignments: str = "both"
@@ -100,8 +102,8 @@ class UnfoldEnvConfig:
         validate(self, path="env")
         object.__setattr__(self, "invalid_action",
                            parse_choice(InvalidAction, self.invalid_action, "invalid_action"))
-        if self.on_diverge not in ("error", "stop"):
-            raise ConfigError(f"env on_diverge = {self.on_diverge!r}; use 'error' or 'stop'")
+        object.__setattr__(self, "on_diverge",
+                           parse_choice(OnDiverge, self.on_diverge, "env on_diverge"))
         if self.fling_assignments not in FLING_ASSIGNMENTS:
             raise ConfigError(f"env fling_assignments = {self.fling_assignments!r}; use one of "
                               f"{', '.join(FLING_ASSIGNMENTS)}")

@@ -1,8 +1,9 @@
 """``garmentfw/Unfold-v0``: one garmentfw episode, step by step, as a Gymnasium environment.
 
-A step is one decision of the evaluation loop (:func:`garmentfw.rollout.run_episode`): the
-action decodes to a primitive action, the primitive executes it on the simulator, the
-metrics measure the state after it, the reward scores the transition. A step after which the
+A step is one decision of the evaluation loop (:func:`garmentfw.rollout.run_episode`), through
+the same step function (:func:`garmentfw.rollout.step.take_step`): the action decodes to a
+primitive action, the primitive executes it on the simulator, the metrics measure the state
+after it, the reward scores the transition. A step after which the
 success condition holds is ``terminated``; the ``max_steps``-th step of an episode that never
 succeeds is ``truncated``, and so is a step after which no action of the environment's
 primitives is valid (the loop's ``stopped``). See docs/gym.md.
@@ -16,13 +17,14 @@ import gymnasium
 import numpy as np
 from gymnasium.error import ResetNeeded
 
+from garmentfw.config.schema import OnDiverge
 from garmentfw.core import TaskSet
-from garmentfw.errors import ConfigError, SimulationError
+from garmentfw.errors import ConfigError
 from garmentfw.gym.actions import MapAction, decode, encode, parse_action
 from garmentfw.gym.components import EnvComponents, build_components
 from garmentfw.gym.config import InvalidAction, UnfoldEnvConfig, config_from_arguments
 from garmentfw.gym.spaces import ObservationEncoder, action_space
-from garmentfw.rollout import measure
+from garmentfw.rollout import measure, take_step
 from garmentfw.spatial import ActionMasks, observation_masks, transform_set
 from garmentfw.types import Observation, PrimitiveAction, PrimitiveKind, TaskSpec
 
@@ -107,16 +109,18 @@ class UnfoldEnv(gymnasium.Env[dict[str, Any], dict[str, Any]]):
         before, task = self.observation, self.task
         decoded = decode(self.transforms, before, self._masks, chosen)
         valid = chosen.valid(self._masks)
-        executed = valid or self.config.invalid_action is InvalidAction.EXECUTE
-        after, reachable, stopped = before, False, ""
-        if executed:
-            after, reachable, stopped = self._execute(chosen.kind, decoded)
-            executed = not stopped
-        if executed:
-            values = measure(self._parts.metrics, task, after)
-            value, terms = self._parts.reward(task, before, after)
-            reward = float(value)
-            self._set_state(after, values)
+        outcome = None
+        if valid or self.config.invalid_action is InvalidAction.EXECUTE:
+            outcome = take_step(sim=self._parts.sim, primitive=self._parts.primitives[chosen.kind],
+                                action=decoded, task=task, before=before, metrics=self._parts.metrics,
+                                reward=self._parts.reward, success=None,
+                                stop_on_divergence=self.config.on_diverge is OnDiverge.STOP)
+        stopped = outcome.diverged if outcome is not None else ""
+        executed = outcome is not None and not stopped
+        reachable = outcome.reachable if outcome is not None else False
+        if outcome is not None and executed:
+            values, terms, reward = dict(outcome.metrics), outcome.terms, outcome.reward
+            self._set_state(outcome.after, values)
         else:  # the state did not change: the terms of before -> before, so every step has the same keys
             values = dict(self._metrics)
             terms = self._parts.reward(task, before, before)[1]
@@ -169,17 +173,6 @@ class UnfoldEnv(gymnasium.Env[dict[str, Any], dict[str, Any]]):
         return encode(self.transforms, self.primitive_kinds, action, self.observation)
 
     # -- internals ---------------------------------------------------------------------------------
-    def _execute(self, kind: PrimitiveKind, action: PrimitiveAction) -> tuple[Observation, bool, str]:
-        """The observation after the primitive, whether the arms followed it, why it stopped ("")."""
-        assert self.observation is not None
-        try:
-            result = self._parts.primitives[kind].execute(self._parts.sim, action)
-        except SimulationError as error:
-            if self.config.on_diverge != "stop":
-                raise
-            return self.observation, False, f"diverged: {error}"
-        return result.observation, bool(result.reachable), ""
-
     def _choose_task(self, options: dict[str, Any]) -> TaskSpec:
         tasks = self._parts.tasks
         unknown = sorted(set(options) - {"task", "task_index"})

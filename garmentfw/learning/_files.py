@@ -11,28 +11,9 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from garmentfw.errors import CheckpointError, ConfigError
+from garmentfw.errors import CheckpointError
 
-__all__ = ["FINAL", "LATEST", "atomic_directory", "latest_checkpoint", "read_manifest", "write_json"]
-
-LATEST, FINAL = "latest", "final"
-"""Checkpoint folder names under a training run's ``checkpoints/``."""
-
-
-def latest_checkpoint(path: str | Path) -> Path:
-    """A checkpoint folder, or a training run directory's ``checkpoints/latest``.
-
-    Raises:
-        ConfigError: Neither exists.
-
-    """
-    path = Path(path)
-    for candidate in (path, path / "checkpoints" / LATEST):
-        if (candidate / "checkpoint.json").is_file():
-            return candidate
-    raise ConfigError(f"train.resume_from = {str(path)!r} is neither a checkpoint folder nor a "
-                      "training run directory with checkpoints/latest")
-
+__all__ = ["atomic_directory", "read_manifest", "write_json"]
 
 def _fsync(path: Path) -> None:
     fd = os.open(path, os.O_RDONLY)

@@ -43,10 +43,10 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from garmentfw.config import build
+from garmentfw.config.checks import FINAL, LATEST, latest_checkpoint
 from garmentfw.config.schema import TrainConfig
 from garmentfw.core import Reward, TaskSampler, TaskSet, seeded_rng
 from garmentfw.errors import ConfigError, Interrupted
-from garmentfw.learning._files import FINAL, LATEST, latest_checkpoint
 from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.heldout import check_heads, is_held_out, log_row, unlearned_heads, warning_text
 from garmentfw.learning.learner import CheckedLearner, Learner, LearnerState, SpatialLearner

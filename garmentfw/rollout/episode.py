@@ -1,4 +1,4 @@
-"""The episode loop, in one place."""
+"""The episode loop, in one place (each step is :func:`garmentfw.rollout.step.take_step`)."""
 
 from __future__ import annotations
 
@@ -6,37 +6,19 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-
-import numpy as np
 
 from garmentfw.core import EpisodeSink, Metric, Policy, Primitive, Reward, Simulator
-from garmentfw.errors import ConfigError, SimulationError, StopEpisode
+from garmentfw.errors import ConfigError, StopEpisode
+from garmentfw.rollout.step import Success, measure, plain, take_step
 from garmentfw.timing import span
 from garmentfw.types import (
-    Direction,
     EpisodeMeta,
     Frame,
-    Observation,
     PrimitiveKind,
     StepRecord,
-    TaskSpec,
 )
 
 __all__ = ["EpisodeResult", "Success", "measure", "plain", "run_episode"]
-
-
-@dataclass(frozen=True)
-class Success:
-    """The task's success condition: ``metric`` at least (or at most) ``threshold``."""
-
-    metric: str
-    threshold: float
-    direction: Direction = Direction.HIGHER
-
-    def __call__(self, values: Mapping[str, float]) -> bool:
-        """The condition holds for the metric ``values`` of a state."""
-        return self.metric in values and self.direction.reached(values[self.metric], self.threshold)
 
 
 @dataclass(frozen=True)
@@ -60,28 +42,6 @@ class EpisodeResult:
 
     No valid action (a fling-only policy on a garment too small to fling), or its task done.
     """
-
-
-def plain(value: Any) -> Any:
-    """``value`` with NumPy scalars and arrays, tuples and mappings made JSON-ready."""
-    if isinstance(value, Mapping):
-        return {str(k): plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
-def measure(metrics: Sequence[Metric], task: TaskSpec, observation: Observation) -> dict[str, float]:
-    """Every metric of one state, merged into one mapping."""
-    values: dict[str, float] = {}
-    with span("metrics"):
-        for metric in metrics:
-            values.update({k: float(v) for k, v in metric(task, observation).items()})
-    return values
 
 
 def run_episode(
@@ -155,33 +115,27 @@ def run_episode(
                                   f"{known}; add one to the recipe's defaults (- primitive@primitives."
                                   f"{action.kind}: {action.kind})")
             frames.clear()
-            try:
-                with span("primitive"):
-                    result = primitives[action.kind].execute(
-                        sim, action, on_frame=on_frame if dense else None
-                    )
-            except SimulationError as error:
-                if not stop_on_divergence:
-                    raise
-                stopped = f"diverged: {error}"
+            outcome = take_step(sim=sim, primitive=primitives[action.kind], action=action,
+                                task=meta.task, before=observation, metrics=metrics, reward=reward,
+                                success=success, stop_on_divergence=stop_on_divergence,
+                                on_frame=on_frame if dense else None)
+            if outcome.diverged:
+                stopped = outcome.diverged
                 break
-            after = result.observation
-            values = measure(metrics, meta.task, after)
-            with span("reward"):
-                value, terms = reward(meta.task, observation, after) if reward else (0.0, {})
-            terminated = success is not None and success(values)
+            after, terminated = outcome.after, outcome.terminated
             step = StepRecord(
                 episode_id=meta.episode_id, index=index, before=observation, action=action,
-                after=after, metrics=values, reward_terms=dict(terms), reward=float(value),
-                terminated=terminated, truncated=not terminated and index == max_steps - 1,
-                reachable=bool(result.reachable), info=plain(result.info), frames=tuple(frames),
+                after=after, metrics=outcome.metrics, reward_terms=dict(outcome.terms),
+                reward=outcome.reward, terminated=terminated,
+                truncated=not terminated and index == max_steps - 1,
+                reachable=outcome.reachable, info=outcome.info, frames=tuple(frames),
                 wall_time_s=time.perf_counter() - step_started,
             )
             if sink is not None:
                 with span("record"):
                     sink.write(step)
-            step_metrics.append(values)
-            rewards.append(float(value))
+            step_metrics.append(outcome.metrics)
+            rewards.append(outcome.reward)
             kinds.append(str(action.kind))
             reachable.append(step.reachable)
             observation = after

@@ -44,10 +44,11 @@ def import_ray() -> Any:
 def check_shared_sinks(resolved: Mapping[str, Any]) -> None:
     """Refuse a run-level recorder (:class:`garmentfw.core.RunSink`): workers cannot share it."""
     from garmentfw.config import component_config
+    from garmentfw.config.checks import NONE
     from garmentfw.core import RunSink
     from garmentfw.registry import ComponentKind
 
-    node = resolved.get("recorder") or {"name": "none"}
+    node = resolved.get("recorder") or {"name": NONE}
     entry, _ = component_config(ComponentKind.SINK, node)
     target = entry.factory.load()  # a class, or a function that builds one
     if isinstance(target, type) and issubclass(target, RunSink):

@@ -21,6 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from garmentfw.config import build
+from garmentfw.config.checks import NONE
 from garmentfw.config.schema import OnDiverge
 from garmentfw.core import (
     EpisodeSink,
@@ -44,8 +45,6 @@ from garmentfw.types import Direction, EpisodeMeta, PrimitiveKind, TaskSpec
 
 __all__ = ["EpisodeRunner", "plan_tasks", "run_recipe", "success_condition"]
 
-NONE = "none"
-"""The registered component of a kind that does nothing (``reward=none``, ``recorder=none``)."""
 
 
 def _or_none(node: Any) -> Any:

@@ -105,7 +105,7 @@ class ValueMapConfig:
                               f"{' or '.join(r.value for r in Runtime)}") from None
         if self.device not in ("auto", "cpu", "cuda"):
             raise ConfigError(f"policy.device = {self.device!r}; use auto, cpu or cuda")
-        from garmentfw.spatial.transforms import PRESETS as TRANSFORM_SETS
+        from garmentfw.spatial import PRESETS as TRANSFORM_SETS
 
         check_choice("transforms", self.transforms, TRANSFORM_SETS)
         if self.checkpoint:
