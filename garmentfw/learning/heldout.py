@@ -11,7 +11,8 @@ learned nothing about the image would say):
 - ``holdout_mse_<head>``: the head's held-out MSE (the target's unit squared);
 - ``holdout_mean_mse_<head>``: the mean predictor's;
 - ``holdout_ratio_<head>``: their ratio (below 1: the head learned something the image shows;
-  0.8 or less: at least 20 % better than the mean).
+  0.8 or less: at least 20 % better than the mean); left out for a head whose held-out
+  targets all equal the training mean (a reward term that is off), which is never flagged.
 
 A head whose ratio is :data:`UNLEARNED_RATIO` or more after ``train.holdout_warmup_updates``
 is reported once (:func:`unlearned_heads`).
@@ -66,9 +67,17 @@ class HeadCheck:
     """Held-out transitions evaluated."""
 
     @property
+    def constant(self) -> bool:
+        """The held-out targets all equal the training mean: nothing to learn, so no ratio.
+
+        E.g. a reward term that is off (always 0).
+        """
+        return self.mean_mse == 0.0
+
+    @property
     def ratio(self) -> float:
-        """``mse / mean_mse`` (inf when the held-out targets are all the training mean)."""
-        return self.mse / self.mean_mse if self.mean_mse > 0 else float("inf")
+        """``mse / mean_mse`` (NaN for a :attr:`constant` target)."""
+        return self.mse / self.mean_mse if not self.constant else float("nan")
 
 
 def check_heads(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuffer,
@@ -107,15 +116,19 @@ def log_row(checks: tuple[HeadCheck, ...]) -> dict[str, float]:
     for check in checks:
         row[f"{HOLDOUT_PREFIX}mse_{check.head}"] = check.mse
         row[f"{HOLDOUT_PREFIX}mean_mse_{check.head}"] = check.mean_mse
-        row[f"{HOLDOUT_PREFIX}ratio_{check.head}"] = check.ratio
+        if not check.constant:
+            row[f"{HOLDOUT_PREFIX}ratio_{check.head}"] = check.ratio
     if checks:
         row[f"{HOLDOUT_PREFIX}count"] = float(checks[0].count)
     return row
 
 
 def unlearned_heads(checks: tuple[HeadCheck, ...], *, ratio: float = UNLEARNED_RATIO) -> list[str]:
-    """Names of the heads that do no better than the mean predictor (``ratio`` or above)."""
-    return [c.head for c in checks if not c.ratio < ratio]
+    """Names of the heads that do no better than the mean predictor (``ratio`` or above).
+
+    A head with a :attr:`HeadCheck.constant` target is not one of them.
+    """
+    return [c.head for c in checks if not c.constant and not c.ratio < ratio]
 
 
 def warning_text(check: HeadCheck, updates: int) -> str:

@@ -106,6 +106,14 @@ def test_the_split_is_a_stable_share_by_seed_episode_and_step():
     assert not any(is_held_out(3, "e", j, 0.0) for j in range(100))
 
 
-def test_a_constant_target_has_an_infinite_ratio_and_empty_buffers_check_nothing():
-    assert HeadCheck("h", mse=0.1, mean_mse=0.0, count=3).ratio == float("inf")
+def test_a_constant_target_has_no_ratio_and_is_not_flagged_and_empty_buffers_check_nothing():
+    import math
+
+    from garmentfw.learning.heldout import log_row, unlearned_heads
+
+    constant = HeadCheck("off", mse=0.1, mean_mse=0.0, count=3)  # e.g. a reward term that is off
+    assert constant.constant and math.isnan(constant.ratio)
+    noise = HeadCheck("noise", mse=0.2, mean_mse=0.2, count=3)
+    assert unlearned_heads((constant, noise)) == ["noise"]
+    assert "holdout_ratio_off" not in log_row((constant,)) and log_row((constant,))["holdout_mse_off"] == 0.1
     assert check_heads(BrightnessLearner(("learnable",)), ReplayBuffer(4), ReplayBuffer(4), 8) == ()
