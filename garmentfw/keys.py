@@ -12,6 +12,7 @@ __all__ = [
     "ACTION",
     "ACTION_NAMES",
     "ARM_CODES",
+    "DECISION",
     "MAX_GRASPS",
     "METADATA_CONFIG",
     "METADATA_EPISODE",
@@ -25,7 +26,6 @@ __all__ = [
     "NEXT_TRUNCATED",
     "OBS_CAMERA_INTRINSICS",
     "OBS_CAMERA_POSE",
-    "OBS_DECISION",
     "OBS_DEPTH",
     "OBS_IMAGE_TOP",
     "OBS_MASK",
@@ -120,15 +120,18 @@ OBS_DEPTH: Final = "observation.depth"
 """(H, W, 1) depth image in LeRobot's depth convention (``info.is_depth_map``): float32 metres,
 stored losslessly (raw TIFF); ``LeRobotDataset`` returns (1, H, W) float32 millimetres by default,
 metres with ``depth_output_unit="m"``."""
-OBS_MASK: Final = "observation.mask"
-"""(H, W) bool garment mask of the observation acted on (a numeric feature, loaded exactly)."""
+OBS_MASK: Final = "observation.images.mask"
+"""(H, W, 3) uint8 garment mask of the observation acted on: 255 on the garment, 0 elsewhere, in
+every channel. An image feature (always PNG, lossless, also with videos), so LeRobot's
+policies take it as a camera view; any channel above half its range is the mask, exactly."""
 OBS_CAMERA_INTRINSICS: Final = "observation.camera.intrinsics"
 """(9,) float32 pinhole intrinsics K of the observation's camera, row-major 3x3, pixels."""
 OBS_CAMERA_POSE: Final = "observation.camera.world_from_camera"
 """(16,) float32 pose of the observation's camera in the world, row-major 4x4, metres."""
-OBS_DECISION: Final = "observation.decision"
+DECISION: Final = "decision"
 """(1,) bool, true on the frame of the observation the policy acted on, false on the dense
-frames that follow it."""
+frames that follow it. Bookkeeping, not an observation: outside ``observation.``, where
+LeRobot's trainers take every feature as a policy input."""
 OBS_STATE: Final = "observation.state"
 """float32 joint angles of every arm in sorted arm-name order, radians."""
 ACTION: Final = "action"

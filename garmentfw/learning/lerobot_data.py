@@ -24,6 +24,7 @@ from garmentfw.keys import (
     ACTION,
     ACTION_NAMES,
     ARM_CODES,
+    DECISION,
     NEXT_REACHABLE,
     NEXT_REWARD,
     NEXT_REWARD_TERMS,
@@ -31,7 +32,6 @@ from garmentfw.keys import (
     NEXT_TRUNCATED,
     OBS_CAMERA_INTRINSICS,
     OBS_CAMERA_POSE,
-    OBS_DECISION,
     OBS_DEPTH,
     OBS_IMAGE_TOP,
     OBS_MASK,
@@ -49,9 +49,9 @@ __all__ = ["is_lerobot_dataset", "lerobot_transitions"]
 _REPO_ID = "garmentfw/local"
 """``repo_id`` given to lerobot: ``meta/info.json`` holds none, and with ``root`` given lerobot
 reads that folder and uses the id only as a label."""
-_NEEDED = (OBS_MASK, OBS_CAMERA_INTRINSICS, OBS_CAMERA_POSE, OBS_DECISION, NEXT_REWARD_TERMS)
+_NEEDED = (OBS_MASK, OBS_CAMERA_INTRINSICS, OBS_CAMERA_POSE, DECISION, NEXT_REWARD_TERMS)
 """Features a learner needs that exports before them lack."""
-_COLUMNS = ("episode_index", OBS_DECISION, ACTION, OBS_CAMERA_INTRINSICS, OBS_CAMERA_POSE,
+_COLUMNS = ("episode_index", DECISION, ACTION, OBS_CAMERA_INTRINSICS, OBS_CAMERA_POSE,
             NEXT_REWARD, NEXT_REWARD_TERMS, NEXT_TERMINATED, NEXT_TRUNCATED, NEXT_REACHABLE)
 """Columns read for every frame; images are decoded for the kept decision frames only."""
 _SPATIAL = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
@@ -242,7 +242,7 @@ def _transition(item: Mapping[str, Any], columns: Mapping[str, np.ndarray], prim
     return Transition(
         episode_id=f"lerobot_{primitive.episode:06d}", step_index=primitive.step,
         rgb=_rgb(item[OBS_IMAGE_TOP]), depth=item[OBS_DEPTH].numpy()[0],
-        mask=item[OBS_MASK].numpy().astype(bool), kind=kind, transform_index=k, pixel=(row, col),
+        mask=item[OBS_MASK].numpy()[0] > 0.5, kind=kind, transform_index=k, pixel=(row, col),
         reward=float(columns[NEXT_REWARD][last]),
         reward_terms=_terms(term_names, columns[NEXT_REWARD_TERMS][last]),
         terminated=bool(columns[NEXT_TERMINATED][last]),
@@ -294,7 +294,7 @@ def lerobot_transitions(root: Path | str, transforms: TransformSet | None, *,
     columns = _columns(dataset)
     kept: list[Transition] = []
     too_far = not_spatial = 0
-    for primitive in _primitives(columns["episode_index"], columns[OBS_DECISION]):
+    for primitive in _primitives(columns["episode_index"], columns[DECISION]):
         action = _action(columns[ACTION][primitive.decision])
         if action.kind not in _SPATIAL:
             not_spatial += 1

@@ -17,6 +17,7 @@ from garmentfw.export.sink import LeRobotSink
 from garmentfw.keys import (
     ACTION,
     ACTION_NAMES,
+    DECISION,
     NEXT_DONE,
     NEXT_REACHABLE,
     NEXT_REWARD,
@@ -26,7 +27,6 @@ from garmentfw.keys import (
     NEXT_TRUNCATED,
     OBS_CAMERA_INTRINSICS,
     OBS_CAMERA_POSE,
-    OBS_DECISION,
     OBS_DEPTH,
     OBS_IMAGE_TOP,
     OBS_MASK,
@@ -41,8 +41,8 @@ REPO = "garmentfw/test_demo"
 TERMS = ["coverage", "coverage_before", "delta_coverage"]  # CoverageReward's, sorted
 FEATURES = {  # feature -> (dtype, shape) of a 128 px dataset of two UR5 arms
     OBS_IMAGE_TOP: ("image", [128, 128, 3]), OBS_DEPTH: ("image", [128, 128, 1]),
-    OBS_MASK: ("bool", [128, 128]), OBS_CAMERA_INTRINSICS: ("float32", [9]),
-    OBS_CAMERA_POSE: ("float32", [16]), OBS_DECISION: ("bool", [1]), OBS_STATE: ("float32", [12]),
+    OBS_MASK: ("image", [128, 128, 3]), OBS_CAMERA_INTRINSICS: ("float32", [9]),
+    OBS_CAMERA_POSE: ("float32", [16]), DECISION: ("bool", [1]), OBS_STATE: ("float32", [12]),
     ACTION: ("float32", [26]), NEXT_REWARD: ("float32", [1]), NEXT_REWARD_TERMS: ("float32", [3]),
     **{key: ("bool", [1]) for key in (NEXT_DONE, NEXT_TERMINATED, NEXT_TRUNCATED, NEXT_REACHABLE,
                                       NEXT_SUCCESS)},
@@ -125,8 +125,9 @@ def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, c
             assert np.array_equal(depth[0], step.before.depth)  # metres, bit for bit
             depth_mm = millimetres[index][OBS_DEPTH].numpy()[0]
             assert np.abs(depth_mm - 1000.0 * step.before.depth).max() < 1e-3
-            assert np.array_equal(item[OBS_MASK].numpy(), step.before.mask)  # exactly
-            assert item[OBS_MASK].numpy().dtype == bool
+            mask = item[OBS_MASK].numpy()  # (3, H, W) in [0, 1]: 1 on the garment, exactly
+            assert mask.shape == (3, 128, 128) and set(np.unique(mask)) <= {0.0, 1.0}
+            assert all(np.array_equal(channel > 0.5, step.before.mask) for channel in mask)
             camera = step.before.camera
             assert np.array_equal(item[OBS_CAMERA_INTRINSICS].numpy(),
                                   camera.intrinsics.astype(np.float32).ravel())
@@ -134,7 +135,7 @@ def test_exported_dataset_loads_offline_and_equals_the_mcap(run_dir, tmp_path, c
                                   camera.world_from_camera.astype(np.float32).ravel())
             assert np.array_equal(item[NEXT_REWARD_TERMS].numpy(),
                                   np.array([step.reward_terms[n] for n in TERMS], np.float32))
-            assert _flag(item, OBS_DECISION)  # one frame per primitive: all decisions
+            assert _flag(item, DECISION)  # one frame per primitive: all decisions
             assert np.array_equal(item[OBS_STATE].numpy(), np.zeros(12, np.float32))
             assert np.array_equal(item[ACTION].numpy(), action_vector(step.action))
             assert float(item[NEXT_REWARD]) == np.float32(step.reward)
@@ -214,13 +215,13 @@ def test_dense_frames_and_videos(tmp_path):
     assert rewards[3] == pytest.approx(steps[0].reward)
     assert [_flag(dataset[i], NEXT_DONE) for i in range(8)] == [False] * 7 + [True]
     assert [_flag(dataset[i], NEXT_TRUNCATED) for i in range(8)] == [False] * 7 + [True]
-    assert [_flag(dataset[i], OBS_DECISION) for i in range(8)] == [True, False, False, False] * 2
+    assert [_flag(dataset[i], DECISION) for i in range(8)] == [True, False, False, False] * 2
     for i, step in ((3, steps[0]), (7, steps[1])):  # the terms on the primitive's last frame
         assert np.array_equal(dataset[i][NEXT_REWARD_TERMS].numpy(),
                               np.array([step.reward_terms[n] for n in TERMS], np.float32))
     assert not dataset[5][NEXT_REWARD_TERMS].numpy().any()  # and 0 on its earlier frames
     for i, step in ((1, steps[0]), (6, steps[1])):  # dense frames: the decision's mask and camera
-        assert np.array_equal(dataset[i][OBS_MASK].numpy(), step.before.mask)
+        assert np.array_equal(dataset[i][OBS_MASK].numpy()[0] > 0.5, step.before.mask)
         assert np.array_equal(dataset[i][OBS_CAMERA_POSE].numpy(),
                               step.before.camera.world_from_camera.astype(np.float32).ravel())
     # the unreachable first primitive: every one of its frames says so

@@ -11,7 +11,7 @@ import pytest
 
 from garmentfw.errors import ConfigError
 from garmentfw.export import export_lerobot
-from garmentfw.keys import NEXT_REWARD_TERMS, OBS_DECISION, OBS_MASK
+from garmentfw.keys import DECISION, NEXT_REWARD_TERMS, OBS_MASK
 from garmentfw.learning.lerobot_data import is_lerobot_dataset, lerobot_transitions
 from garmentfw.record import read_episode
 from garmentfw.record.sink import McapSink
@@ -146,10 +146,10 @@ def test_an_old_export_and_no_transform_set_are_refused(run, tmp_path):
     old = tmp_path / "old"
     (old / "meta").mkdir(parents=True)
     info = json.loads((sparse / "meta" / "info.json").read_text())
-    for key in (OBS_MASK, OBS_DECISION, NEXT_REWARD_TERMS):
+    for key in (OBS_MASK, DECISION, NEXT_REWARD_TERMS):
         del info["features"][key]
     (old / "meta" / "info.json").write_text(json.dumps(info))
-    missing = "exported without observation.mask/observation.decision/next.reward_terms;"
+    missing = "exported without observation.images.mask/decision/next.reward_terms;"
     with pytest.raises(ConfigError, match=re.escape(missing)) as caught:
         lerobot_transitions(old, TRANSFORMS, max_error_px=1.0)
     assert "\n" not in str(caught.value) and "garmentfw export lerobot" in str(caught.value)
