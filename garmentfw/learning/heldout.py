@@ -14,6 +14,9 @@ learned nothing about the image would say):
   0.8 or less: at least 20 % better than the mean); left out for a head whose held-out
   targets all equal the training mean (a reward term that is off), which is never flagged.
 
+- ``holdout_slope_<head>``: the least-squares slope of the held-out targets on the head's
+  predictions (:func:`head_scales` makes it the map's factor at decision time).
+
 A head whose ratio is :data:`UNLEARNED_RATIO` or more after ``train.holdout_warmup_updates``
 is reported once (:func:`unlearned_heads`).
 """
@@ -29,8 +32,8 @@ from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.learner import CheckedLearner
 from garmentfw.learning.transitions import TERM_PREFIX
 
-__all__ = ["HOLDOUT_PREFIX", "UNLEARNED_RATIO", "HeadCheck", "check_heads", "is_held_out", "log_row",
-           "unlearned_heads", "warning_text"]
+__all__ = ["HOLDOUT_PREFIX", "MIN_CALIBRATION", "UNLEARNED_RATIO", "VALUE", "HeadCheck", "check_heads",
+           "head_scales", "is_held_out", "log_row", "unlearned_heads", "warning_text"]
 
 UNLEARNED_RATIO = 0.95
 """A head whose held-out MSE is this share of the mean predictor's or more learned nothing the
@@ -40,6 +43,10 @@ HOLDOUT_PREFIX = "holdout_"
 """Prefix of the held-out check's keys in ``train_log.jsonl`` and TensorBoard."""
 
 _BATCH = 32  # held-out transitions per forward pass
+MIN_CALIBRATION = 32
+"""Held-out transitions needed before the maps are weighted by their slopes (:func:`head_scales`)."""
+VALUE = "value"
+"""Name of the weighted sum of the heads in a multi-head learner's checks."""
 
 
 def is_held_out(seed: int, episode_id: str, step_index: int, share: float) -> bool:
@@ -65,6 +72,13 @@ class HeadCheck:
     """Mean squared error of the training targets' mean on the same transitions."""
     count: int
     """Held-out transitions evaluated."""
+    slope: float = 1.0
+    """Least-squares slope of the held-out targets on the head's predictions (dimensionless):
+    how much of a difference between two predictions is a difference of the targets. About 1
+    for a head that predicts its target, 0 for one whose predictions are noise (0 too when its
+    predictions do not vary)."""
+    slope_se: float = 0.0
+    """Standard error of :attr:`slope` (large when the predictions hardly vary)."""
 
     @property
     def constant(self) -> bool:
@@ -105,9 +119,42 @@ def check_heads(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuf
     checks = []
     for head, parts in predicted.items():
         guess, truth = np.concatenate(parts), np.concatenate(targets[head])
+        slope, error = _slope(guess, truth)
         checks.append(HeadCheck(head=head, mse=float(np.mean((guess - truth) ** 2)),
-                                mean_mse=float(np.mean((means[head] - truth) ** 2)), count=count))
+                                mean_mse=float(np.mean((means[head] - truth) ** 2)), count=count,
+                                slope=slope, slope_se=error))
     return tuple(checks)
+
+
+def _slope(guess: np.ndarray, truth: np.ndarray) -> tuple[float, float]:
+    """Least-squares slope of ``truth`` on ``guess`` and its standard error.
+
+    (0, inf) when ``guess`` does not vary or there are fewer than 3 points.
+    """
+    centred = guess - guess.mean()
+    spread = float(np.sum(centred**2))
+    if len(guess) < 3 or spread <= 1e-18:
+        return 0.0, float("inf")
+    slope = float(np.sum(centred * (truth - truth.mean())) / spread)
+    residual = truth - truth.mean() - slope * centred
+    return slope, float(np.sqrt(np.sum(residual**2) / (len(guess) - 2) / spread))
+
+
+def head_scales(checks: tuple[HeadCheck, ...], *, minimum_count: int = MIN_CALIBRATION) -> dict[str, float]:
+    """Head name -> the factor its map gets at decision time, in [0, 1].
+
+    The best linear estimate of a head's target from its prediction ``p`` is ``a + slope p``;
+    within one decision ``a`` is the same for every action, so weighting each map by its slope
+    ranks the actions by what the held-out transitions say the maps are worth. The factor is
+    the slope's lower bound, ``slope - 2 slope_se`` (what the held-out transitions vouch for),
+    clipped to [0, 1]: a head that predicts nothing gets no say, one that predicts well keeps
+    its weight. Empty (every factor 1) until ``minimum_count`` transitions are held out. The
+    weighted ``value`` is not a head of its own here.
+    """
+    if not checks or checks[0].count < minimum_count:
+        return {}
+    return {c.head: min(1.0, max(0.0, c.slope - 2.0 * c.slope_se))
+            for c in checks if c.head != VALUE}
 
 
 def log_row(checks: tuple[HeadCheck, ...]) -> dict[str, float]:
@@ -116,6 +163,7 @@ def log_row(checks: tuple[HeadCheck, ...]) -> dict[str, float]:
     for check in checks:
         row[f"{HOLDOUT_PREFIX}mse_{check.head}"] = check.mse
         row[f"{HOLDOUT_PREFIX}mean_mse_{check.head}"] = check.mean_mse
+        row[f"{HOLDOUT_PREFIX}slope_{check.head}"] = check.slope
         if not check.constant:
             row[f"{HOLDOUT_PREFIX}ratio_{check.head}"] = check.ratio
     if checks:

@@ -32,8 +32,8 @@ from garmentfw.rollout.pool import WorkerPool, check_shared_sinks, import_ray
 from garmentfw.timing import span, take
 from garmentfw.types import StepRecord, TaskSpec
 
-__all__ = ["EpisodeOutcome", "Job", "LocalRollouts", "RayRollouts", "RolloutWorker",
-           "TrainablePolicy", "recorded"]
+__all__ = ["EpisodeOutcome", "HeadScaledPolicy", "Job", "LocalRollouts", "RayRollouts",
+           "RolloutWorker", "TrainablePolicy", "recorded"]
 
 
 @runtime_checkable
@@ -45,6 +45,15 @@ class TrainablePolicy(Protocol):
 
     def load_weights(self, weights: Mapping[str, Any]) -> None:
         """Load the learner's :meth:`~garmentfw.learning.Learner.policy_weights`."""
+        ...
+
+
+@runtime_checkable
+class HeadScaledPolicy(Protocol):
+    """A policy whose maps take the factors of the learner's held-out check (value-map policies)."""
+
+    def set_head_scales(self, scales: Mapping[str, float]) -> None:
+        """Weight each head's map by ``scales[name]`` (1 for a name not given)."""
         ...
 
 
@@ -60,6 +69,8 @@ class Job:
     """The run seed."""
     env_steps: int
     """The learner's environment-step count when the job was handed out."""
+    head_scales: Mapping[str, float] = field(default_factory=dict)
+    """Head name -> factor of its map (:func:`garmentfw.learning.heldout.head_scales`)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,6 +152,8 @@ class RolloutWorker:
         """Run one episode with ``weights`` (None: keep the current ones)."""
         if weights is not None:
             self.policy.load_weights(weights)
+        if isinstance(self.policy, HeadScaledPolicy):
+            self.policy.set_head_scales(job.head_scales)
         self.policy.env_steps = job.env_steps
         keep = _Keep(self.runner.sink if recorded(job.index, self.record_share) else None)
         started = time.perf_counter()

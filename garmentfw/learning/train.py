@@ -48,7 +48,14 @@ from garmentfw.config.schema import TrainConfig
 from garmentfw.core import Reward, TaskSampler, TaskSet, seeded_rng
 from garmentfw.errors import ConfigError, Interrupted
 from garmentfw.learning.buffer import ReplayBuffer
-from garmentfw.learning.heldout import check_heads, is_held_out, log_row, unlearned_heads, warning_text
+from garmentfw.learning.heldout import (
+    check_heads,
+    head_scales,
+    is_held_out,
+    log_row,
+    unlearned_heads,
+    warning_text,
+)
 from garmentfw.learning.learner import CheckedLearner, Learner, LearnerState, SpatialLearner
 from garmentfw.learning.rollouts import EpisodeOutcome, Job, LocalRollouts, RayRollouts
 from garmentfw.learning.schedule import EpsilonSchedule
@@ -251,6 +258,7 @@ class _Run:
         self.last: dict[str, float] = {}  # the latest update's losses, logged with every episode
         self.checked: dict[str, float] = {}  # the latest held-out check, logged with every episode
         self.warned: list[str] = []  # heads already reported as unlearned
+        self.scales: dict[str, float] = {}  # the maps' factors from the latest held-out check
         node = self.policy_node
         self.schedule = EpsilonSchedule(start=float(node.get("epsilon_start", 1.0)),
                                         half_life_steps=float(node.get("epsilon_half_life_steps", 5000)),
@@ -284,6 +292,7 @@ class _Run:
         self.last = dict(saved.config.get("losses", {}))  # logged until the first update here
         self.checked = dict(saved.config.get("holdout", {}))
         self.warned = list(saved.config.get("warned_heads", []))
+        self.scales = dict(saved.config.get("head_scales", {}))
         self.pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
                        if k.startswith(PUSHED)}
         self.origin = dict(saved.config.get("run") or self.resolved)
@@ -298,6 +307,7 @@ class _Run:
         checks = check_heads(self.learner, self.holdout, self.buffer, self.settings.holdout_eval_size)
         self.checked.clear()
         self.checked.update(log_row(checks))
+        self.scales = head_scales(checks)
         if self.progress.updates < self.settings.holdout_warmup_updates:
             return
         flagged = unlearned_heads(checks)
@@ -314,7 +324,8 @@ class _Run:
 
         config = {"progress": self.progress.__dict__, "run": self.origin, "resumes": self.resumes,
                   "env_steps": self.progress.env_steps, "losses": self.last,
-                  "holdout": self.checked, "warned_heads": self.warned}
+                  "holdout": self.checked, "warned_heads": self.warned,
+                  "head_scales": self.scales}
         state = self.learner.state()
         if full:  # the weights the workers run with, so a resumed run hands out the same
             state = LearnerState(weights={**state.weights,
@@ -403,7 +414,8 @@ class _Run:
         while (rollouts.pending() < rollouts.slots
                and self.progress.env_steps + self.in_flight_steps < self.settings.env_steps):
             job = Job(index=self.next_index, task=_task(self.sampler, self.seed, self.next_index),
-                      seed=self.seed, env_steps=self.progress.env_steps)
+                      seed=self.seed, env_steps=self.progress.env_steps,
+                      head_scales=dict(self.scales))
             rollouts.submit(job, self.weights)
             self.next_index += 1
             self.in_flight_steps += self.max_steps
@@ -473,6 +485,7 @@ class _Run:
                "episode_wall_s": outcome.wall_time_s, "wall_s": elapsed,
                "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9),
                "holdout_size": len(self.holdout), **self.last, **self.checked,
+               **{f"head_scale_{k}": v for k, v in self.scales.items()},
                **{f"map_spread_{k}": v for k, v in outcome.map_spread.items()}}
         # the episode's parts on its worker and the driver's since the last row (seconds)
         timings = merge(take(), dict(outcome.timings))

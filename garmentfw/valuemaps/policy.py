@@ -98,6 +98,10 @@ class ValueMapPolicy:
         self.schedule = EpsilonSchedule(start=config.epsilon_start,
                                         half_life_steps=config.epsilon_half_life_steps,
                                         floor=config.epsilon_floor)
+        self.base_weights = tuple(float(w) for w in weights)
+        """(E,) each encoder's weight as configured (``alpha``, ``beta``, ...)."""
+        self.head_scales: dict[str, float] = {}
+        """Encoder name -> factor of its map (the held-out slope, ``calibrate_heads``); 1 when absent."""
         self._weights = torch.tensor(list(weights), dtype=torch.float32, device=self.device)
         self.env_steps = 0
         """Environment steps taken so far in training (sets epsilon); workers set it."""
@@ -111,6 +115,7 @@ class ValueMapPolicy:
             state = load_checkpoint(folder, load_buffer=False)
             load_weights(self.network, state.learner.weights, what=f"checkpoint {folder}")
             self.env_steps = int(state.config.get("env_steps", 0)) if state.config else 0
+            self.set_head_scales(dict((state.config or {}).get("head_scales") or {}))
 
     def reset(self, *, seed: int) -> None:
         """Start an episode: its exploration draws derive from ``seed``."""
@@ -122,6 +127,21 @@ class ValueMapPolicy:
         load_weights(self.network, weights, what="these weights")
         if isinstance(self._infer, OnnxNetwork):
             self._infer.reload()
+
+    def set_head_scales(self, scales: Mapping[str, float]) -> None:
+        """Weight each encoder's map by ``scales[name]`` too (when ``config.calibrate_heads``).
+
+        The factors are the held-out slopes of the training run
+        (:func:`garmentfw.learning.heldout.head_scales`); a missing name keeps factor 1, and
+        when every weighted factor is 0 (no map predicts anything yet) the configured weights
+        stand alone.
+        """
+        self.head_scales = {str(k): float(v) for k, v in scales.items()} if self.config.calibrate_heads else {}
+        effective = [w * self.head_scales.get(name, 1.0)
+                     for name, w in zip(self.encoders, self.base_weights, strict=True)]
+        if not any(effective):
+            effective = list(self.base_weights)
+        self._weights = torch.tensor(effective, dtype=torch.float32, device=self.device)
 
     def epsilon(self) -> float:
         """Current exploration rate (0 unless ``config.explore``)."""

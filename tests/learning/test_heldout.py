@@ -96,6 +96,16 @@ def test_a_learned_head_beats_the_mean_and_a_head_fed_noise_is_flagged():
     assert row["holdout_ratio_learnable"] == pytest.approx(
         row["holdout_mse_learnable"] / row["holdout_mean_mse_learnable"])
     assert row["holdout_count"] == after["noise"].count == len(holdout)
+    # the maps' decision-time factors: the learnable head's slope near 1, the noise head's near 0
+    from garmentfw.learning.heldout import head_scales
+
+    learnable, noise = after["learnable"], after["noise"]
+    assert 0.9 < learnable.slope < 1.1 and learnable.slope_se < 0.05
+    assert abs(noise.slope) < 2.0 * noise.slope_se  # no slope the held-out targets vouch for
+    scales = head_scales(checks)
+    assert set(scales) == {"learnable", "noise"} and scales["learnable"] > 0.85
+    assert scales["noise"] == 0.0 and row["holdout_slope_noise"] == noise.slope
+    assert head_scales(checks, minimum_count=len(holdout) + 1) == {}  # too few held out yet
 
 
 def test_the_split_is_a_stable_share_by_seed_episode_and_step():

@@ -135,3 +135,18 @@ def test_a_greedy_action_reports_each_maps_spread_over_the_valid_pixels(shirt):
         inputs = ValueMapInputs(transform_set("apsnet"))
         ValueMapPolicy(ValueMapConfig(), FactorizedUNet(inputs.channels, TINY, encoders=2), inputs,
                        [0.5, 0.5], BOTH, name="tiny", encoders=["only_one"])
+
+
+def test_held_out_slopes_weight_the_maps_at_decision_time(shirt):
+    policy = _policy(runtime="torch")
+    raw = policy.value_maps(shirt)
+    kind = PrimitiveKind.FLING
+    policy.set_head_scales({"e0": 1.0, "e1": 0.0})  # e1 predicted nothing: it has no say
+    assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0])
+    policy.set_head_scales({"e1": 0.5})  # e0 keeps factor 1
+    assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0] + 0.25 * raw[:, 1, 0])
+    policy.set_head_scales({"e0": 0.0, "e1": 0.0})  # no map vouched for: the weights alone
+    assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0] + 0.5 * raw[:, 1, 0])
+    paper = _policy(runtime="torch", calibrate_heads=False)
+    paper.set_head_scales({"e0": 1.0, "e1": 0.0})
+    assert paper.head_scales == {} and torch.allclose(paper.combine(raw)[kind], policy.combine(raw)[kind])
