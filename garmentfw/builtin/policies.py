@@ -1,15 +1,15 @@
-"""The core's reference policies, registered through the same hooks as any plugin."""
+"""The core's policies (reference and composite), registered through the same hooks as any plugin."""
 
 from __future__ import annotations
 
 from garmentfw.hooks import hookimpl
-from garmentfw.policies.config import RandomPolicyConfig, ScriptedPolicyConfig
+from garmentfw.policies.config import RandomPolicyConfig, ScriptedPolicyConfig, UnfoldThenFoldConfig
 from garmentfw.registry import ComponentFactory
 
 
 @hookimpl
 def garmentfw_register_policies() -> dict[str, ComponentFactory]:
-    """``random`` and ``scripted``."""
+    """``random``, ``scripted`` and ``unfold_fold``."""
     return {
         "random": ComponentFactory(
             target="garmentfw.policies.random:RandomPolicy",
@@ -21,4 +21,7 @@ def garmentfw_register_policies() -> dict[str, ComponentFactory]:
             config=ScriptedPolicyConfig,
             summary="privileged keypoints: fling at the shoulders, then place keypoints on targets",
         ),
+        "unfold_fold": ComponentFactory(
+            target="garmentfw.policies.unfold_fold:UnfoldThenFold", config=UnfoldThenFoldConfig,
+            summary="unfold with a policy until coverage passes a threshold, then fold from keypoints"),
     }

@@ -18,7 +18,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _fold_eval(args: argparse.Namespace) -> int:
-    from garmentfw.pipelines.fold_eval import evaluate_folds, fold_table
+    from garmentfw.folding.evaluation import evaluate_folds, fold_table
 
     print(fold_table(evaluate_folds(args.runs)))
     return 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import typing
+from collections.abc import Mapping
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
@@ -21,7 +22,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind, Registered
 from garmentfw.validation import validate_values
 
-__all__ = ["SCHEMA_NAME", "component_config", "node_class", "register_configs"]
+__all__ = ["SCHEMA_NAME", "component_config", "component_node", "node_class", "register_configs"]
 
 SCHEMA_NAME = "garmentfw_run_schema"
 SELECTABLE = tuple(k for k in ComponentKind if k is not ComponentKind.BENCHMARK)
@@ -101,3 +102,13 @@ def build(kind: ComponentKind, node: DictConfig | dict[str, Any]) -> Any:
     """Build the component a config node names."""
     entry, config = component_config(kind, node)
     return entry.factory.build(config)
+
+
+def component_node(value: Any, default: str) -> dict[str, Any]:
+    """A component node (``name`` and fields) of a config value.
+
+    None gives ``default``'s node, a string the node of that name, a mapping itself.
+    """
+    if value is None:
+        return {"name": default}
+    return {str(k): v for k, v in value.items()} if isinstance(value, Mapping) else {"name": str(value)}

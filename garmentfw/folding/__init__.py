@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from garmentfw.folding.config import HeuristicFolderConfig
+from garmentfw.folding.config import DEFAULT_FOLDER, HeuristicFolderConfig
 from garmentfw.folding.heuristics import (
     PLANS,
     HeuristicFolder,
@@ -19,6 +19,6 @@ from garmentfw.folding.target import (
     folded_target,
 )
 
-__all__ = ["FOLD_SUCCESS_M", "PLANS", "FoldOutcome", "HeuristicFolder", "HeuristicFolderConfig",
+__all__ = ["DEFAULT_FOLDER", "FOLD_SUCCESS_M", "PLANS", "FoldOutcome", "HeuristicFolder", "HeuristicFolderConfig",
            "assign_arms", "fold", "fold_long_sleeve", "fold_lower_body", "fold_success", "folded_target",
            "require_keypoints"]

@@ -6,7 +6,11 @@ from dataclasses import dataclass, field
 
 from garmentfw.validation import between, validate
 
-__all__ = ["HeuristicFolderConfig"]
+__all__ = ["DEFAULT_FOLDER", "HeuristicFolderConfig"]
+
+DEFAULT_FOLDER = "heuristic"
+"""The registered folder used where a recipe names none (``policy.folder`` of unfold_fold, the
+fold targets of ``garmentfw fold-eval``)."""
 
 
 @dataclass

@@ -1,12 +1,13 @@
-"""Config dataclasses of the reference policies (plain dataclasses; light import)."""
+"""Config dataclasses of the core's policies (plain dataclasses; light import)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from garmentfw.validation import at_least, between, non_negative, validate
 
-__all__ = ["RandomPolicyConfig", "ScriptedPolicyConfig"]
+__all__ = ["PRIVILEGED", "RandomPolicyConfig", "ScriptedPolicyConfig", "UnfoldThenFoldConfig"]
 
 
 @dataclass
@@ -50,6 +51,37 @@ class ScriptedPolicyConfig:
     would take the cloth lying over it), metres."""
     lift_place_m: float = 0.0
     """Height of the place point above the target keypoint, metres."""
+
+    def __post_init__(self) -> None:
+        validate(self)
+
+
+PRIVILEGED = "privileged"
+"""``keypoints.name`` of :class:`UnfoldThenFoldConfig` that takes the simulator's own keypoints
+instead of a detector's."""
+
+
+@dataclass
+class UnfoldThenFoldConfig:
+    """Which components unfold, find the keypoints and fold, and when folding starts."""
+
+    unfold: Any = None
+    """The unfolding policy's node (a registered policy and its fields); the recipe
+    ``unfold_fold`` sets it from the policy group (``policy@policy.unfold=apsnet_cpu``)."""
+    keypoints: Any = None
+    """None or ``{name: privileged}``: the simulator's keypoints; or a registered keypoint
+    detector's node, e.g. ``{name: deeplab, checkpoint: cpu}`` (given whole: an empty default
+    leaves the override free to name any detector's fields)."""
+    folder: Any = None
+    """None: the heuristic folder with its defaults; or a registered folder's node, e.g.
+    ``{name: heuristic, sleeve_drop: 0.4}``."""
+    category: str = "long_sleeve"
+    """The garment category to detect and fold (the recipe sets it from ``task.category``)."""
+    coverage_threshold: float = field(default=0.85, metadata=between(0, 1))
+    """Folding starts once the garment's coverage (its mask against the flat area of the
+    observation's target) reaches this, or after ``max_unfold_steps``."""
+    max_unfold_steps: int = field(default=10, metadata=at_least(0))
+    """Unfolding decisions at most."""
 
     def __post_init__(self) -> None:
         validate(self)

@@ -7,7 +7,7 @@ keypoints, on a deterministic simulator). So the targets are that run's recorded
 and a target is made when each of its fold steps was within reach. Every fold row of the
 category is then scored as ``garmentfw fold-eval`` scores it (success below 0.03 m, Wilson
 intervals, the aligned columns). ``targets="simulate"`` computes the targets anew with
-:func:`garmentfw.pipelines.fold_eval.evaluate_folds` instead (the simulator of each run).
+:func:`garmentfw.folding.evaluation.evaluate_folds` instead (the simulator of each run).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from garmentfw.errors import ConfigError, GarmentfwError
-from garmentfw.pipelines.fold_eval import FoldEvaluation, evaluate_folds, score_folds
+from garmentfw.folding.evaluation import FoldEvaluation, evaluate_folds, score_folds
 from garmentfw.report.catalogue import fold_key
 from garmentfw.report.runs import RunRecord
 

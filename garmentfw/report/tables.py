@@ -13,8 +13,8 @@ import io
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
+from garmentfw.folding.evaluation import FoldEvaluation
 from garmentfw.metrics.stats import Interval
-from garmentfw.pipelines.fold_eval import FoldEvaluation
 from garmentfw.report.catalogue import ROWS, PaperNumbers, TableSpec
 from garmentfw.report.checkpoints import PAPER_ENV_STEPS, CheckpointInfo, recipe_text
 from garmentfw.report.provenance import Provenance

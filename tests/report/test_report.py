@@ -258,8 +258,8 @@ class EdgeFolderPlugin:
 
 def test_simulated_fold_targets_are_fold_evals_own(tmp_path):
     from garmentfw import registry
+    from garmentfw.folding.evaluation import evaluate_folds
     from garmentfw.hooks import manager
-    from garmentfw.pipelines.fold_eval import evaluate_folds
 
     manager.plugin_manager().register(EdgeFolderPlugin(), name="gfw_tests_report_edges")
     registry.reset()

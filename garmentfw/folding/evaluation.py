@@ -23,12 +23,12 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from garmentfw.config import build
+from garmentfw.config import build, component_node
 from garmentfw.errors import ConfigError, GarmentfwError
-from garmentfw.folding import FOLD_SUCCESS_M, fold_success, folded_target
+from garmentfw.folding.config import DEFAULT_FOLDER
+from garmentfw.folding.target import FOLD_SUCCESS_M, fold_success, folded_target
 from garmentfw.metrics import aligned_particle_distance
 from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
-from garmentfw.pipelines.config import DEFAULT_FOLDER, component_node
 from garmentfw.registry import ComponentKind
 
 __all__ = ["FoldEvaluation", "evaluate_folds", "fold_table", "score_folds"]

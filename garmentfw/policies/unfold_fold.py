@@ -19,15 +19,11 @@ import dataclasses
 import numpy as np
 
 from garmentfw.camera import pixel_to_world_at_depth
-from garmentfw.config import build
+from garmentfw.config import build, component_node
 from garmentfw.errors import ConfigError, MissingKeypointsError, StopEpisode
+from garmentfw.folding import DEFAULT_FOLDER
 from garmentfw.metrics import observation_coverage
-from garmentfw.pipelines.config import (
-    DEFAULT_FOLDER,
-    PRIVILEGED,
-    UnfoldThenFoldConfig,
-    component_node,
-)
+from garmentfw.policies.config import PRIVILEGED, UnfoldThenFoldConfig
 from garmentfw.registry import ComponentKind
 from garmentfw.types import GarmentCategory, Observation, PrimitiveAction
 

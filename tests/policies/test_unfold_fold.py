@@ -107,8 +107,8 @@ def test_a_flat_enough_garment_is_folded_at_once(tmp_path):
 def test_fold_eval_compares_each_final_state_with_its_folded_target(tmp_path):
     from garmentfw.cli.main import main
     from garmentfw.folding import FOLD_SUCCESS_M, folded_target
+    from garmentfw.folding.evaluation import evaluate_folds
     from garmentfw.metrics import particle_distance
-    from garmentfw.pipelines.fold_eval import evaluate_folds
     from garmentfw.primitives import FoldStep
     from garmentfw.record import iter_episodes
     from garmentfw.testing import FakeSimulator
@@ -151,7 +151,7 @@ def test_a_keypoint_the_detector_misses_ends_that_episode_unfolded_not_the_run(t
 
 
 def test_a_target_the_arms_cannot_make_counts_as_a_failed_fold(tmp_path):
-    from garmentfw.pipelines.fold_eval import evaluate_folds, fold_table
+    from garmentfw.folding.evaluation import evaluate_folds, fold_table
 
     _episodes(tmp_path / "run", "policy.coverage_threshold=0.0", "recorder=mcap")
     from omegaconf import OmegaConf
