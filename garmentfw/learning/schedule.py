@@ -37,6 +37,17 @@ class EpsilonSchedule:
         if self.floor > self.start:
             raise ConfigError(f"EpsilonSchedule.floor = {self.floor} must not exceed start = {self.start}")
 
+    @classmethod
+    def of_policy(cls, node: Mapping[str, Any]) -> EpsilonSchedule:
+        """The schedule of a policy config node's ``epsilon_*`` fields.
+
+        ``epsilon_start``, ``epsilon_half_life_steps`` and ``epsilon_floor``; this class's
+        defaults for those the node lacks.
+        """
+        keys = {"start": "epsilon_start", "half_life_steps": "epsilon_half_life_steps",
+                "floor": "epsilon_floor"}
+        return cls(**{field: float(node[key]) for field, key in keys.items() if key in node})
+
     def value(self, step: int) -> float:
         """Epsilon at ``step`` (>= 0; steps before 0 count as 0)."""
         return max(self.floor, self.start * 0.5 ** (max(step, 0) / self.half_life_steps))

@@ -260,9 +260,7 @@ class _Run:
         self.warned: list[str] = []  # heads already reported as unlearned
         self.scales: dict[str, float] = {}  # the maps' factors from the latest held-out check
         node = self.policy_node
-        self.schedule = EpsilonSchedule(start=float(node.get("epsilon_start", 1.0)),
-                                        half_life_steps=float(node.get("epsilon_half_life_steps", 5000)),
-                                        floor=float(node.get("epsilon_floor", 0.0)))
+        self.schedule = EpsilonSchedule.of_policy(node)
         self.max_steps = int(resolved.get("max_steps", 10))
         self.weights: Mapping[str, Any] = {}
         self.next_index, self.in_flight_steps = 0, 0

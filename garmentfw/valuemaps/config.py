@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from garmentfw.errors import ConfigError
+from garmentfw.learning import EpsilonSchedule
 from garmentfw.types import ByValue, PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 
@@ -69,11 +70,12 @@ class ValueMapConfig:
     and their recorded transitions are not trained on."""
     fling_assignments: str = "both"
     """Fling workspace mask: ``both`` arm assignments (the union) or ``ordered``."""
-    epsilon_start: float = field(default=1.0, metadata=between(0, 1))
+    epsilon_start: float = field(default=EpsilonSchedule.start, metadata=between(0, 1))
     """Exploration rate at step 0 (epsilon-greedy over the primitive choice)."""
-    epsilon_half_life_steps: float = field(default=5000.0, metadata=positive("steps"))
+    epsilon_half_life_steps: float = field(default=EpsilonSchedule.half_life_steps,
+                                           metadata=positive("steps"))
     """Environment steps over which epsilon halves."""
-    epsilon_floor: float = field(default=0.0, metadata=between(0, 1))
+    epsilon_floor: float = field(default=EpsilonSchedule.floor, metadata=between(0, 1))
     """Lowest exploration rate."""
     explore: bool = False
     """Explore (training rollouts); evaluation acts greedily."""

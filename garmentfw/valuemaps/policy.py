@@ -15,6 +15,7 @@ it until the episode ends.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -95,9 +96,7 @@ class ValueMapPolicy:
         if not self.allowed:
             raise ConfigError(f"policy.primitives = {list(config.primitives)}: {name} has decoders "
                               f"for {[k.value for k in self.decoders]} only")
-        self.schedule = EpsilonSchedule(start=config.epsilon_start,
-                                        half_life_steps=config.epsilon_half_life_steps,
-                                        floor=config.epsilon_floor)
+        self.schedule = EpsilonSchedule.of_policy(dataclasses.asdict(config))
         self.base_weights = tuple(float(w) for w in weights)
         """(E,) each encoder's weight as configured (``alpha``, ``beta``, ...)."""
         self.head_scales: dict[str, float] = {}
