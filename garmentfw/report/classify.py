@@ -23,10 +23,11 @@ from collections.abc import Mapping
 from typing import Any
 
 from garmentfw.report.catalogue import CATEGORIES, ROWS, fold_key
+from garmentfw.rewards import CIKRewardConfig
 
 __all__ = ["row_of"]
 
-_DEFAULT_WEIGHTS = (0.2, 0.4)
+_DEFAULT_WEIGHTS = (CIKRewardConfig.alpha, CIKRewardConfig.beta)
 _GRID = {(0.2, 0.2): "a02_b02", (0.4, 0.2): "a04_b02", (0.4, 0.4): "a04_b04", (0.6, 0.2): "a06_b02"}
 
 
@@ -53,7 +54,8 @@ def _apsnet_row(policy: Mapping[str, Any], category: str) -> str | None:
         return "pp" if category == "long_sleeve" else None
     if primitives == ["fling"]:
         return "sfling" if category == "long_sleeve" else None
-    alpha, beta = float(policy.get("alpha", 0.2)), float(policy.get("beta", 0.4))
+    alpha = float(policy.get("alpha", _DEFAULT_WEIGHTS[0]))
+    beta = float(policy.get("beta", _DEFAULT_WEIGHTS[1]))
     ablations = []
     if not policy.get("keypoint_reward", True) or _close(1.0 - alpha - beta, 0.0):
         ablations.append("apsnet_no_kpr")

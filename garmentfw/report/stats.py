@@ -18,10 +18,11 @@ from typing import Any
 import numpy as np
 
 from garmentfw.metrics.stats import Interval, mean_interval
+from garmentfw.rewards import CIKRewardConfig, weighted_cik
 
 __all__ = ["ALPHA", "BETA", "EvalStats", "eval_stats", "per_step", "r_cik"]
 
-ALPHA, BETA = 0.2, 0.4
+ALPHA, BETA = CIKRewardConfig.alpha, CIKRewardConfig.beta
 """The paper's weights of R_CIK (coverage, IoU; the keypoint term gets the rest)."""
 
 _LEVEL = 0.95
@@ -50,7 +51,7 @@ def r_cik(final: Mapping[str, float]) -> float:
     """``R_CIK`` of a final state from its metrics (dimensionless)."""
     symmetric = "kd_sym_norm" in final
     r_k = -float(final["kd_sym_norm"]) if symmetric else max(-float(final["kd_norm"]), -1.0)
-    return ALPHA * final["coverage"] + BETA * final["iou"] + (1 - ALPHA - BETA) * r_k
+    return weighted_cik(float(final["coverage"]), float(final["iou"]), r_k, alpha=ALPHA, beta=BETA)
 
 
 def _interval(entry: Mapping[str, Any] | None) -> Interval | None:

@@ -6,7 +6,7 @@ Every reward returns its weighted value and every raw term beside it (logged in
 
 from garmentfw.rewards.config import CIKRewardConfig, CoverageRewardConfig, FunnelsRewardConfig
 from garmentfw.rewards.rewards import CIKReward, CoverageReward, FunnelsReward, NoReward
-from garmentfw.rewards.terms import cik_terms, keypoint_term, numeric_terms
+from garmentfw.rewards.terms import cik_terms, keypoint_term, numeric_terms, weighted_cik
 
 __all__ = [
     "CIKReward",
@@ -19,4 +19,5 @@ __all__ = [
     "cik_terms",
     "keypoint_term",
     "numeric_terms",
+    "weighted_cik",
 ]

@@ -32,7 +32,7 @@ from garmentfw.metrics import (
 )
 from garmentfw.types import Observation, TaskSpec
 
-__all__ = ["cik_terms", "keypoint_term", "numeric_terms"]
+__all__ = ["cik_terms", "keypoint_term", "numeric_terms", "weighted_cik"]
 
 _COVERAGE, _IOU = CoverageMetric(), IoUMetric()
 
@@ -52,6 +52,11 @@ def keypoint_term(
     if clip:
         r_k = max(r_k, -1.0)
     return r_k, -keypoint_distance_sum(state.keypoints, target.keypoints_world)
+
+
+def weighted_cik(r_c: float, r_i: float, r_k: float, *, alpha: float, beta: float) -> float:
+    """``R_CIK = alpha r_c + beta r_i + (1 - alpha - beta) r_k`` (dimensionless)."""
+    return alpha * r_c + beta * r_i + (1.0 - alpha - beta) * r_k
 
 
 def cik_terms(
@@ -82,7 +87,7 @@ def cik_terms(
             observation, length_m=keypoint_length_m, clip=clip_keypoint_term,
             symmetric=keypoint_symmetry,
         )
-    terms["r_cik"] = alpha * terms["r_c"] + beta * terms["r_i"] + gamma * terms["r_k"]
+    terms["r_cik"] = weighted_cik(terms["r_c"], terms["r_i"], terms["r_k"], alpha=alpha, beta=beta)
     return terms
 
 

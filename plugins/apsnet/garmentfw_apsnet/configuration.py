@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from garmentfw.errors import ConfigError
+from garmentfw.rewards.config import CIKRewardConfig
 from garmentfw.validation import between, non_negative
 from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
 
@@ -49,9 +50,9 @@ class APSNetConfig(ValueMapConfig):
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""
     coordinate_channels: bool = False
     """Append two channels of normalised (row, col) to the masked RGB-D input (CoordConv)."""
-    alpha: float = field(default=0.2, metadata=between(0, 1))
+    alpha: float = field(default=CIKRewardConfig.alpha, metadata=between(0, 1))
     """Weight of the coverage encoder's map in a primitive's value (the paper: 0.2)."""
-    beta: float = field(default=0.4, metadata=between(0, 1))
+    beta: float = field(default=CIKRewardConfig.beta, metadata=between(0, 1))
     """Weight of the IoU encoder's map (the paper: 0.4); the keypoint encoder gets
     ``1 - alpha - beta``."""
     keypoint_reward: bool = True
