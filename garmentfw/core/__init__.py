@@ -5,7 +5,7 @@ from garmentfw.core.keypoints import KeypointDetector
 from garmentfw.core.policy import Policy, seeded_rng
 from garmentfw.core.primitive import Primitive
 from garmentfw.core.reward import Metric, Reward
-from garmentfw.core.simulator import FrameCallback, Simulator
+from garmentfw.core.simulator import FrameCallback, ReachMapSimulator, Simulator
 from garmentfw.core.sink import EpisodeSink, RunSink
 from garmentfw.core.task import TaskSampler, TaskSet
 
@@ -17,6 +17,7 @@ __all__ = [
     "Metric",
     "Policy",
     "Primitive",
+    "ReachMapSimulator",
     "Reward",
     "RunSink",
     "Simulator",

@@ -80,3 +80,17 @@ class Simulator(Protocol):
     def close(self) -> None:
         """Release resources (renderer, worker threads)."""
         ...
+
+
+@runtime_checkable
+class ReachMapSimulator(Simulator, Protocol):
+    """A simulator that also knows, per pixel of its top-down camera, where each arm can grasp.
+
+    The SAPIEN simulator computes them by inverse kinematics at every grasp height; the
+    spatial action masks use them (:attr:`Observation.reach_maps`), and ``garmentfw act`` takes
+    them from the recipe's simulator for real input.
+    """
+
+    def reach_maps(self) -> Mapping[str, np.ndarray]:
+        """Arm name -> (H, W) bool map of the top-down pixels the arm can grasp at."""
+        ...

@@ -11,7 +11,7 @@ policy decides once on the resulting :class:`Observation` (no privileged state).
 from __future__ import annotations
 
 import dataclasses
-import math
+import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -22,11 +22,12 @@ from omegaconf import DictConfig
 from garmentfw.camera import top_down_camera, world_to_pixel
 from garmentfw.config import build
 from garmentfw.config.recipes import DEFAULT_RECIPE, compose_recipe
-from garmentfw.core import Policy, Simulator
+from garmentfw.core import Policy, ReachMapSimulator, Simulator
 from garmentfw.errors import ConfigError
 from garmentfw.realworld.camerafile import RealCamera
 from garmentfw.realworld.images import RealImages
 from garmentfw.realworld.warp import TopDownView, WarpSettings, warp_to_top_down
+from garmentfw.record import messages
 from garmentfw.registry import ComponentKind
 from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveAction
 
@@ -60,6 +61,10 @@ class RealDecision:
     """What it chose (pixels of the top-down view, world points in metres)."""
 
 
+_CAMERA_FIELDS = {"width": int, "height": int, "height_m": float, "fovy_rad": float}
+"""The fields of a ``sim.camera`` node that :func:`garmentfw.camera.top_down_camera` takes."""
+
+
 def target_camera(sim: Any) -> CameraModel:
     """The top-down camera of a recipe's ``sim`` node: its ``camera`` settings, else the defaults.
 
@@ -69,9 +74,8 @@ def target_camera(sim: Any) -> CameraModel:
     node = sim.get("camera") if isinstance(sim, Mapping | DictConfig) else None
     if not isinstance(node, Mapping | DictConfig):
         return top_down_camera()
-    camera = top_down_camera(width=int(node.get("width", 128)), height=int(node.get("height", 128)),
-                             height_m=float(node.get("height_m", 2.0)),
-                             fovy_rad=float(node.get("fovy_rad", math.radians(39.6))))
+    given = {key: kind(node[key]) for key, kind in _CAMERA_FIELDS.items() if node.get(key) is not None}
+    camera = top_down_camera(**given)  # the camera module's defaults for the fields not given
     offset = node.get("offset_xy_m") or (0.0, 0.0)
     pose = np.array(camera.world_from_camera)
     pose[:2, 3] = [float(offset[0]), float(offset[1])]
@@ -81,7 +85,7 @@ def target_camera(sim: Any) -> CameraModel:
 def cell_layout(cfg: DictConfig) -> CellLayout:
     """The recipe's top-down camera and arms; builds (and closes) the recipe's simulator.
 
-    A simulator that offers ``reach_maps()`` (SAPIEN: inverse kinematics at every grasp height)
+    A :class:`garmentfw.core.ReachMapSimulator` (SAPIEN: inverse kinematics at every grasp height)
     lends its maps when they are of the top-down camera's size; otherwise the masks use each
     arm's reach disc (:attr:`ArmBase.reach_m`).
     """
@@ -89,8 +93,7 @@ def cell_layout(cfg: DictConfig) -> CellLayout:
     sim: Simulator = build(ComponentKind.SIMULATOR, cfg.sim)
     try:
         arms = tuple(sim.arm_bases())
-        offered = getattr(sim, "reach_maps", None)
-        maps = dict(offered()) if callable(offered) else {}
+        maps = dict(sim.reach_maps()) if isinstance(sim, ReachMapSimulator) else {}
     finally:
         sim.close()
     size = (camera.height, camera.width)
@@ -155,18 +158,8 @@ def _top_pixels(decision: RealDecision, world: np.ndarray) -> np.ndarray:
 
 
 def _jsonable(value: Any) -> Any:
-    """``value`` with NumPy scalars and arrays, tuples and mappings made JSON-ready."""
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
+    """``value`` as plain JSON values (NumPy arrays as lists, NaN and infinity as null)."""
+    return json.loads(messages.dumps(value))
 
 
 def action_record(decision: RealDecision) -> dict[str, Any]:
