@@ -29,6 +29,7 @@ p&p and S-fling are APS-Net with one primitive masked out: their decisions cost 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import statistics
 import tempfile
@@ -213,7 +214,8 @@ def _measure_one(name: str, config: type[ValueMapConfig], observation: Observati
                             if rollout_episodes else None),
     }
     if paper and "preset" in config.__dataclass_fields__:
-        paper_policy = registry.build(ComponentKind.POLICY, name, config(preset="paper"))
+        paper_config = dataclasses.replace(config(), preset="paper")  # type: ignore[call-arg]
+        paper_policy = registry.build(ComponentKind.POLICY, name, paper_config)
         paper_policy.act(observation)
         result["decision_ms_paper_preset"], _ = _median_ms(lambda: paper_policy.act(observation), 1)
         result["paper_device"] = str(paper_policy.device)

@@ -16,10 +16,23 @@ The environment's modules load on first use (the registration imports only gymna
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import gymnasium
 
 from garmentfw.gym.config import ENV_ID
 from garmentfw.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on first access)
+    from garmentfw.gym.actions import MapAction as MapAction
+    from garmentfw.gym.config import ENV_ID as ENV_ID
+    from garmentfw.gym.config import InvalidAction as InvalidAction
+    from garmentfw.gym.config import UnfoldEnvConfig as UnfoldEnvConfig
+    from garmentfw.gym.env import UnfoldEnv as UnfoldEnv
+    from garmentfw.gym.spaces import POSITION_LIMIT_M as POSITION_LIMIT_M
+    from garmentfw.gym.spaces import ObservationEncoder as ObservationEncoder
+    from garmentfw.gym.spaces import action_space as action_space
+    from garmentfw.gym.wrappers import FlatActions as FlatActions
 
 _EXPORTS = {
     "ENV_ID": "garmentfw.gym.config",

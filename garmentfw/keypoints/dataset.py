@@ -39,11 +39,11 @@ from garmentfw.validation import check_output_dir
 __all__ = ["KeypointDataset", "build_keypoint_dataset", "keypoint_names", "load_keypoint_dataset"]
 
 
-def keypoint_names(category: GarmentCategory) -> tuple[str, ...]:
-    """The category's keypoints in label order (its garment template's names)."""
-    from garmentfw.garments import TEMPLATES
+def keypoint_names(category: GarmentCategory | str) -> tuple[str, ...]:
+    """The category's keypoints in label order (its garment template's names, a plugin's too)."""
+    from garmentfw.garments import template
 
-    return TEMPLATES[category].keypoint_names
+    return template(category).keypoint_names
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,12 +100,12 @@ def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
     out = Path(out)
     check_output_dir(out, what="the dataset folder", hint="give another OUT")
     names_given = [str(s) for s in sources]
-    rows: dict[GarmentCategory, list[tuple[Observation, np.ndarray, str, int, float]]] = {}
+    rows: dict[str, list[tuple[Observation, np.ndarray, str, int, float]]] = {}
     episodes = 0
     try:
         for episode in iter_episodes(names_given, allow_incomplete=True, frames=False):
             episodes += 1
-            category = episode.meta.task.garment.category
+            category = str(episode.meta.task.garment.category)
             names = keypoint_names(category)
             seen = [(step.after, step.index, float(step.metrics.get("coverage", float("nan"))))
                     for step in episode.steps]
@@ -127,7 +127,7 @@ def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
     out.mkdir(parents=True, exist_ok=True)
     counts = {}
     for category, items in sorted(rows.items()):
-        _write_npz(out / f"{category.value}.npz", {
+        _write_npz(out / f"{category}.npz", {
             "rgb": np.stack([np.asarray(o.rgb, np.uint8) for o, *_ in items]),
             "mask": np.stack([np.asarray(o.mask, bool) for o, *_ in items]),
             "keypoints_px": np.stack([labels for _, labels, *_ in items]),
@@ -136,7 +136,7 @@ def build_keypoint_dataset(sources: Iterable[str | Path], out: str | Path, *,
             "step_index": np.array([i for *_, i, _ in items], np.int32),
             "coverage": np.array([c for *_, c in items], np.float32),
         })
-        counts[category.value] = len(items)
+        counts[category] = len(items)
     meta = {"sources": names_given, "min_coverage": min_coverage, "episodes": episodes,
             "images": counts}
     (out / "meta.json").write_text(json.dumps(meta, indent=1) + "\n")

@@ -19,7 +19,26 @@ See docs/baselines.md. Names load on first access (torch only then).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from garmentfw.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on first access)
+    from garmentfw.valuemaps.config import PRIMITIVE_NAMES as PRIMITIVE_NAMES
+    from garmentfw.valuemaps.config import TARGETS as TARGETS
+    from garmentfw.valuemaps.config import UNetPreset as UNetPreset
+    from garmentfw.valuemaps.config import ValueMapConfig as ValueMapConfig
+    from garmentfw.valuemaps.fitter import ValueMapFitter as ValueMapFitter
+    from garmentfw.valuemaps.inputs import HEIGHT_SCALE_M as HEIGHT_SCALE_M
+    from garmentfw.valuemaps.inputs import ValueMapInputs as ValueMapInputs
+    from garmentfw.valuemaps.inputs import height_above_table as height_above_table
+    from garmentfw.valuemaps.network import FactorizedUNet as FactorizedUNet
+    from garmentfw.valuemaps.network import load_weights as load_weights
+    from garmentfw.valuemaps.network import on_device as on_device
+    from garmentfw.valuemaps.network import seeded as seeded
+    from garmentfw.valuemaps.policy import ValueMapPolicy as ValueMapPolicy
+    from garmentfw.valuemaps.policy import checkpoint_path as checkpoint_path
+    from garmentfw.valuemaps.policy import resolve_device as resolve_device
 
 _EXPORTS = {
     "PRIMITIVE_NAMES": "garmentfw.valuemaps.config",

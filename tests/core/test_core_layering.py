@@ -35,9 +35,20 @@ def _package(path: Path) -> str:
     return relative.parts[0] if len(relative.parts) > 1 else relative.stem
 
 
+def _type_only(tree: ast.Module) -> set[ast.AST]:
+    """The import nodes of the root package's ``if TYPE_CHECKING:`` block: its lazy exports
+    shown to type checkers, which import nothing at run time."""
+    return {child for node in tree.body if isinstance(node, ast.If)
+            and getattr(node.test, "id", "") == "TYPE_CHECKING" for child in node.body}
+
+
 def _imports(path: Path) -> set[str]:
     found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    tree = ast.parse(path.read_text())
+    skip = _type_only(tree) if path == ROOT / "__init__.py" else set()
+    for node in ast.walk(tree):
+        if node in skip:
+            continue
         names: list[str] = []
         if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
             names = [node.module]
@@ -97,3 +108,24 @@ def test_public_names_are_imported_from_their_package():
                 if alias.name in public:
                     deep.append(f"{path.relative_to(ROOT)}: {alias.name} from {node.module}")
     assert deep == []
+
+
+def test_every_lazy_export_is_imported_for_type_checkers():
+    """A lazy package's ``__getattr__`` hides its names' types from mypy (they read as Any); an
+    ``if TYPE_CHECKING:`` import of each export shows them. Core and first-party plugins."""
+    inits = [p for p in [*ROOT.rglob("__init__.py"), *(ROOT.parent / "plugins").rglob("__init__.py")]
+             if "lazy_exports(" in p.read_text()]
+    assert len(inits) >= 10
+    missing = []
+    for path in inits:
+        tree = ast.parse(path.read_text())
+        exports: dict[str, str] = {}
+        typed: set[str] = set()
+        for node in tree.body:
+            if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "_EXPORTS" for t in node.targets):
+                exports = ast.literal_eval(node.value)
+            if isinstance(node, ast.If) and getattr(node.test, "id", "") == "TYPE_CHECKING":
+                typed |= {a.asname or a.name for n in node.body if isinstance(n, ast.ImportFrom)
+                          for a in n.names}
+        missing += [f"{path}: {name}" for name in sorted(set(exports) - typed)]
+    assert missing == []

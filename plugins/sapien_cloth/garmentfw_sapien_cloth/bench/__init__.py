@@ -18,7 +18,17 @@ import nothing from here.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from garmentfw.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on first access)
+    from garmentfw_sapien_cloth.bench.peer import NewtonCloth as NewtonCloth
+    from garmentfw_sapien_cloth.bench.peer import require_newton as require_newton
+    from garmentfw_sapien_cloth.bench.sim import extreme_mask_points as extreme_mask_points
+    from garmentfw_sapien_cloth.bench.sim import reachable_pick_place as reachable_pick_place
+    from garmentfw_sapien_cloth.bench.unfold import corner_move_error as corner_move_error
+    from garmentfw_sapien_cloth.bench.unfold import corner_moves as corner_moves
 
 # Lazy: the helpers below are light, but Newton (peer) and the simulator load on first use.
 _EXPORTS = {

@@ -14,6 +14,7 @@ import json
 import os
 import sys
 import time
+from typing import Any
 
 import numpy as np
 
@@ -55,7 +56,7 @@ def speed(*, substeps: int = 600, peer_substeps: int = 600, rounds: int = 3,
 
     best_full, pairs = min(ours_run(substeps) for _ in range(rounds))
     ours = substeps / best_full
-    out = {
+    out: dict[str, Any] = {
         "particles": mesh.particle_count,
         "triangles": len(mesh.triangles),
         "constraints": len(model.pairs),

@@ -21,7 +21,23 @@ Units: metres, seconds, kilograms. Table top at z = 0.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from garmentfw.lazy import lazy_exports
+
+if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on first access)
+    from garmentfw_sapien_cloth.solver.crumpling import crumple as crumple
+    from garmentfw_sapien_cloth.solver.crumpling import crumple_state as crumple_state
+    from garmentfw_sapien_cloth.solver.model import MASS_RANGE_KG as MASS_RANGE_KG
+    from garmentfw_sapien_cloth.solver.model import ClothControl as ClothControl
+    from garmentfw_sapien_cloth.solver.model import ClothModel as ClothModel
+    from garmentfw_sapien_cloth.solver.model import ClothState as ClothState
+    from garmentfw_sapien_cloth.solver.model import Grasp as Grasp
+    from garmentfw_sapien_cloth.solver.model import SolverConfig as SolverConfig
+    from garmentfw_sapien_cloth.solver.model import build_model as build_model
+    from garmentfw_sapien_cloth.solver.solver import ClothSolver as ClothSolver
+    from garmentfw_sapien_cloth.solver.solver import model_from_mesh as model_from_mesh
+    from garmentfw_sapien_cloth.solver.solver import straight_path as straight_path
 
 # Lazy facade: importing the package (e.g. for a submodule such as ``testsets``' --help) must
 # not compile or load the numba kernels.
