@@ -93,12 +93,13 @@ class ValueMapConfig:
     """Seed of the network's initial weights."""
     learning_rate: float = field(default=1e-3, metadata=positive("1"))
     """Adam learning rate."""
-    calibrate_heads: bool = True
+    calibrate_heads: bool = False
     """Weight each encoder's map at decision time by how much its predictions are worth on the
-    training run's held-out transitions (the least-squares slope of the targets on the
-    predictions, in [0, 1]; :func:`garmentfw.learning.heldout.head_scales`), times its
-    configured weight. A map that predicts nothing then does not decide. False: the configured
-    weights alone (the paper). Checkpoints without slopes decide as with False."""
+    training run's held-out transitions (the lower bound of the least-squares slope of the
+    targets on the predictions, in [0, 1]; :func:`garmentfw.learning.heldout.head_scales`),
+    times its configured weight, so that a map that predicts nothing does not decide. False
+    (the papers): the configured weights alone. Checkpoints without slopes decide as with
+    False."""
 
     def __post_init__(self) -> None:
         validate(self)

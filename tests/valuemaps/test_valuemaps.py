@@ -138,7 +138,7 @@ def test_a_greedy_action_reports_each_maps_spread_over_the_valid_pixels(shirt):
 
 
 def test_held_out_slopes_weight_the_maps_at_decision_time(shirt):
-    policy = _policy(runtime="torch")
+    policy = _policy(runtime="torch", calibrate_heads=True)
     raw = policy.value_maps(shirt)
     kind = PrimitiveKind.FLING
     policy.set_head_scales({"e0": 1.0, "e1": 0.0})  # e1 predicted nothing: it has no say
