@@ -18,7 +18,7 @@ two arms), after one warm-up decision (the mask caches filled, the kernels chose
 - ``update_ms``: one learner step of the cpu preset on a batch of 32 synthetic transitions;
 - ``env_steps_per_h``: environment steps per hour of ``--rollout-workers`` Ray rollout workers
   (default 2) running ``--rollout-episodes`` training episodes (default 4, 10 steps each) of
-  ``recipes/train/<policy>_cpu.yaml`` on the SAPIEN simulator with the shipped ``cpu`` weights
+  ``train=<policy>_cpu`` (the plugin's cpu recipe) on the SAPIEN simulator with the shipped ``cpu`` weights
   (fresh ones when none are shipped), greedy, not recorded; timed from the first submitted
   episode (worker start-up included), so a short measurement reads low. ``--rollout-episodes
   0`` skips it (null).

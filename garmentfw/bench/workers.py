@@ -3,7 +3,7 @@
 For each policy (``--policy``, default ``apsnet``) and each worker count of ``--workers``
 (default ``1,2``), ``N`` Ray rollout workers (one CPU and one compute thread each, the setting
 of ``garmentfw train num_workers=N``) run ``--episodes-per-worker`` x ``N`` greedy training
-episodes of ``recipes/train/<policy>_cpu.yaml`` on the SAPIEN simulator (10 steps each, not
+episodes of ``train=<policy>_cpu`` (the plugin's cpu recipe) on the SAPIEN simulator (10 steps each, not
 recorded; the policy's shipped ``cpu`` weights). Per count:
 
 - ``env_steps_per_h``: environment steps per hour, timed from the first submitted episode

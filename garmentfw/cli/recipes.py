@@ -6,7 +6,7 @@ import argparse
 import json
 
 from garmentfw import registry
-from garmentfw.config.recipes import list_recipes, recipes_dir
+from garmentfw.config.recipes import list_recipes, plugin_recipe_dirs, recipes_dir
 from garmentfw.config.store import SELECTABLE
 
 
@@ -23,14 +23,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def groups() -> dict[str, list[str]]:
-    """Group -> option names (YAML in recipes/ plus every registered component)."""
-    root = recipes_dir()
+    """Group -> option names (YAML in recipes/ and the plugins' recipe folders, and every registered component)."""
     found: dict[str, set[str]] = {}
-    folders = [p for p in root.iterdir() if p.is_dir() and p.name != "hydra"]
-    folders += [p for p in (root / "hydra").glob("*") if p.is_dir()]  # hydra/launcher options
-    for folder in sorted(folders):
-        group = folder.relative_to(root).as_posix()
-        found.setdefault(group, set()).update(p.stem for p in folder.glob("*.yaml"))
+    for root in [recipes_dir(), *plugin_recipe_dirs()]:
+        folders = [p for p in root.iterdir() if p.is_dir() and p.name not in ("hydra", "__pycache__")]
+        folders += [p for p in (root / "hydra").glob("*") if p.is_dir()]  # hydra/launcher options
+        for folder in sorted(folders):
+            group = folder.relative_to(root).as_posix()
+            found.setdefault(group, set()).update(p.stem for p in folder.glob("*.yaml"))
     for kind in SELECTABLE:
         found.setdefault(kind.group, set()).update(registry.components(kind))
     return {group: sorted(names) for group, names in sorted(found.items())}

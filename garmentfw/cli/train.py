@@ -1,6 +1,6 @@
 """``garmentfw train [train=NAME] KEY=VALUE ...``: train the recipe's policy (Hydra app).
 
-The default recipe with the training settings of ``recipes/train/<NAME>.yaml`` (default
+The default recipe with the training settings of the ``train`` group option ``NAME`` (``recipes/train/`` and the plugins' ``recipes/train/``) (default
 ``apsnet_cpu``) and the overrides; checked in one line before anything runs.
 """
 
@@ -25,7 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "train",
         help="train a learned policy (train=apsnet_cpu|apsnet; KEY=VALUE overrides)",
         description="Train the recipe's policy on rollout workers with the settings of "
-        "recipes/train/<NAME>.yaml (train=NAME, default apsnet_cpu). The run directory holds "
+        "the train group option NAME (train=NAME, default apsnet_cpu; garmentfw recipes lists them). The run directory holds "
         "config.yaml, run.json, train_log.jsonl, checkpoints/ (latest: resumable; final: for "
         "policy.checkpoint=...), episodes/ and tensorboard/. Example: garmentfw train "
         "train.env_steps=200 num_workers=1; resume: garmentfw train train.resume_from=RUN_DIR.",

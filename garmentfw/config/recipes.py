@@ -10,6 +10,7 @@ import os
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import yaml
@@ -30,6 +31,7 @@ __all__ = [
     "compose_recipe",
     "find_recipe",
     "list_recipes",
+    "plugin_recipe_dirs",
     "recipes_dir",
     "single_run_overrides",
     "sweep_variants",
@@ -67,6 +69,32 @@ def recipes_dir() -> Path:
     if not (path / f"{DEFAULT_RECIPE}.yaml").is_file():
         raise ConfigError(f"no recipes at {path}; set {RECIPES_ENV} to a folder holding config.yaml")
     return path
+
+
+def plugin_recipe_dirs() -> list[Path]:
+    """The folders of recipe groups that plugins add (``garmentfw_recipe_search_paths``).
+
+    ``pkg://a.b`` is the folder of the importable package ``a.b``, ``file://path`` the path; a
+    package that cannot be imported or a folder that does not exist is left out (Hydra skips it too).
+    """
+    from garmentfw.hooks.manager import plugin_manager
+
+    folders = []
+    for paths in plugin_manager().hook.garmentfw_recipe_search_paths():
+        for path in paths or ():
+            scheme, _, where = str(path).partition("://")
+            if scheme == "file":
+                folder = Path(where)
+            elif scheme == "pkg":
+                try:
+                    folder = Path(str(resources.files(where.replace("/", "."))))
+                except ModuleNotFoundError:
+                    continue
+            else:
+                continue
+            if folder.is_dir():
+                folders.append(folder)
+    return folders
 
 
 def list_recipes() -> list[str]:

@@ -25,3 +25,9 @@ def garmentfw_register_learners() -> dict[str, ComponentFactory]:
             target="garmentfw_apsnet.learner:APSNetLearner", config=APSNetConfig,
             summary="APS-Net: each encoder's head of the executed primitive regresses its reward change"),
     }
+
+
+@hookimpl
+def garmentfw_recipe_search_paths() -> list[str]:
+    """The plugin's recipe groups: ``policy=apsnet_cpu``, ``train=apsnet_cpu`` and the rest."""
+    return ["pkg://garmentfw_apsnet.recipes"]

@@ -25,3 +25,9 @@ def garmentfw_register_learners() -> dict[str, ComponentFactory]:
             target="garmentfw_cloth_funnels.learner:ClothFunnelsLearner", config=ClothFunnelsConfig,
             summary="Cloth Funnels: each encoder regresses the decrease of its distance part"),
     }
+
+
+@hookimpl
+def garmentfw_recipe_search_paths() -> list[str]:
+    """The plugin's recipe groups: ``policy=cloth_funnels_cpu``, ``train=cloth_funnels_cpu`` and the rest."""
+    return ["pkg://garmentfw_cloth_funnels.recipes"]

@@ -25,3 +25,9 @@ def garmentfw_register_learners() -> dict[str, ComponentFactory]:
             target="garmentfw_flingbot.learner:FlingBotLearner", config=FlingBotConfig,
             summary="FlingBot: the executed fling's value regresses the change of coverage"),
     }
+
+
+@hookimpl
+def garmentfw_recipe_search_paths() -> list[str]:
+    """The plugin's recipe groups: ``policy=flingbot_cpu``, ``train=flingbot_cpu`` and the rest."""
+    return ["pkg://garmentfw_flingbot.recipes"]

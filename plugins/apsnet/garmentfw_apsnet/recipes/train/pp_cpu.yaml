@@ -1,5 +1,5 @@
 # @package _global_
-# p&p (APS-Net, pick-and-place only) with the budget of APS-Net's cpu recipe (recipes/train/apsnet_cpu.yaml):
+# p&p (APS-Net, pick-and-place only) with the budget of APS-Net's cpu recipe (train/apsnet_cpu.yaml):
 # `garmentfw train train=pp_cpu`; with `"train.data=[runs/data/scripted]"` the offline
 # updates use the recorded steps of its primitive only.
 defaults:

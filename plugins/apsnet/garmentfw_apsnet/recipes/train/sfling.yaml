@@ -1,5 +1,5 @@
 # @package _global_
-# S-fling (APS-Net, fling only) with the paper's settings (recipes/train/apsnet.yaml):
+# S-fling (APS-Net, fling only) with the paper's settings (train/apsnet.yaml):
 # `garmentfw train train=sfling num_workers=16 ray_address=auto`.
 defaults:
   - apsnet

@@ -1,5 +1,5 @@
 # @package _global_
-# S-fling (APS-Net, fling only) with the budget of APS-Net's cpu recipe (recipes/train/apsnet_cpu.yaml):
+# S-fling (APS-Net, fling only) with the budget of APS-Net's cpu recipe (train/apsnet_cpu.yaml):
 # `garmentfw train train=sfling_cpu`; with `"train.data=[runs/data/scripted]"` the offline
 # updates use the recorded steps of its primitive only.
 defaults:

@@ -1,0 +1,1 @@
+"""FlingBot's recipe groups (``policy/``, ``train/``), served through ``garmentfw_recipe_search_paths``."""
