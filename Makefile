@@ -22,12 +22,12 @@ demo: setup
 
 test: setup
 	$(BIN)/ruff check garmentfw plugins tests hydra_plugins docs/examples
-	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth plugins/apsnet/garmentfw_apsnet plugins/flingbot/garmentfw_flingbot plugins/cloth_funnels/garmentfw_cloth_funnels plugins/deeplab_keypoints/garmentfw_deeplab_keypoints
+	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth plugins/apsnet/garmentfw_apsnet plugins/flingbot/garmentfw_flingbot plugins/cloth_funnels/garmentfw_cloth_funnels plugins/deeplab_keypoints/garmentfw_deeplab_keypoints plugins/repro/garmentfw_repro
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 lint: setup
 	$(BIN)/ruff check garmentfw plugins tests
-	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth plugins/apsnet/garmentfw_apsnet plugins/flingbot/garmentfw_flingbot plugins/cloth_funnels/garmentfw_cloth_funnels plugins/deeplab_keypoints/garmentfw_deeplab_keypoints
+	$(BIN)/mypy garmentfw plugins/sapien_cloth/garmentfw_sapien_cloth plugins/apsnet/garmentfw_apsnet plugins/flingbot/garmentfw_flingbot plugins/cloth_funnels/garmentfw_cloth_funnels plugins/deeplab_keypoints/garmentfw_deeplab_keypoints plugins/repro/garmentfw_repro
 
 # Benchmarks report ratios against a peer measured in the same run: `bench cloth` needs Newton,
 # the SAPIEN plugin's `bench` extra, which setup leaves out (large, for benchmarks only).

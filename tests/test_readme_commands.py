@@ -53,7 +53,7 @@ SLOW = [  # minutes: options checked against --help (make: the target exists)
     ".venv/bin/garmentfw keypoints dataset runs/train/apsnet_cpu out/keypoints",
     '.venv/bin/garmentfw run --recipe unfold_fold "policy.keypoints={name: deeplab, checkpoint: cpu}" num_workers=2 hydra.run.dir=runs/fold/pipeline',
     ".venv/bin/garmentfw fold-eval pipeline=runs/fold/pipeline",
-    ".venv/bin/garmentfw run -m --recipe recipes/repro/sweep/all.yaml hydra/launcher=joblib hydra.sweep.dir=runs/repro",
+    ".venv/bin/garmentfw run -m --recipe repro_sweep hydra/launcher=joblib hydra.sweep.dir=runs/repro",
     ".venv/bin/garmentfw report runs/repro --out runs/report",
     ".venv/bin/garmentfw act --rgb rgb.png --depth depth.png --mask mask.png --camera camera.json policy=apsnet policy.checkpoint=cpu",
     ".venv/bin/garmentfw bench workers --policy apsnet",

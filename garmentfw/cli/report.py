@@ -1,4 +1,4 @@
-"""``garmentfw report RUNS... --out DIR``: the reproduction report of finished runs (docs/report.md)."""
+"""``garmentfw report RUNS... --out DIR``: the report of finished runs (docs/report.md)."""
 
 from __future__ import annotations
 
@@ -8,16 +8,15 @@ import argparse
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``report`` subcommand."""
     parser = subparsers.add_parser(
-        "report", help="HTML page (and Markdown / CSV tables) of the paper's tables from finished runs",
-        description="Build the reproduction report from finished run directories (nothing is re-run): "
-        "Tables 1-4 beside the paper's numbers with every row's training budget, Figure 6 "
-        "(coverage and IoU against step), the median episode of each method, folding success per "
-        "category and the provenance of every row. Each RUN is NAME=RUN_DIR (NAME a row: apsnet, "
-        "pp, sfling, flingbot, cloth_funnels, random, scripted, apsnet_no_kpr, apsnet_no_aom, "
-        "apsnet_no_iou, apsnet_pants, apsnet_skirt, a02_b02, a02_b04, a04_b02, a04_b04, a06_b02, "
-        "fold_<long_sleeve|pants|skirt>_<gt_flat|detected_flat|pipeline|pipeline_gt>), a RUN_DIR "
-        "(its row read from its config.yaml) or a sweep directory of garmentfw run -m (every run "
-        "in it, rows read from their configs). The first run given for a row fills it.",
+        "report", help="HTML page (and Markdown / CSV tables) of finished runs",
+        description="Build the report from finished run directories (nothing is re-run): tables of "
+        "final-step metrics with 95 % intervals and every row's training budget, coverage and IoU "
+        "against step, the median episode of each row and the provenance of every row, laid out by "
+        "a catalogue: the core's (runs) has a row per run; garmentfw-repro's (apsnet, the default "
+        "when installed) has the paper's Tables 1-4 and folding beside its numbers. Each RUN is "
+        "NAME=RUN_DIR (NAME a row of the catalogue), a RUN_DIR (its row read from its config.yaml) or "
+        "a sweep directory of garmentfw run -m (every run in it, rows read from their configs). The "
+        "first run given for a row fills it.",
     )
     parser.add_argument("runs", nargs="+", metavar="RUN", help="NAME=RUN_DIR, RUN_DIR or SWEEP_DIR")
     parser.add_argument("--out", required=True, help="report folder (new, empty, or an earlier report)")
@@ -27,6 +26,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="fold targets from each category's gt_flat run (default; no simulation) or "
                         "computed anew by the simulator, as garmentfw fold-eval does")
     parser.add_argument("--no-strips", action="store_true", help="skip the episode strips (faster)")
+    parser.add_argument("--catalogue", default=None,
+                        help="which rows and tables (runs: a row per run; a plugin's, e.g. apsnet; "
+                        "default: the plugin's when one is installed, else runs)")
     parser.set_defaults(func=_report)
 
 
@@ -34,6 +36,6 @@ def _report(args: argparse.Namespace) -> int:
     from garmentfw.report import build_report
 
     out = build_report(args.runs, args.out, allow_missing=args.allow_missing,
-                       fold_targets=args.fold_targets, strips=not args.no_strips)
+                       fold_targets=args.fold_targets, strips=not args.no_strips, catalogue=args.catalogue)
     print(f"report: {out / 'index.html'} (tables: {out / 'tables.md'})")
     return 0

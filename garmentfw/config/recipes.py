@@ -77,7 +77,7 @@ def plugin_recipe_dirs() -> list[Path]:
     ``pkg://a.b`` is the folder of the importable package ``a.b``, ``file://path`` the path; a
     package that cannot be imported or a folder that does not exist is left out (Hydra skips it too).
     """
-    from garmentfw.hooks.manager import plugin_manager
+    from garmentfw.hooks import plugin_manager
 
     folders = []
     for paths in plugin_manager().hook.garmentfw_recipe_search_paths():
@@ -97,23 +97,33 @@ def plugin_recipe_dirs() -> list[Path]:
     return folders
 
 
+def _recipe_files() -> dict[str, Path]:
+    """Whole recipe name -> the folder holding it: the core's, then each plugin's top level."""
+    found: dict[str, Path] = {}
+    for folder in [recipes_dir(), *plugin_recipe_dirs()]:
+        for path in sorted(folder.glob("*.yaml")):
+            found.setdefault(path.stem, folder)
+    return found
+
+
 def list_recipes() -> list[str]:
-    """Names of the whole recipes (top-level YAML files)."""
-    return sorted(p.stem for p in recipes_dir().glob("*.yaml"))
+    """Names of the whole recipes (top-level YAML files of the core's and the plugins' recipe folders)."""
+    return sorted(_recipe_files())
 
 
 def find_recipe(recipe: str) -> RecipeSource:
-    """The recipe named ``recipe`` in the recipe folder, or the YAML file at the path ``recipe``.
+    """The recipe named ``recipe`` (the core's or a plugin's), or the YAML file at the path ``recipe``.
 
     Raises:
         ConfigError: No such recipe or file.
 
     """
     if not recipe.endswith((".yaml", ".yml")) and "/" not in recipe and os.sep not in recipe:
-        if recipe not in list_recipes():
-            raise ConfigError(f"unknown recipe '{recipe}'; known recipes: {', '.join(list_recipes())}"
+        files = _recipe_files()
+        if recipe not in files:
+            raise ConfigError(f"unknown recipe '{recipe}'; known recipes: {', '.join(sorted(files))}"
                               " (or give the path of a .yaml file)")
-        return RecipeSource(recipes_dir(), recipe, f"recipe '{recipe}'")
+        return RecipeSource(files[recipe], recipe, f"recipe '{recipe}'")
     path = Path(recipe).expanduser()
     if path.suffix != ".yaml":
         raise ConfigError(f"recipe file {path} must end in .yaml (Hydra reads no other name)")

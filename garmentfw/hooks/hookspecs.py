@@ -100,3 +100,12 @@ def garmentfw_register_learners() -> Factories:
 @hookspec
 def garmentfw_recipe_search_paths() -> Sequence[str]:
     """Extra Hydra search paths holding YAML groups, e.g. ``["pkg://my_package.conf"]``."""
+
+
+@hookspec
+def garmentfw_report_catalogues() -> Mapping[str, Any]:
+    """Report catalogues (:class:`garmentfw.report.catalogue.Catalogue`) by name.
+
+    ``garmentfw report --catalogue NAME`` lays its page out by one: a paper's rows, tables and
+    numbers, and how a run's config picks its row.
+    """

@@ -1,4 +1,7 @@
-"""The reproduction report: the paper's tables and figures from finished runs (docs/report.md).
+"""The report of finished runs: tables with intervals, curves, strips, provenance (docs/report.md).
+
+What the page shows comes from a catalogue (:mod:`.catalogue`): the core's is a row per run; a
+package that reproduces a paper registers its own (``garmentfw-repro``: APS-Net's Tables 1-4).
 
 ``garmentfw report RUNS... --out DIR`` (:func:`build_report`); ``garmentfw results`` prints one
 Markdown table of the same numbers (:func:`results_table`). Names load on first access.
@@ -12,11 +15,12 @@ from garmentfw.lazy import lazy_exports
 
 if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on first access)
     from garmentfw.report.build import build_report as build_report
-    from garmentfw.report.catalogue import ROWS as ROWS
-    from garmentfw.report.catalogue import TABLES as TABLES
+    from garmentfw.report.catalogue import RUNS as RUNS
+    from garmentfw.report.catalogue import Catalogue as Catalogue
     from garmentfw.report.catalogue import RowSpec as RowSpec
-    from garmentfw.report.classify import row_of as row_of
-    from garmentfw.report.results import PAPER as PAPER
+    from garmentfw.report.catalogue import TableSpec as TableSpec
+    from garmentfw.report.catalogue import catalogue_named as catalogue_named
+    from garmentfw.report.results import paper_numbers as paper_numbers
     from garmentfw.report.results import results_table as results_table
     from garmentfw.report.runs import RunRecord as RunRecord
     from garmentfw.report.runs import select_runs as select_runs
@@ -26,16 +30,17 @@ if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on fi
 
 _EXPORTS = {
     "build_report": "garmentfw.report.build",
-    "ROWS": "garmentfw.report.catalogue",
-    "TABLES": "garmentfw.report.catalogue",
+    "RUNS": "garmentfw.report.catalogue",
+    "Catalogue": "garmentfw.report.catalogue",
     "RowSpec": "garmentfw.report.catalogue",
-    "row_of": "garmentfw.report.classify",
+    "TableSpec": "garmentfw.report.catalogue",
+    "catalogue_named": "garmentfw.report.catalogue",
     "RunRecord": "garmentfw.report.runs",
     "select_runs": "garmentfw.report.runs",
     "EvalStats": "garmentfw.report.stats",
     "eval_stats": "garmentfw.report.stats",
     "r_cik": "garmentfw.report.stats",
-    "PAPER": "garmentfw.report.results",
+    "paper_numbers": "garmentfw.report.results",
     "results_table": "garmentfw.report.results",
 }
 

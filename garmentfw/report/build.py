@@ -1,8 +1,9 @@
-"""``garmentfw report RUNS... --out DIR``: the reproduction report of finished runs.
+"""``garmentfw report RUNS... --out DIR``: the report of finished runs, as a catalogue lays it out.
 
 The output folder holds ``index.html`` (self-contained: inline CSS, no script, images beside
-it), ``tables.md`` (every table in Markdown), one CSV per table (``table1.csv`` ...,
-``folding.csv``) and ``provenance.csv``, ``figure6.png`` / ``figure6.svg``, ``strips/<row>.png``,
+it), ``tables.md`` (every table in Markdown), one CSV per table (the catalogue's: ``runs.csv``
+for the core's, ``table1.csv`` ... ``folding.csv`` for the paper's) and ``provenance.csv``,
+``budgets.csv``, ``figure6.png`` / ``figure6.svg`` (coverage and IoU against step), ``strips/<row>.png``,
 ``configs/<row>.yaml`` (each run's resolved config) and ``report.json`` (what was built from
 what). It is written into a hidden sibling folder and renamed into place: a failure leaves no
 half-written folder, and an earlier report in ``DIR`` is replaced only once the new one is whole.
@@ -23,7 +24,7 @@ from typing import Any
 from tqdm import tqdm
 
 from garmentfw.errors import ConfigError
-from garmentfw.report.catalogue import CATEGORIES, ROWS, TABLES, TableSpec
+from garmentfw.report.catalogue import Catalogue, PaperNumbers, TableSpec, catalogue_named
 from garmentfw.report.figures import Strip, plot_figure6, render_median_strip
 from garmentfw.report.folds import fold_results
 from garmentfw.report.html import Page, render_page
@@ -58,35 +59,38 @@ def _check_out(out: Path) -> None:
         raise ConfigError(f"--out {out}: its parent folder {parent} does not exist; create it first")
 
 
-def _row_inputs(spec: TableSpec, selection: Selection, budgets: dict[str, str],
+def _row_inputs(spec: TableSpec, catalogue: Catalogue, selection: Selection, budgets: dict[str, str],
                 folds: dict[str, Any]) -> list[RowInput]:
     rows = []
     for key, candidates in spec.rows:
+        row = catalogue.row(key)
+        paper = row.paper or PaperNumbers()
         source = next((k for k in candidates if k in selection.runs), "")
         if not source:
-            if ROWS[key].optional and key not in selection.missing:
+            if row.optional and key not in selection.missing:
                 continue
             gap = selection.missing.get(key)
-            rows.append(RowInput(key, missing=gap.reason if gap else "", run_dir=str(gap.path) if gap else ""))
+            rows.append(RowInput(key, row.label, paper, missing=gap.reason if gap else "",
+                                 run_dir=str(gap.path) if gap else ""))
             continue
         run = selection.runs[source]
         fold = folds.get(source)
-        rows.append(RowInput(key, source=source, run_dir=str(run.path), budget=budgets[source],
+        rows.append(RowInput(key, row.label, paper, source=source, run_dir=str(run.path), budget=budgets[source],
                              eval_stats=eval_stats(run.summary) if spec.kind == "eval" else None,
                              fold=fold if fold is not None and not isinstance(fold, str) else None))
     return rows
 
 
-def _strips(selection: Selection, folds: dict[str, Any], folder: Path) -> list[Strip]:
-    """Strips of the Table 1 methods and the fold rows that have runs."""
-    methods = [k for k, _ in TABLES[0].rows if k in selection.runs]
-    fold_keys = [k for k in selection.runs if k.startswith("fold_")]
+def _strips(selection: Selection, catalogue: Catalogue, folds: dict[str, Any], folder: Path) -> list[Strip]:
+    """Strips of the figure's rows and the fold rows that have runs."""
+    methods = [k for k in catalogue.figure_rows(tuple(selection.runs)) if k in selection.runs]
+    fold_keys = [k for k in selection.runs if k in catalogue.fold_rows()]
     strips = []
     for key in tqdm([*methods, *fold_keys], desc="episode strips", unit="run", disable=None):
         run = selection.runs[key]
         relative = f"strips/{key}.png"
         fold = folds.get(key)
-        if key.startswith("fold_") and fold is not None and not isinstance(fold, str):
+        if key in fold_keys and fold is not None and not isinstance(fold, str):
             scores = [distance for _, distance, _ in fold.per_episode]
             strips.append(render_median_strip(key, run.path, run.summary, folder / relative, relative=relative,
                                               scores=scores, score_name="fold distance (m)", last=True))
@@ -142,7 +146,7 @@ def _replace(folder: Path, out: Path) -> None:
 
 
 def build_report(items: Sequence[str], out: str | Path, *, allow_missing: bool = False,
-                 fold_targets: str = "recorded", strips: bool = True) -> Path:
+                 fold_targets: str = "recorded", strips: bool = True, catalogue: str | None = None) -> Path:
     """Build the report of the runs ``items`` (see :func:`garmentfw.report.runs.select_runs`) in ``out``.
 
     Args:
@@ -151,10 +155,12 @@ def build_report(items: Sequence[str], out: str | Path, *, allow_missing: bool =
         allow_missing: Show a named run that is missing or unfinished as "not run".
         fold_targets: ``recorded`` (targets are the gt_flat runs' final states) or ``simulate``.
         strips: Draw the episode strips (the slowest part: a few seconds per run).
+        catalogue: The catalogue's name (:func:`~garmentfw.report.catalogue.catalogue_named`; None:
+            the one a plugin registers, else the core's row per run).
 
     Raises:
         ConfigError: Bad input (see :func:`~garmentfw.report.runs.select_runs`), an unusable
-            ``out``, or an unknown ``fold_targets``; nothing is written then.
+            ``out``, an unknown ``fold_targets`` or catalogue; nothing is written then.
 
     """
     from garmentfw.rollout.provenance import git_revision, versions
@@ -163,36 +169,40 @@ def build_report(items: Sequence[str], out: str | Path, *, allow_missing: bool =
     if fold_targets not in FOLD_TARGETS:
         raise ConfigError(f"--fold-targets {fold_targets!r}: give one of {', '.join(FOLD_TARGETS)}")
     _check_out(out)
-    selection = select_runs(items, allow_missing=allow_missing)
-    provenance = [provenance_of(run) for run in selection.runs.values()]
+    layout = catalogue_named(catalogue)
+    selection = select_runs(items, allow_missing=allow_missing, catalogue=layout)
+    steps = layout.reference_env_steps
+    provenance = [provenance_of(run, reference_steps=steps) for run in selection.runs.values()]
     budgets = {p.key: p.budget for p in provenance}
-    fold_runs = {k: r for k, r in selection.runs.items() if k.startswith("fold_")}
-    folds: dict[str, Any] = fold_results(fold_runs, list(CATEGORIES), targets=fold_targets) if fold_runs else {}
-    tables = [eval_table(spec, _row_inputs(spec, selection, budgets, folds)) if spec.kind == "eval"
-              else fold_table(spec, _row_inputs(spec, selection, budgets, folds),
+    fold_runs = {k: r for k, r in selection.runs.items() if k in layout.fold_rows()}
+    folds: dict[str, Any] = fold_results(fold_runs, list(layout.categories), targets=fold_targets) if fold_runs else {}
+    specs = layout.tables_for((*selection.runs, *(k for k in selection.missing if k not in selection.runs)))
+    tables = [eval_table(spec, _row_inputs(spec, layout, selection, budgets, folds)) if spec.kind == "eval"
+              else fold_table(spec, _row_inputs(spec, layout, selection, budgets, folds),
                               {k: v for k, v in folds.items() if isinstance(v, str)})
-              for spec in TABLES]
-    tables.append(budget_table(provenance))
+              for spec in specs]
+    tables.append(budget_table(provenance, steps))
     revision = git_revision() or "unknown"
     built = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     meta_line = (f"Built {built} by garmentfw report at revision {revision} from {len(selection.runs)} finished "
-                 f"run directories (nothing was re-run; fold targets: {fold_targets}). Ours beside the "
-                 "paper's numbers (ICML 2025, simulation); the training budget of every row is stated.")
+                 f"run directories (nothing was re-run; fold targets: {fold_targets}). {layout.summary}")
     out.resolve().parent.mkdir(parents=True, exist_ok=True)
     folder = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.resolve().parent))
     try:
-        methods = [(ROWS[k].label, selection.runs[k].summary, ROWS[k].optional)
-                   for k, _ in TABLES[0].rows if k in selection.runs]
+        methods = [(layout.row(k).label, selection.runs[k].summary, layout.row(k).optional)
+                   for k in layout.figure_rows(tuple(selection.runs)) if k in selection.runs]
         if methods:
             plot_figure6(methods, folder / "figure6.png", folder / "figure6.svg")
-        page = Page(title="APS-Net reproduction report", meta=meta_line, tables=tables,
+        page = Page(title=layout.title, meta=meta_line, tables=tables,
                     figure="figure6.png" if methods else None,
-                    figure_note="" if methods else "No run of a Table 1 method was given: no Figure 6.",
-                    strips=_strips(selection, folds, folder) if strips else (),
+                    figure_note="" if methods else layout.no_figure,
+                    figure_title=layout.figure_title, figure_lines=layout.figure_lines,
+                    strips=_strips(selection, layout, folds, folder) if strips else (),
                     strips_note="Episode strips not drawn (--no-strips)." if not strips else "No run to show.",
                     provenance=provenance, notes=_notes(selection, folds),
                     config_files={k: f"configs/{k}.yaml" for k in selection.runs})
         meta = {"format": REPORT_FORMAT, "version": 1, "built": built, "git_revision": revision,
+                "catalogue": layout.name,
                 "versions": versions(), "inputs": list(items), "fold_targets": fold_targets,
                 "rows": {k: str(r.path) for k, r in selection.runs.items()},
                 "missing": {k: gap.reason for k, gap in selection.missing.items()},

@@ -1,42 +1,47 @@
-"""The rows of the report: which run is which row of the paper's tables, and the paper's numbers.
+"""The rows and tables of a report: which run is which row, and any published numbers beside it.
 
-A row has a key (``apsnet``, ``apsnet_pants``, ``a04_b02``, ``fold_skirt_pipeline``, ...), the
-name a user gives it in ``garmentfw report NAME=RUN_DIR``. The paper's numbers are those of
-shared/reference/prior_work.md and the paper's Tables 1-4 and 7: coverage and IoU in %, KD in
-the paper's unstated unit, fold success as trials (real robot).
+A catalogue says what the page shows. The core's own, :data:`RUNS`, knows no paper: every run
+is a row named by the user (``NAME=RUN_DIR``) or by its policy, and one table lists them all.
+A package that reproduces a paper registers its catalogue (rows with the paper's numbers, its
+tables, how a run's config picks its row) through ``garmentfw_report_catalogues``;
+``garmentfw report --catalogue NAME`` picks one, and with exactly one registered it is the default.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import re
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from garmentfw.errors import ConfigError
 
 __all__ = [
-    "CATEGORIES",
-    "FOLD_CONDITIONS",
-    "ROWS",
-    "TABLES",
+    "RUNS",
+    "Catalogue",
     "PaperNumbers",
     "RowSpec",
     "TableSpec",
-    "canonical_key",
-    "fold_key",
+    "catalogue_named",
+    "catalogues",
 ]
 
 
 @dataclass(frozen=True)
 class PaperNumbers:
-    """A row's numbers in the paper (None: not given there)."""
+    """A row's published numbers (None: not given there)."""
 
     coverage_pct: float | None = None
     """Final coverage, %."""
     iou_pct: float | None = None
     """Final IoU with the target mask, %."""
     kd: float | None = None
-    """Keypoint distance, in the paper's unstated unit (compare rankings, not values)."""
+    """Keypoint distance, in the publication's unit (it may not state one: compare rankings)."""
     r_cik: float | None = None
-    """The paper's R_CIK column (dimensionless)."""
+    """The R_CIK column (dimensionless)."""
     fold: str | None = None
-    """Fold success as the paper gives it (real robot, e.g. ``12/15``)."""
+    """Fold success as published (e.g. ``12/15``)."""
 
 
 @dataclass(frozen=True)
@@ -48,7 +53,7 @@ class RowSpec:
     label: str
     """How the page names the row."""
     paper: PaperNumbers | None = None
-    """The paper's numbers, when it gives any."""
+    """The published numbers, when there are any."""
     optional: bool = False
     """Shown only when a run fills it (bounds and extra conditions); required rows say "not run"."""
 
@@ -67,97 +72,113 @@ class TableSpec:
     """``eval`` (coverage, IoU, KD, R_CIK) or ``fold`` (fold success)."""
 
 
-CATEGORIES = ("long_sleeve", "pants", "skirt")
-"""Garment categories of the paper's tables."""
-
-FOLD_CONDITIONS = {
-    "gt_flat": "ground-truth keypoints, flat",
-    "detected_flat": "detected keypoints, flat",
-    "pipeline": "unfold (APS-Net), then fold with detected keypoints",
-    "pipeline_gt": "unfold (APS-Net), then fold with ground-truth keypoints",
-}
-"""Fold condition -> its description (docs/folding.md); ``pipeline_gt`` is optional."""
-
-_PAPER_FOLD = {"long_sleeve": "12/15", "pants": "14/15", "skirt": "11/15"}
+def _policy_name(config: Mapping[str, Any]) -> str | None:
+    name = (config.get("policy") or {}).get("name")
+    return str(name) if name else None
 
 
-def fold_key(category: str, condition: str) -> str:
-    """The row key of a fold run: ``fold_<category>_<condition>``."""
-    return f"fold_{category}_{condition}"
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_.-]*$")
 
 
-def _rows() -> dict[str, RowSpec]:
-    specs = [
-        RowSpec("apsnet", "APS-Net", PaperNumbers(91.1, 79.3, 1.832, 0.042)),
-        RowSpec("pp", "p&p", PaperNumbers(61.3, 51.6, 2.759, 0.261)),
-        RowSpec("sfling", "S-fling", PaperNumbers(80.5, 63.3, 1.892, 0.135)),
-        RowSpec("flingbot", "FlingBot", PaperNumbers(80.1, 60.9, 2.084, 0.086)),
-        RowSpec("cloth_funnels", "Cloth Funnels", PaperNumbers(87.2, 74.1, 1.972, 0.058)),
-        RowSpec("random", "random (lower bound)", optional=True),
-        RowSpec("scripted", "scripted, privileged (upper bound)", optional=True),
-        RowSpec("apsnet_long_sleeve", "long sleeve", PaperNumbers(91.1, 79.3, 1.832)),
-        RowSpec("apsnet_pants", "pants", PaperNumbers(91.8, 80.4, 1.819)),
-        RowSpec("apsnet_skirt", "skirt", PaperNumbers(86.7, 79.6, 1.825)),
-        RowSpec("a02_b02", "alpha 0.2, beta 0.2", PaperNumbers(89.9, 76.5, 1.844)),
-        RowSpec("a02_b04", "alpha 0.2, beta 0.4 (default)", PaperNumbers(91.1, 79.3, 1.832)),
-        RowSpec("a04_b02", "alpha 0.4, beta 0.2", PaperNumbers(90.7, 78.6, 1.841)),
-        RowSpec("a04_b04", "alpha 0.4, beta 0.4", PaperNumbers(89.4, 77.5, 1.863)),
-        RowSpec("a06_b02", "alpha 0.6, beta 0.2", PaperNumbers(88.7, 77.9, 1.869)),
-        RowSpec("apsnet_full", "APS-Net (all parts)", PaperNumbers(91.1, 79.3, 1.832)),
-        RowSpec("apsnet_no_kpr", "w/o KPR (keypoint reward)", PaperNumbers(88.2, 76.4)),
-        RowSpec("apsnet_no_aom", "w/o AOM", PaperNumbers(89.5, 77.6)),
-        RowSpec("apsnet_no_iou", "w/o IoU reward", PaperNumbers(90.3, 72.2)),
-    ]
-    for category in CATEGORIES:
-        for condition, text in FOLD_CONDITIONS.items():
-            real = PaperNumbers(fold=f"{_PAPER_FOLD[category]} (real robot)") if condition == "pipeline" else None
-            specs.append(RowSpec(fold_key(category, condition), f"{category.replace('_', ' ')}: {text}",
-                                 real, optional=condition == "pipeline_gt"))
-    return {spec.key: spec for spec in specs}
+@dataclass(frozen=True)
+class Catalogue:
+    """What a report shows: its rows, its tables and how a run's config picks its row.
+
+    With no ``rows`` every name is a row of its own (labelled by its name), and the tables are
+    one evaluation table of every run given, in order (:meth:`tables_for`).
+    """
+
+    name: str
+    """``--catalogue NAME``."""
+    title: str
+    """The page's title."""
+    summary: str
+    """One sentence after the page's build line (what the page compares)."""
+    rows: Mapping[str, RowSpec] = field(default_factory=lambda: MappingProxyType({}))
+    """Row key -> its spec; empty: any name is a row."""
+    tables: tuple[TableSpec, ...] = ()
+    """The page's tables, in order; empty: one table of every run."""
+    row_of: Callable[[Mapping[str, Any]], str | None] = _policy_name
+    """The row a resolved run config fills, or None (the user must name it)."""
+    aliases: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    """Other names of rows (``apsnet_cpu`` -> ``apsnet``)."""
+    categories: tuple[str, ...] = ()
+    """Garment categories of the fold rows (whose targets the report makes per category)."""
+    reference_env_steps: int | None = None
+    """Environment steps each published method trained for (budgets are shown as a share of it)."""
+    figure_table: str = ""
+    """The table whose runs the figure and the episode strips show ("" : the first)."""
+    figure_title: str = "Coverage and IoU against step"
+    """The figure's heading (and its link in the page's navigation)."""
+    figure_lines: str = "one line per run (dashed: optional rows)"
+    """What the figure's lines are, for its caption."""
+    no_figure: str = "No run was given: no figure."
+    """The note in the figure's place when none of its rows has a run."""
+
+    def canonical_key(self, name: str) -> str | None:
+        """The row key a user's ``NAME`` stands for (``pp_cpu`` -> ``pp``), or None if it is no row."""
+        if not self.rows:
+            return name if _NAME.match(name) else None
+        name = self.aliases.get(name, name)
+        if name in self.rows:
+            return name
+        base = name.removesuffix("_cpu")
+        return base if base in self.rows else None
+
+    def row(self, key: str) -> RowSpec:
+        """The spec of row ``key`` (a row of its own name when the catalogue lists none)."""
+        return self.rows.get(key) or RowSpec(key, key)
+
+    def known(self) -> str:
+        """The row names, for messages."""
+        return ", ".join(self.rows) if self.rows else "any name (letters, digits, _ . -)"
+
+    def tables_for(self, keys: tuple[str, ...]) -> tuple[TableSpec, ...]:
+        """The tables of a page whose runs fill ``keys``, in the order given."""
+        if self.tables:
+            return self.tables
+        return (TableSpec("runs", "Runs", "Final-step means over each run's episodes with 95 % bootstrap "
+                          "intervals, one row per run given.", tuple((k, (k,)) for k in keys)),)
+
+    def figure_rows(self, keys: tuple[str, ...]) -> tuple[str, ...]:
+        """The row keys the figure and the strips show."""
+        tables = self.tables_for(keys)
+        table = next((t for t in tables if t.ident == self.figure_table), tables[0])
+        return tuple(k for k, _ in table.rows)
+
+    def fold_rows(self) -> frozenset[str]:
+        """Every row key of the fold tables."""
+        return frozenset(key for table in self.tables if table.kind == "fold" for key, _ in table.rows)
 
 
-ROWS: dict[str, RowSpec] = _rows()
-"""Every row key -> its spec."""
-
-_ALIASES = {"apsnet_cpu": "apsnet"}
-
-
-def canonical_key(name: str) -> str | None:
-    """The row key a user's ``NAME`` stands for (``pp_cpu`` -> ``pp``), or None if it is no row."""
-    name = _ALIASES.get(name, name)
-    if name in ROWS:
-        return name
-    base = name.removesuffix("_cpu")
-    return base if base in ROWS else None
+RUNS = Catalogue(name="runs", title="garmentfw report",
+                 summary="Every run's own numbers; no published numbers are compared.")
+"""The core's catalogue: a row per run, named by the user or by the run's policy."""
 
 
-TABLES: tuple[TableSpec, ...] = (
-    TableSpec("table1", "Table 1: methods on long sleeves",
-              "Final-step means over each run's episodes with 95 % bootstrap intervals (the eval "
-              "recipe: the 50 stored hard long-sleeve test tasks, each once, 10 decisions each). The "
-              "paper's numbers are its Table 1 (100,000 training steps per method).",
-              tuple((k, (k,)) for k in ("apsnet", "pp", "sfling", "flingbot", "cloth_funnels",
-                                        "random", "scripted"))),
-    TableSpec("table2", "Table 2: APS-Net per garment category",
-              "APS-Net on the 50 stored test tasks of each category (the paper: its Table 2 and, for "
-              "long sleeves, Table 1, a model trained per category; the training budget says which "
-              "category each row's checkpoint was trained on).",
-              (("apsnet_long_sleeve", ("apsnet_long_sleeve", "apsnet")), ("apsnet_pants", ("apsnet_pants",)),
-               ("apsnet_skirt", ("apsnet_skirt",)))),
-    TableSpec("table3", "Table 3: the value-map weights alpha (coverage) and beta (IoU)",
-              "One checkpoint evaluated with each weight setting; R_CIK always with alpha 0.2, beta "
-              "0.4 so that the rows compare. The paper: its Table 3 (a model per setting).",
-              (("a02_b02", ("a02_b02",)), ("a02_b04", ("a02_b04", "apsnet")), ("a04_b02", ("a04_b02",)),
-               ("a04_b04", ("a04_b04",)), ("a06_b02", ("a06_b02",)))),
-    TableSpec("table4", "Table 4: ablations",
-              "APS-Net with one part left out; the paper gives no KD for its ablations.",
-              (("apsnet_full", ("apsnet_full", "apsnet")), ("apsnet_no_kpr", ("apsnet_no_kpr",)),
-               ("apsnet_no_aom", ("apsnet_no_aom",)), ("apsnet_no_iou", ("apsnet_no_iou",)))),
-    TableSpec("folding", "Folding success per category",
-              "Each episode's final state against its task's folded target (the flat garment folded "
-              "with ground-truth keypoints); success below 0.03 m mean particle distance, 95 % Wilson "
-              "intervals. The paper gives fold success on the real robot only (its Table 7).",
-              tuple((fold_key(c, f), (fold_key(c, f),)) for c in CATEGORIES for f in FOLD_CONDITIONS),
-              kind="fold"),
-)
-"""The page's tables, in order."""
+def catalogues() -> dict[str, Catalogue]:
+    """The core's catalogue and every one that plugins register, by name."""
+    from garmentfw.hooks import plugin_manager
+
+    found = {RUNS.name: RUNS}
+    for registered in plugin_manager().hook.garmentfw_report_catalogues():
+        for catalogue in (registered or {}).values():
+            found[catalogue.name] = catalogue
+    return found
+
+
+def catalogue_named(name: str | None = None) -> Catalogue:
+    """The catalogue ``name``; None: the one a plugin registers if exactly one does, else :data:`RUNS`.
+
+    Raises:
+        ConfigError: No catalogue has that name.
+
+    """
+    found = catalogues()
+    if name is None:
+        registered = [c for key, c in found.items() if key != RUNS.name]
+        return registered[0] if len(registered) == 1 else RUNS
+    if name not in found:
+        raise ConfigError(f"--catalogue {name!r}: known catalogues: {', '.join(sorted(found))} "
+                          "(install the package that provides it; `garmentfw plugins` lists them)")
+    return found[name]

@@ -22,10 +22,7 @@ from typing import Any
 from garmentfw.errors import GarmentfwError
 from garmentfw.registry import ComponentKind, get
 
-__all__ = ["PAPER_ENV_STEPS", "CheckpointInfo", "budget_text", "checkpoints_of", "recipe_text"]
-
-PAPER_ENV_STEPS = 100_000
-"""Environment steps the paper trains each method for."""
+__all__ = ["CheckpointInfo", "budget_text", "checkpoints_of", "recipe_text"]
 
 _WEIGHTS = "weights.safetensors"
 _NO_TRAINING = {"random": "untrained (random actions)",
@@ -159,31 +156,35 @@ def checkpoints_of(config: Mapping[str, Any]) -> tuple[CheckpointInfo, ...]:
                  if node.get("checkpoint"))
 
 
-def _one(info: CheckpointInfo) -> str:
+def _one(info: CheckpointInfo, reference_steps: int | None) -> str:
     if info.problem:
         return f"{info.name}: unknown ({info.problem})"
     if info.detector:
         return f"{info.name}: {info.detector.get('epochs')} epochs on {info.detector.get('dataset')}"
     steps = int(info.progress.get("env_steps", 0))
     updates, offline = int(info.progress.get("updates", 0)), int(info.progress.get("offline_updates", 0))
-    share = f" ({100.0 * steps / PAPER_ENV_STEPS:.1f} % of the paper's {PAPER_ENV_STEPS:,})"
+    share = (f" ({100.0 * steps / reference_steps:.1f} % of the paper's {reference_steps:,})"
+             if reference_steps else "")
     trained_on = info.train.get("category")
     return (f"{info.name}: {steps:,} env steps{share}, {updates:,} updates"
             + (f" ({offline:,} offline)" if offline else "") + (f", on {trained_on}" if trained_on else ""))
 
 
-def budget_text(config: Mapping[str, Any], *, infos: tuple[CheckpointInfo, ...] | None = None) -> str:
+def budget_text(config: Mapping[str, Any], *, infos: tuple[CheckpointInfo, ...] | None = None,
+                reference_steps: int | None = None) -> str:
     """One line: what the learned parts of a run's config were trained with.
 
     Args:
         config: The run's resolved config.
         infos: Its :func:`checkpoints_of`, when already read.
+        reference_steps: The published budget (environment steps) each share is of; None: no share.
 
     """
     policy = config.get("policy") or {}
     infos = checkpoints_of(config) if infos is None else infos
     if infos:
-        return "; ".join(f"{i.role}: {_one(i)}" if i.role != "policy" else _one(i) for i in infos)
+        return "; ".join(f"{i.role}: {_one(i, reference_steps)}" if i.role != "policy" else _one(i, reference_steps)
+                         for i in infos)
     if policy.get("name") == "unfold_fold":
         return "no learned part used (ground-truth keypoints, no unfolding)" if policy.get(
             "max_unfold_steps") == 0 else "unfolding policy without a checkpoint"

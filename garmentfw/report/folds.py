@@ -20,10 +20,14 @@ from tqdm import tqdm
 
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.folding.evaluation import FoldEvaluation, evaluate_folds, score_folds
-from garmentfw.report.catalogue import fold_key
 from garmentfw.report.runs import RunRecord
 
-__all__ = ["FinalState", "final_states", "fold_results"]
+__all__ = ["FinalState", "final_states", "fold_key", "fold_results"]
+
+
+def fold_key(category: str, condition: str) -> str:
+    """The row key of a fold run: ``fold_<category>_<condition>`` (``gt_flat`` makes the targets)."""
+    return f"fold_{category}_{condition}"
 
 
 @dataclass(frozen=True, eq=False)

@@ -39,8 +39,12 @@ class Page:
     """One paragraph: what built the page, from what."""
     tables: Sequence[Table]
     figure: str | None
-    """Figure 6's PNG (relative path), or None with ``figure_note`` saying why."""
+    """The figure's PNG (relative path), or None with ``figure_note`` saying why."""
     figure_note: str = ""
+    figure_title: str = "Coverage and IoU against step"
+    """The figure's heading; the navigation names it by the part before a colon."""
+    figure_lines: str = "one line per run (dashed: optional rows)"
+    """What the figure's lines are, for its caption."""
     strips: Sequence[Strip] = ()
     strips_note: str = "no row to show"
     """Shown when there is no strip."""
@@ -124,16 +128,17 @@ def _strip(strip: Strip, label: str) -> str:
 def render_page(page: Page) -> str:
     """The page's HTML."""
     labels = {p.key: p.label for p in page.provenance}
-    after = ("folding", "budgets")  # below Figure 6
+    after = ("folding", "budgets")  # below the figure
     eval_tables = [t for t in page.tables if t.ident not in after]
     fold_tables = [t for t in page.tables if t.ident in after]
     nav = " | ".join(f'<a href="#{t.ident}">{escape(t.title.split(":")[0])}</a>' for t in page.tables)
-    nav += ' | <a href="#figure6">Figure 6</a> | <a href="#strips">episodes</a> | <a href="#provenance">provenance</a>'
+    nav += (f' | <a href="#figure6">{escape(page.figure_title.split(":")[0])}</a> | <a href="#strips">episodes</a>'
+            ' | <a href="#provenance">provenance</a>')
     if page.figure:
         figure = (f'<figure><img id="figure6-image" src="{escape(page.figure)}" alt="coverage and IoU '
                   'against step"><figcaption>Mean coverage and IoU over each run\'s episodes after each '
                   'decision (step 0: before the first; an episode that ended early keeps its last value), '
-                  'one line per method of Table 1 (dashed: the bounds), with its 95 % interval band. '
+                  f'{escape(page.figure_lines)}, with its 95 % interval band. '
                   'Also as <a href="figure6.svg">SVG</a>.</figcaption></figure>')
     else:
         figure = f'<p class="note">{escape(page.figure_note)}</p>'
@@ -146,7 +151,7 @@ def render_page(page: Page) -> str:
         f"<title>{escape(page.title)}</title><style>{_CSS}</style></head><body>",
         f"<h1>{escape(page.title)}</h1>", f'<p class="meta">{escape(page.meta)}</p>', f"<nav>{nav}</nav>",
         *(_table(t, labels) for t in eval_tables),
-        f'<section id="figure6"><h2>Figure 6: coverage and IoU against step</h2>{figure}</section>',
+        f'<section id="figure6"><h2>{escape(page.figure_title)}</h2>{figure}</section>',
         *(_table(t, labels) for t in fold_tables),
         '<section id="strips"><h2>Episodes: the median episode of each method</h2>'
         '<p class="caption">The <code>garmentfw inspect --strip</code> rendering of the episode with '

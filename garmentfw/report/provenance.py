@@ -8,7 +8,6 @@ from typing import Any
 
 import yaml
 
-from garmentfw.report.catalogue import ROWS
 from garmentfw.report.checkpoints import CheckpointInfo, budget_text, checkpoints_of
 from garmentfw.report.runs import RunRecord
 
@@ -53,15 +52,18 @@ def _int(value: Any) -> int | None:
     return int(value) if isinstance(value, int | float) else None
 
 
-def provenance_of(run: RunRecord) -> Provenance:
-    """The provenance of a run (its ``run.json``, config, overrides and checkpoints)."""
+def provenance_of(run: RunRecord, *, reference_steps: int | None = None) -> Provenance:
+    """The provenance of a run (its ``run.json``, config, overrides and checkpoints).
+
+    ``reference_steps``: the published budget (environment steps) the training budget is a share of.
+    """
     episodes = run.summary.get("episodes", [])
     checkpoints = checkpoints_of(run.config)
     return Provenance(
-        key=run.key, label=ROWS[run.key].label, run_dir=str(run.path),
+        key=run.key, label=run.label, run_dir=str(run.path),
         git_revision=str(run.info.get("git_revision") or "unknown"),
         versions=dict(run.info.get("versions") or {}), seed=_int(run.info.get("seed", run.config.get("seed"))),
         num_workers=_int(run.info.get("num_workers", run.config.get("num_workers"))),
         episodes=len(episodes), wall_time_s=float(sum(e.get("wall_time_s") or 0.0 for e in episodes)),
         overrides=_overrides(run), config_text=run.config_text, checkpoints=checkpoints,
-        budget=budget_text(run.config, infos=checkpoints), named=run.named)
+        budget=budget_text(run.config, infos=checkpoints, reference_steps=reference_steps), named=run.named)

@@ -1,7 +1,7 @@
 """The report's inputs: finished run directories, each assigned to a row.
 
-An input is ``NAME=RUN_DIR`` (the row ``NAME``, :data:`garmentfw.report.catalogue.ROWS`), a
-plain ``RUN_DIR`` (its row read from its ``config.yaml``, :func:`.classify.row_of`), or a
+An input is ``NAME=RUN_DIR`` (the row ``NAME`` of the catalogue, :mod:`.catalogue`), a
+plain ``RUN_DIR`` (its row read from its ``config.yaml`` by the catalogue's ``row_of``), or a
 sweep directory (``multirun.yaml`` and the numbered run directories of ``garmentfw run -m``,
 each one's row read from its config). A run is finished when it has ``metrics.json`` and its
 ``run.json`` says ``finished``. Bad input raises :class:`ConfigError` before anything is written.
@@ -18,8 +18,7 @@ from typing import Any
 import yaml
 
 from garmentfw.errors import ConfigError
-from garmentfw.report.catalogue import ROWS, canonical_key
-from garmentfw.report.classify import row_of
+from garmentfw.report.catalogue import RUNS, Catalogue
 
 __all__ = ["Missing", "Selection", "RunRecord", "select_runs"]
 
@@ -31,7 +30,7 @@ class RunRecord:
     """A finished run and the row it fills."""
 
     key: str
-    """Row key (:data:`garmentfw.report.catalogue.ROWS`)."""
+    """Row key (of the report's catalogue)."""
     path: Path
     """The run directory."""
     summary: dict[str, Any] = field(repr=False)
@@ -44,6 +43,8 @@ class RunRecord:
     """``config.yaml`` as written."""
     named: bool = False
     """The user named the row (else it was read from the config)."""
+    label: str = ""
+    """How the page names the row (the catalogue's label)."""
 
 
 @dataclass(frozen=True)
@@ -65,10 +66,6 @@ class Selection:
     """Row key -> why its named run is not there."""
     skipped: tuple[tuple[Path, str], ...]
     """(run directory, why it is not shown): a second run for a row already filled."""
-
-
-def _known() -> str:
-    return ", ".join(ROWS)
 
 
 def _problem(path: Path) -> str | None:
@@ -102,11 +99,11 @@ def _config(path: Path) -> tuple[str, dict[str, Any]]:
     return text, config if isinstance(config, dict) else {}
 
 
-def _load(key: str, path: Path, *, named: bool) -> RunRecord:
+def _load(key: str, path: Path, *, named: bool, label: str) -> RunRecord:
     text, config = _config(path)
     info = _read_json(path / "run.json") if (path / "run.json").is_file() else {}
     return RunRecord(key=key, path=path, summary=_read_json(path / "metrics.json"), info=info,
-                     config=config, config_text=text, named=named)
+                     config=config, config_text=text, named=named, label=label)
 
 
 def _sweep_runs(path: Path) -> list[Path]:
@@ -116,23 +113,25 @@ def _sweep_runs(path: Path) -> list[Path]:
     return sorted(found, key=lambda p: int(p.name.split("_", 1)[0]))
 
 
-def _inferred(path: Path, *, allow_missing: bool) -> tuple[str, str | None]:
+def _inferred(path: Path, catalogue: Catalogue, *, allow_missing: bool) -> tuple[str, str | None]:
     """The row of an unnamed run from its config, and why it is not finished (None if it is)."""
     problem = _problem(path)
     if problem and not (allow_missing and (path / "config.yaml").is_file()):
         raise ConfigError(f"{path}: {problem}; give a finished run directory or a sweep directory"
                           + (" (or --allow-missing to show it as not run)" if (path / "config.yaml").is_file() else ""))
     _, config = _config(path)
-    key = row_of(config)
+    key = catalogue.row_of(config)
+    if key is not None:
+        key = catalogue.canonical_key(key)
     if key is None:
         policy = (config.get("policy") or {}).get("name")
         category = (config.get("task") or {}).get("category")
         raise ConfigError(f"cannot tell which row {path} is (policy {policy}, task.category "
-                          f"{category}); {_NAMED}{_known()}")
+                          f"{category}); {_NAMED}{catalogue.known()}")
     return key, problem
 
 
-def select_runs(items: Sequence[str], *, allow_missing: bool = False) -> Selection:
+def select_runs(items: Sequence[str], *, allow_missing: bool = False, catalogue: Catalogue = RUNS) -> Selection:
     """The runs of ``items`` (``NAME=RUN_DIR``, ``RUN_DIR`` or a sweep directory), by row.
 
     Args:
@@ -140,6 +139,7 @@ def select_runs(items: Sequence[str], *, allow_missing: bool = False) -> Selecti
         allow_missing: A named run that is missing or unfinished, or an unfinished run whose
             config names its row (a sweep's failed job), becomes a "not run" row instead of an
             error.
+        catalogue: The rows there are and how a config picks one (:mod:`.catalogue`).
 
     Raises:
         ConfigError: An unknown row name, a row named twice, a missing or unfinished run (unless
@@ -155,9 +155,9 @@ def select_runs(items: Sequence[str], *, allow_missing: bool = False) -> Selecti
     for item in items:
         name, sep, folder = item.partition("=")
         if sep:
-            key = canonical_key(name)
+            key = catalogue.canonical_key(name)
             if key is None or not folder:
-                raise ConfigError(f"{item!r}: unknown row {name!r}; {_NAMED}{_known()}")
+                raise ConfigError(f"{item!r}: unknown row {name!r}; {_NAMED}{catalogue.known()}")
             if key in named_keys:
                 raise ConfigError(f"row {key!r} is named twice; give one run per row")
             named_keys.add(key)
@@ -171,7 +171,7 @@ def select_runs(items: Sequence[str], *, allow_missing: bool = False) -> Selecti
                 continue
             if key in runs:
                 skipped.append((runs[key].path, f"row {key} is named as {path}"))
-            runs[key] = _load(key, path, named=True)
+            runs[key] = _load(key, path, named=True, label=catalogue.row(key).label)
             continue
         path = Path(item)
         if not path.exists():
@@ -181,13 +181,13 @@ def select_runs(items: Sequence[str], *, allow_missing: bool = False) -> Selecti
         if not members:
             raise ConfigError(f"sweep directory {path} holds no run directory (N_... with config.yaml)")
         for member in members:
-            key, problem = _inferred(member, allow_missing=allow_missing)
+            key, problem = _inferred(member, catalogue, allow_missing=allow_missing)
             if problem:  # an unfinished job of a sweep, shown as not run
                 missing.setdefault(key, Missing(key, member, problem))
                 continue
             if key in runs:
                 skipped.append((member, f"row {key} is already filled by {runs[key].path}"))
                 continue
-            runs[key] = _load(key, member, named=False)
+            runs[key] = _load(key, member, named=False, label=catalogue.row(key).label)
     missing = {key: gap for key, gap in missing.items() if key not in runs}
     return Selection(runs=runs, missing=missing, skipped=tuple(skipped))

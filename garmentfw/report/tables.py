@@ -11,12 +11,12 @@ from __future__ import annotations
 import csv
 import io
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from garmentfw.folding.evaluation import FoldEvaluation
 from garmentfw.metrics.stats import Interval
-from garmentfw.report.catalogue import ROWS, PaperNumbers, TableSpec
-from garmentfw.report.checkpoints import PAPER_ENV_STEPS, CheckpointInfo, recipe_text
+from garmentfw.report.catalogue import PaperNumbers, TableSpec
+from garmentfw.report.checkpoints import CheckpointInfo, recipe_text
 from garmentfw.report.provenance import Provenance
 from garmentfw.report.stats import EvalStats
 
@@ -38,6 +38,10 @@ class RowInput:
 
     key: str
     """The row key shown."""
+    label: str = ""
+    """How the page names the row."""
+    paper: PaperNumbers = field(default_factory=PaperNumbers)
+    """The row's published numbers (all None: none)."""
     source: str = ""
     """The row key of the run that fills it (may differ: Table 3's default is APS-Net's run)."""
     run_dir: str = ""
@@ -83,25 +87,22 @@ def _paper(value: float | None, digits: int) -> str:
     return f"{value:.{digits}f}" if value is not None else "-"
 
 
-def _paper_of(key: str) -> PaperNumbers:
-    return ROWS[key].paper or PaperNumbers()
-
-
 def eval_table(spec: TableSpec, rows: Sequence[RowInput]) -> Table:
-    """An evaluation table (coverage, IoU, KD, R_CIK beside the paper's)."""
-    with_r_cik = any(_paper_of(r.key).r_cik is not None for r in rows)
+    """An evaluation table (coverage, IoU, KD, R_CIK beside the published numbers, when a row has any)."""
+    with_paper = any(r.paper != PaperNumbers() for r in rows)
+    with_r_cik = any(r.paper.r_cik is not None for r in rows)
     header = ["row", "episodes", "Cov (%)", "IoU (%)", "KD (m)", "KD sym (m)", "R_CIK", "flings (%)",
-              "paper Cov (%)", "paper IoU (%)", "paper KD"] + (["paper R_CIK"] if with_r_cik else []) + [
-        "training budget", "run"]
+              *(["paper Cov (%)", "paper IoU (%)", "paper KD"] if with_paper else []),
+              *(["paper R_CIK"] if with_r_cik else []), "training budget", "run"]
     csv_header = ["row", "label", "status", "run_dir", "episodes",
                   *(f"{m}_{s}" for m in ("coverage", "iou", "kd_m", "kd_sym_m", "r_cik") for s in ("mean", "low", "high")),
                   "fling_share", "paper_coverage_pct", "paper_iou_pct", "paper_kd", "paper_r_cik", "budget"]
     cells: list[tuple[str, ...]] = []
     values: list[tuple[Cell, ...]] = []
     for row in rows:
-        paper, label = _paper_of(row.key), ROWS[row.key].label
-        papers = [_paper(paper.coverage_pct, 1), _paper(paper.iou_pct, 1), _paper(paper.kd, 3)] + (
-            [_paper(paper.r_cik, 3)] if with_r_cik else [])
+        paper, label = row.paper, row.label
+        papers = ([_paper(paper.coverage_pct, 1), _paper(paper.iou_pct, 1), _paper(paper.kd, 3)] if with_paper
+                  else []) + ([_paper(paper.r_cik, 3)] if with_r_cik else [])
         stats = row.eval_stats
         if stats is None:
             status = f"{NOT_RUN} ({row.missing})" if row.missing else NOT_RUN
@@ -132,7 +133,7 @@ def fold_table(spec: TableSpec, rows: Sequence[RowInput], notes: Mapping[str, st
     cells: list[tuple[str, ...]] = []
     values: list[tuple[Cell, ...]] = []
     for row in rows:
-        label, paper = ROWS[row.key].label, _paper_of(row.key).fold or "-"
+        label, paper = row.label, row.paper.fold or "-"
         fold = row.fold
         if fold is None:
             status = notes.get(row.key) or (f"{NOT_RUN} ({row.missing})" if row.missing else NOT_RUN)
@@ -150,8 +151,11 @@ def fold_table(spec: TableSpec, rows: Sequence[RowInput], notes: Mapping[str, st
                  numeric=OURS_COLUMNS)
 
 
-def budget_table(provenance: Sequence[Provenance]) -> Table:
-    """Every checkpoint the rows use, once: what it was trained with, its hash, its rows."""
+def budget_table(provenance: Sequence[Provenance], reference_steps: int | None = None) -> Table:
+    """Every checkpoint the rows use, once: what it was trained with, its hash, its rows.
+
+    ``reference_steps``: the published budget (environment steps per method) each is a share of.
+    """
     used: dict[tuple[str, str], list[str]] = {}
     infos: dict[tuple[str, str], CheckpointInfo] = {}
     for item in provenance:
@@ -170,7 +174,8 @@ def budget_table(provenance: Sequence[Provenance]) -> Table:
         info = infos[key]
         progress = info.progress
         steps = progress.get("env_steps")
-        shown_steps = (f"{int(steps):,} ({100.0 * int(steps) / PAPER_ENV_STEPS:.1f} %)" if steps is not None
+        share = f" ({100.0 * int(steps) / reference_steps:.1f} %)" if steps is not None and reference_steps else ""
+        shown_steps = (f"{int(steps):,}{share}" if steps is not None
                        else f"{info.detector.get('epochs')} epochs" if info.detector else "-")
         updates = (f"{int(progress.get('updates', 0)):,} ({int(progress.get('offline_updates', 0)):,})"
                    if progress else "-")
@@ -181,9 +186,9 @@ def budget_table(provenance: Sequence[Provenance]) -> Table:
                        info.problem or recipe_text(info), info.weights_sha256, info.recorded_sha256, " ".join(rows)))
         firsts.append(rows[0])
     return Table("budgets", "Training budgets of the checkpoints",
-                 f"Every checkpoint a row uses, from its checkpoint.json; env steps with their share of the "
-                 f"paper's {PAPER_ENV_STEPS:,} per method. The full SHA-256 and folder are in budgets.csv and "
-                 "under provenance.",
+                 "Every checkpoint a row uses, from its checkpoint.json"
+                 + (f"; env steps with their share of the paper's {reference_steps:,} per method" if reference_steps
+                    else "") + ". The full SHA-256 and folder are in budgets.csv and under provenance.",
                  header, tuple(cells), csv_header, tuple(values), tuple(firsts), tuple(firsts), numeric=3)
 
 

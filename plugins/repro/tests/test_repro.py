@@ -1,4 +1,4 @@
-"""``recipes/repro/``: every row composes to the docs' own command, fills its row, and the sweep runs.
+"""The ``repro`` group and ``repro_sweep`` recipe: every row composes to the docs' own command, fills its row, and the sweep runs.
 
 The sweep is run on the fake simulator (2 stored long-sleeve tasks, 2 steps) with the joblib
 launcher and with submitit's local launcher, changing only the launcher override, and the
@@ -15,12 +15,13 @@ from pathlib import Path
 
 import pytest
 import yaml
+from garmentfw_repro.classify import row_of
 from omegaconf import OmegaConf
 
-from garmentfw.config.recipes import compose_recipe, recipes_dir
-from garmentfw.report import row_of
+from garmentfw.config.recipes import compose_recipe
 
-SWEEP = recipes_dir() / "repro" / "sweep" / "all.yaml"
+RECIPES = Path(__file__).resolve().parents[1] / "garmentfw_repro" / "recipes"
+SWEEP = RECIPES / "repro_sweep.yaml"
 DETECTED = "policy.keypoints={name: deeplab, checkpoint: cpu}"
 THIRD = "0.3333333333333333"
 
@@ -51,7 +52,7 @@ def _plain(cfg):
 def test_the_sweep_names_every_row_option_once():
     swept = yaml.safe_load(SWEEP.read_text())["hydra"]["sweeper"]["params"]["+repro"]
     names = [n.strip() for n in swept.split(",")]
-    options = sorted(p.stem for p in (recipes_dir() / "repro").glob("*.yaml"))
+    options = sorted(p.stem for p in (RECIPES / "repro").glob("*.yaml"))
     assert sorted(names) == options == sorted(DOCS) and len(set(names)) == len(names)
 
 

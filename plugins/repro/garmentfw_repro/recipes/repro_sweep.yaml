@@ -1,8 +1,8 @@
 # Every run garmentfw report needs (docs/report.md), as one multirun: one job per option of
-# the `repro` group (recipes/repro/*.yaml), each a row of the paper's tables on the eval recipe.
-#   garmentfw run -m --recipe recipes/repro/sweep/all.yaml hydra/launcher=joblib           # one machine
-#   garmentfw run -m --recipe recipes/repro/sweep/all.yaml hydra/launcher=submitit_here    # submitit, here
-#   garmentfw run -m --recipe recipes/repro/sweep/all.yaml hydra/launcher=submitit_slurm   # a cluster
+# the `repro` group (recipes/repro/*.yaml beside this file), each a row of the paper's tables on the eval recipe.
+#   garmentfw run -m --recipe repro_sweep hydra/launcher=joblib           # one machine
+#   garmentfw run -m --recipe repro_sweep hydra/launcher=submitit_here    # submitit, here
+#   garmentfw run -m --recipe repro_sweep hydra/launcher=submitit_slurm   # a cluster
 #   garmentfw report runs/repro/<date>/<time> --out runs/report
 # `+repro=apsnet,pp` on the command line runs those rows only.
 defaults:

@@ -22,8 +22,9 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from garmentfw.report.catalogue import CATEGORIES, ROWS, fold_key
+from garmentfw.report.folds import fold_key
 from garmentfw.rewards import CIKRewardConfig
+from garmentfw_repro.rows import CATEGORIES, ROWS
 
 __all__ = ["row_of"]
 

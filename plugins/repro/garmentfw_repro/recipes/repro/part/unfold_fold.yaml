@@ -1,6 +1,6 @@
 # @package _global_
 # What recipes/unfold_fold.yaml adds to the eval recipe (docs/folding.md), for the fold rows of
-# recipes/repro/ (tests/report/test_repro.py checks that each row composes to the config of the
+# the repro group (plugins/repro/tests/test_repro.py checks that each row composes to the config of the
 # docs' own unfold_fold command).
 defaults:
   - /primitive@primitives.fold_step: fold_step

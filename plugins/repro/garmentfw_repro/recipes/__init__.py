@@ -1,0 +1,1 @@
+"""The ``repro`` group, one option per row of the paper's tables, and the ``repro_sweep`` recipe."""
