@@ -35,6 +35,7 @@ __all__ = [
     "GarmentTarget",
     "Observation",
     "PrimitiveAction",
+    "FlingAssignments",
     "PrimitiveKind",
     "PrimitiveResult",
     "PrivilegedState",
@@ -97,6 +98,15 @@ class ByValue(enum.EnumType):
             return super().__getitem__(name)
         except KeyError:
             return cls(name)  # an unknown value raises ValueError, OmegaConf lists the names
+
+
+class FlingAssignments(enum.StrEnum, metaclass=ByValue):
+    """Which arm may take which grasp of a fling (the fling workspace mask)."""
+
+    BOTH = "both"
+    """Either arm may take either grasp (the paper's mask: the union of both assignments)."""
+    ORDERED = "ordered"
+    """The first arm of :func:`garmentfw.spatial.fling_arms` takes the ``-w`` grasp only."""
 
 
 class Split(enum.StrEnum, metaclass=ByValue):

@@ -17,15 +17,13 @@ from typing import Any
 
 from garmentfw.config.schema import OnDiverge
 from garmentfw.errors import ConfigError
-from garmentfw.types import ByValue
+from garmentfw.types import ByValue, FlingAssignments
 from garmentfw.validation import at_least, non_negative, parse_choice, positive, validate
 
-__all__ = ["ENV_ID", "FLING_ASSIGNMENTS", "InvalidAction", "UnfoldEnvConfig", "config_from_arguments"]
+__all__ = ["ENV_ID", "InvalidAction", "UnfoldEnvConfig", "config_from_arguments"]
 
 ENV_ID = "garmentfw/Unfold-v0"
 """The Gymnasium id registered by ``import garmentfw.gym``."""
-FLING_ASSIGNMENTS = ("both", "ordered")
-"""Fling workspace masks (:func:`garmentfw.spatial.action_masks`)."""
 
 
 class InvalidAction(enum.StrEnum, metaclass=ByValue):
@@ -82,8 +80,8 @@ class UnfoldEnvConfig:
     ``truncated`` with ``info["stopped"]`` and the state before it."""
     transforms: str = "apsnet"
     """Transform set preset of the action map (:data:`garmentfw.spatial.PRESETS`)."""
-    fling_assignments: str = "both"
-    """Fling workspace mask: ``both`` arm assignments (the paper) or ``ordered``."""
+    fling_assignments: FlingAssignments = FlingAssignments.BOTH
+    """Fling workspace mask (:class:`~garmentfw.types.FlingAssignments`): ``both`` (the paper) or ``ordered``."""
     invalid_action: InvalidAction = InvalidAction.REFUSE
     """What a step does with an action outside ``M_t`` (:class:`InvalidAction`)."""
     invalid_penalty: float = field(default=0.0, metadata=non_negative())
@@ -104,9 +102,8 @@ class UnfoldEnvConfig:
                            parse_choice(InvalidAction, self.invalid_action, "invalid_action"))
         object.__setattr__(self, "on_diverge",
                            parse_choice(OnDiverge, self.on_diverge, "env on_diverge"))
-        if self.fling_assignments not in FLING_ASSIGNMENTS:
-            raise ConfigError(f"env fling_assignments = {self.fling_assignments!r}; use one of "
-                              f"{', '.join(FLING_ASSIGNMENTS)}")
+        object.__setattr__(self, "fling_assignments",
+                           parse_choice(FlingAssignments, self.fling_assignments, "env fling_assignments"))
         if isinstance(self.metrics, str):
             object.__setattr__(self, "metrics", (self.metrics,))
         object.__setattr__(self, "metrics", tuple(str(m) for m in self.metrics))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from garmentfw.types import FlingAssignments
 from garmentfw.validation import at_least, between, non_negative, validate
 
 __all__ = ["PRIVILEGED", "RandomPolicyConfig", "ScriptedPolicyConfig", "UnfoldThenFoldConfig"]
@@ -22,8 +23,8 @@ class RandomPolicyConfig:
     """Probability of choosing a fling (else pick-and-place) when both have valid actions."""
     transforms: str = "apsnet"
     """Transform set preset: ``apsnet``, ``cloth_funnels`` or ``flingbot``."""
-    fling_assignments: str = "ordered"
-    """``both`` (the paper's mask: either arm may take either grasp) or ``ordered``."""
+    fling_assignments: FlingAssignments = FlingAssignments.ORDERED
+    """Fling workspace mask (:class:`~garmentfw.types.FlingAssignments`): ``both`` (the paper's) or ``ordered``."""
 
     def __post_init__(self) -> None:
         validate(self)

@@ -47,7 +47,7 @@ from garmentfw.spatial.maskcache import (
 )
 from garmentfw.spatial.transforms import TransformSet
 from garmentfw.spatial.warp import lookup_nearest
-from garmentfw.types import ArmBase, CameraModel, Observation, PrimitiveKind
+from garmentfw.types import ArmBase, CameraModel, FlingAssignments, Observation, PrimitiveKind
 
 __all__ = [
     "ActionMasks",
@@ -189,7 +189,8 @@ def table_homography(camera: CameraModel, *, plane_z_m: float = 0.0) -> np.ndarr
 
 
 def observation_masks(
-    transforms: TransformSet, observation: Observation, *, fling_assignments: str = "both"
+    transforms: TransformSet, observation: Observation, *,
+    fling_assignments: FlingAssignments = FlingAssignments.BOTH,
 ) -> ActionMasks:
     """All spatial action masks of an observation, with the arms and reach maps it carries.
 
@@ -213,7 +214,7 @@ def action_masks(
     *,
     arms: Sequence[ArmBase],
     reach_maps: Mapping[str, np.ndarray] | None = None,
-    fling_assignments: str = "both",
+    fling_assignments: FlingAssignments = FlingAssignments.BOTH,
 ) -> ActionMasks:
     """All spatial action masks of one observation.
 
@@ -230,18 +231,17 @@ def action_masks(
             radius ``reach_m`` around its base unless ``reach_maps`` has a map for it.
         reach_maps: Arm name -> exact (H, W) bool reachability of observation pixels (e.g. from
             the simulator's inverse kinematics); replaces that arm's disc.
-        fling_assignments: ``both`` (the paper: either arm may take either grasp) or ``ordered``
-            (the first arm of :func:`fling_arms` takes the ``-w`` grasp only).
+        fling_assignments: :class:`~garmentfw.types.FlingAssignments` (or its value).
 
     """
-    garment_mask = _checked_mask(transforms, garment_mask, fling_assignments)
+    garment_mask, fling_assignments = _checked(transforms, garment_mask, fling_assignments)
     sources, reach = _cached_parts(transforms, camera, arms, reach_maps)
     garment_pp = lookup_flat(garment_mask, sources.pick)
     garment_fling = lookup_flat(garment_mask, sources.left)
     garment_fling &= lookup_flat(garment_mask, sources.right)
     garment_fling &= garment_pp
     ordered = reach.fling_ordered.copy()
-    swapped = (reach.fling_swapped.copy() if fling_assignments == "both"
+    swapped = (reach.fling_swapped.copy() if fling_assignments is FlingAssignments.BOTH
                else np.zeros_like(garment_pp))
     return ActionMasks(
         fling=garment_fling & reach.fling_allowed[fling_assignments],
@@ -256,20 +256,21 @@ def action_masks(
     )
 
 
-def _checked_mask(
-    transforms: TransformSet, garment_mask: np.ndarray, fling_assignments: str
-) -> np.ndarray:
-    """The garment mask as bool, after checking it and the fling assignment mode."""
-    if fling_assignments not in ("both", "ordered"):
-        raise ValueError(
-            f"fling_assignments must be 'both' or 'ordered', got {fling_assignments!r}"
-        )
+def _checked(
+    transforms: TransformSet, garment_mask: np.ndarray, fling_assignments: FlingAssignments | str
+) -> tuple[np.ndarray, FlingAssignments]:
+    """The garment mask as bool and the fling assignment mode as a member, after checking both."""
+    try:
+        mode = FlingAssignments[str(fling_assignments)]
+    except KeyError:
+        raise ValueError(f"fling_assignments must be one of {', '.join(FlingAssignments)}, "
+                         f"got {fling_assignments!r}") from None
     garment_mask = np.asarray(garment_mask, bool)
     if garment_mask.shape != tuple(transforms.image_size):
         raise ValueError(
             f"mask {garment_mask.shape} does not match the transform set {transforms.image_size}"
         )
-    return garment_mask
+    return garment_mask, mode
 
 
 def _cached_parts(
@@ -359,7 +360,7 @@ def action_masks_reference(
     *,
     arms: Sequence[ArmBase],
     reach_maps: Mapping[str, np.ndarray] | None = None,
-    fling_assignments: str = "both",
+    fling_assignments: FlingAssignments = FlingAssignments.BOTH,
 ) -> ActionMasks:
     """:func:`action_masks` computed from scratch, without caches: the oracle of its tests.
 
@@ -368,7 +369,7 @@ def action_masks_reference(
     milliseconds for the 80 transforms of 128 x 128 of the ``apsnet`` preset. The arguments are
     those of :func:`action_masks`.
     """
-    garment_mask = _checked_mask(transforms, garment_mask, fling_assignments)
+    garment_mask, fling_assignments = _checked(transforms, garment_mask, fling_assignments)
     height, width = transforms.image_size
     rows, cols = np.meshgrid(np.arange(height), np.arange(width), indexing="ij")
     grid = np.stack([rows, cols], -1).astype(np.float64)[None]  # (1, H, W, 2) transformed pixels
@@ -402,7 +403,7 @@ def action_masks_reference(
         swapped = reach_left[second] & reach_right[first]
     else:  # a fling needs two arms
         ordered, swapped = nowhere, nowhere
-    if fling_assignments == "ordered":
+    if fling_assignments is FlingAssignments.ORDERED:
         swapped = np.zeros_like(swapped)
     workspace_fling = ordered | swapped
     rotation_ok = transforms.fling_allowed[:, None, None]

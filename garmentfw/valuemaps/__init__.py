@@ -25,7 +25,7 @@ from garmentfw.lazy import lazy_exports
 
 if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on first access)
     from garmentfw.valuemaps.config import PRIMITIVE_NAMES as PRIMITIVE_NAMES
-    from garmentfw.valuemaps.config import TARGETS as TARGETS
+    from garmentfw.valuemaps.config import Target as Target
     from garmentfw.valuemaps.config import UNetPreset as UNetPreset
     from garmentfw.valuemaps.config import ValueMapConfig as ValueMapConfig
     from garmentfw.valuemaps.fitter import ValueMapFitter as ValueMapFitter
@@ -42,7 +42,7 @@ if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on fi
 
 _EXPORTS = {
     "PRIMITIVE_NAMES": "garmentfw.valuemaps.config",
-    "TARGETS": "garmentfw.valuemaps.config",
+    "Target": "garmentfw.valuemaps.config",
     "ValueMapConfig": "garmentfw.valuemaps.config",
     "FactorizedUNet": "garmentfw.valuemaps.network",
     "UNetPreset": "garmentfw.valuemaps.config",

@@ -10,15 +10,21 @@ from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
-from garmentfw.types import ByValue, PrimitiveKind
+from garmentfw.types import ByValue, FlingAssignments, PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 
-__all__ = ["PRIMITIVE_NAMES", "TARGETS", "Runtime", "UNetPreset", "ValueMapConfig", "check_choice"]
+__all__ = ["PRIMITIVE_NAMES", "Runtime", "Target", "UNetPreset", "ValueMapConfig", "check_choice"]
 
 PRIMITIVE_NAMES = {"fling": PrimitiveKind.FLING, "pick_place": PrimitiveKind.PICK_PLACE}
 """Names of the primitives a value-map policy can choose (``policy.primitives``)."""
-TARGETS = ("per_encoder", "weighted")
-"""What the executed primitive's maps regress (:class:`garmentfw.valuemaps.ValueMapFitter`)."""
+class Target(enum.StrEnum, metaclass=ByValue):
+    """What the executed primitive's maps regress (:class:`garmentfw.valuemaps.ValueMapFitter`)."""
+
+    PER_ENCODER = "per_encoder"
+    """Each encoder's map regresses its own reward term (the loss is the mean over encoders)."""
+    WEIGHTED = "weighted"
+    """The weighted sum of the maps regresses the weighted sum of the terms (the weights act in
+    training, not only at decision time)."""
 
 
 class Runtime(enum.StrEnum, metaclass=ByValue):
@@ -68,8 +74,8 @@ class ValueMapConfig:
     primitives: tuple[str, ...] = ("fling", "pick_place")
     """Primitives the policy may choose (``fling``, ``pick_place``); the others are masked out
     and their recorded transitions are not trained on."""
-    fling_assignments: str = "both"
-    """Fling workspace mask: ``both`` arm assignments (the union) or ``ordered``."""
+    fling_assignments: FlingAssignments = FlingAssignments.BOTH
+    """Fling workspace mask (:class:`~garmentfw.types.FlingAssignments`): ``both`` arm assignments (the union) or ``ordered``."""
     epsilon_start: float = field(default=EpsilonSchedule.start, metadata=between(0, 1))
     """Exploration rate at step 0 (epsilon-greedy over the primitive choice)."""
     epsilon_half_life_steps: float = field(default=EpsilonSchedule.half_life_steps,

@@ -21,7 +21,7 @@ from garmentfw.errors import ConfigError
 from garmentfw.learning import KINDS, TERM_PREFIX, Batch, LearnerState
 from garmentfw.timing import span
 from garmentfw.types import PrimitiveKind
-from garmentfw.valuemaps.config import TARGETS, ValueMapConfig
+from garmentfw.valuemaps.config import Target, ValueMapConfig
 from garmentfw.valuemaps.inputs import ValueMapInputs
 from garmentfw.valuemaps.network import load_weights, on_device
 from garmentfw.valuemaps.policy import resolve_device
@@ -39,15 +39,17 @@ class ValueMapFitter:
         encoders: (encoder name, reward term it regresses, weight) for each of the E encoders;
             the term is a key of :attr:`garmentfw.types.StepRecord.reward_terms`.
         decoders: The primitive of each of the P decoder indices.
-        target: ``per_encoder`` or ``weighted`` (:data:`TARGETS`).
+        target: :class:`~garmentfw.valuemaps.config.Target` (or its value).
 
     """
 
     def __init__(self, config: ValueMapConfig, network: nn.Module, inputs: ValueMapInputs,
                  encoders: Sequence[tuple[str, str, float]], decoders: Sequence[PrimitiveKind], *,
-                 target: str = "per_encoder") -> None:
-        if target not in TARGETS:
-            raise ValueError(f"target {target!r} is not one of {TARGETS}")
+                 target: Target | str = Target.PER_ENCODER) -> None:
+        try:
+            target = Target[str(target)]
+        except KeyError:
+            raise ValueError(f"target {target!r} is not one of {', '.join(Target)}") from None
         self.device = resolve_device(config.device)
         self.inputs, self.transforms = inputs, inputs.transforms
         self.network = on_device(network, self.device)
@@ -121,7 +123,7 @@ class ValueMapFitter:
         """One Adam step; returns ``loss`` and the per-encoder MSE (``loss_<encoder>``)."""
         predicted, target = self.predictions(batch), self.targets(batch)
         per_encoder = ((predicted - target) ** 2).mean(0)
-        if self.target == "weighted":
+        if self.target is Target.WEIGHTED:
             loss = F.mse_loss(predicted @ self._weights, target @ self._weights)
         else:
             loss = per_encoder.mean()

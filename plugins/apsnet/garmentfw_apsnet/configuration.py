@@ -14,9 +14,9 @@ from typing import ClassVar
 from garmentfw.errors import ConfigError
 from garmentfw.rewards.config import CIKRewardConfig
 from garmentfw.validation import between, non_negative
-from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
+from garmentfw.valuemaps.config import Target, UNetPreset, ValueMapConfig, check_choice
 
-__all__ = ["ENCODERS", "PRESETS", "REGRESS", "TARGETS", "APSNetConfig"]
+__all__ = ["ENCODERS", "PRESETS", "REGRESS", "APSNetConfig"]
 
 ENCODERS = ("coverage", "iou", "keypoint")
 """The three encoders in network order; each predicts the change of its own reward term
@@ -60,7 +60,7 @@ class APSNetConfig(ValueMapConfig):
     in proportion)."""
     iou_reward: bool = True
     """Use the IoU encoder (False: the ablation w/o IoU reward)."""
-    target: str = "per_encoder"
+    target: Target = Target.PER_ENCODER
     """``per_encoder``: each encoder's head of the executed primitive regresses its own reward
     change (delta R_C, delta R_I, delta R_K); ``weighted``: the weighted value regresses
     delta R_CIK, as the paper's Eq. in Appendix A writes it."""
@@ -83,7 +83,6 @@ class APSNetConfig(ValueMapConfig):
     def __post_init__(self) -> None:
         super().__post_init__()
         check_choice("preset", self.preset, PRESETS)
-        check_choice("target", self.target, TARGETS)
         check_choice("regress", self.regress, REGRESS)
         if self.alpha + self.beta > 1.0:
             raise ConfigError(f"policy.alpha + policy.beta = {self.alpha + self.beta} must be <= 1")

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from garmentfw.validation import between
-from garmentfw.valuemaps.config import TARGETS, UNetPreset, ValueMapConfig, check_choice
+from garmentfw.valuemaps.config import Target, UNetPreset, ValueMapConfig, check_choice
 
 __all__ = ["ENCODERS", "PRESETS", "ClothFunnelsConfig"]
 
@@ -49,14 +49,13 @@ class ClothFunnelsConfig(ValueMapConfig):
     """Append two channels of normalised (row, col) to the masked RGB input, as published."""
     height: bool = False
     """Add the masked height above the table (the published input is RGB only)."""
-    target: str = "per_encoder"
+    target: Target = Target.PER_ENCODER
     """``per_encoder``: each encoder regresses its own distance decrease; ``weighted``: the
     weighted value regresses the weighted decrease."""
 
     def __post_init__(self) -> None:
         super().__post_init__()
         check_choice("preset", self.preset, PRESETS)
-        check_choice("target", self.target, TARGETS)
 
     @property
     def network(self) -> UNetPreset:
