@@ -1,7 +1,8 @@
 """CPU kernels of the XPBD cloth solver (numba, serial Gauss-Seidel, float64).
 
-The kernels take plain arrays only, so a GPU backend can implement the same functions (with a
-graph-coloured or Jacobi constraint loop) behind :class:`~.backend.Backend`.
+The kernels take arrays and numbers only, :func:`advance` grouped into the named tuples of
+:mod:`.records`, so a GPU backend can implement the same functions (with a graph-coloured or
+Jacobi constraint loop) behind :class:`~.backend.Backend`.
 """
 
 from __future__ import annotations
@@ -19,15 +20,8 @@ __all__ = ["advance", "build_candidates", "color_constraints"]
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def advance(
-    x, v, x_prev, w, w_base, pairs, rest, floor, compliance, crease, lam,
-    cand, raw, work, xs, cand_state, anchor, radius, margin, excl_ptr, excl_idx,
-    grasp_idx, grasp_offset, grasp_picker, picker_path, holder, picker_force,
-    triangles, drag_share, drag,
-    dt, gravity, decay, iterations, table_z, table_mu, self_d, self_mu, self_collision,
-    max_speed,
-):  # pragma: no cover - compiled
-    """Advance positions ``x`` and velocities ``v`` in place by ``len(picker_path)`` substeps.
+def advance(state, model, control, scratch, params):  # pragma: no cover - compiled
+    """Advance ``state`` (:mod:`.records`) in place by ``len(control.picker_path)`` substeps.
 
     Per substep ``s``: integrate (``decay`` is the velocity factor ``exp(-damping dt)``, air
     drag on the ``triangles`` with ``drag`` = 0.5 rho C_d in kg/m^3), put each grasped
@@ -45,6 +39,20 @@ def advance(
     the candidate array and its scratch twin, new ones when they grew); fewer substeps than
     asked means the last one exceeded ``max_speed``.
     """
+    x, v = state.positions, state.velocities
+    w_base, pairs, rest, floor = model.inv_mass, model.pairs, model.rest_length, model.yield_length
+    compliance, crease = model.compliance, model.crease_compliance
+    excl_ptr, excl_idx, triangles, drag_share = (model.exclusion_ptr, model.exclusion_idx,
+                                                 model.triangles, model.drag_share)
+    grasp_idx, grasp_offset, grasp_picker = control.grasp_idx, control.grasp_offset, control.grasp_picker
+    picker_path, holder, picker_force = control.picker_path, control.holder, control.picker_force
+    x_prev, w, lam, cand, raw = scratch.x_prev, scratch.w, scratch.lam, scratch.cand, scratch.raw
+    work, xs, cand_state, anchor = scratch.work, scratch.xs, scratch.cand_state, scratch.anchor
+    dt, gravity, decay, iterations = params.dt, params.gravity, params.decay, params.iterations
+    table_z, table_mu, self_d, self_mu = params.table_z, params.table_mu, params.self_d, params.self_mu
+    self_collision, max_speed, radius, margin = (params.self_collision, params.max_speed,
+                                                 params.radius, params.margin)
+    drag = params.drag
     n = x.shape[0]
     inv_dt2 = 1.0 / (dt * dt)
     inv_dt = 1.0 / dt

@@ -19,6 +19,13 @@ from garmentfw_sapien_cloth.solver.model import (
     SolverConfig,
     build_model,
 )
+from garmentfw_sapien_cloth.solver.records import (
+    KernelControl,
+    KernelModel,
+    KernelParams,
+    KernelScratch,
+    KernelState,
+)
 
 if TYPE_CHECKING:
     from garmentfw.garments import GarmentMesh
@@ -71,6 +78,11 @@ class ClothSolver:
         self._holder = np.full(n, -1, np.int64)  # picker index of each held particle, or -1
         self._drag = 0.5 * cfg.air_density_kg_m3 * cfg.drag_coefficient
         self._forces: dict[str, np.ndarray] = {}
+        self._kernel_model = KernelModel(
+            inv_mass=model.inv_mass, pairs=model.pairs, rest_length=model.rest_length,
+            yield_length=model.yield_length, compliance=model.compliance,
+            crease_compliance=model.crease_compliance, exclusion_ptr=model.exclusion_ptr,
+            exclusion_idx=model.exclusion_idx, triangles=model.triangles, drag_share=model.drag_share)
 
     def picker_forces(self) -> dict[str, np.ndarray]:
         """Picker name -> (3,) force the cloth exerts on it, newtons, over the last run.
@@ -167,17 +179,19 @@ class ClothSolver:
         force = np.zeros((len(names), 3))
         builds, started = int(self._cand_state[3]), time.perf_counter()
         done, vmax, self._cand, self._raw = _k.advance(
-            state.positions, state.velocities, self._x_prev, self._w, self.model.inv_mass,
-            self.model.pairs, self.model.rest_length, self.model.yield_length,
-            self.model.compliance, self.model.crease_compliance, self._lam,
-            self._cand, self._raw, self._work, self._xs, self._cand_state, self._anchor,
-            self._radius,
-            cfg.collision_margin_m, self.model.exclusion_ptr, self.model.exclusion_idx,
-            idx, off, picker, np.ascontiguousarray(path, dtype=np.float64), self._holder, force,
-            self.model.triangles, self.model.drag_share, self._drag, h,
-            cfg.gravity_m_s2, self._decay if dt is None else math.exp(-cfg.damping_per_s * h),
-            cfg.iterations, cfg.table_height_m + 0.5 * cfg.thickness_m, cfg.table_friction,
-            cfg.thickness_m, cfg.self_friction, cfg.self_collision, cfg.max_speed_m_s)
+            KernelState(positions=state.positions, velocities=state.velocities), self._kernel_model,
+            KernelControl(grasp_idx=idx, grasp_offset=off, grasp_picker=picker,
+                          picker_path=np.ascontiguousarray(path, dtype=np.float64), holder=self._holder,
+                          picker_force=force),
+            KernelScratch(x_prev=self._x_prev, w=self._w, lam=self._lam, cand=self._cand, raw=self._raw,
+                          work=self._work, xs=self._xs, cand_state=self._cand_state, anchor=self._anchor),
+            KernelParams(
+                dt=h, gravity=cfg.gravity_m_s2,
+                decay=self._decay if dt is None else math.exp(-cfg.damping_per_s * h),
+                iterations=cfg.iterations, table_z=cfg.table_height_m + 0.5 * cfg.thickness_m,
+                table_mu=cfg.table_friction, self_d=cfg.thickness_m, self_mu=cfg.self_friction,
+                self_collision=cfg.self_collision, max_speed=cfg.max_speed_m_s, radius=self._radius,
+                margin=cfg.collision_margin_m, drag=self._drag))
         add_time("solver", time.perf_counter() - started)
         add_time("substeps", 0.0, done)  # counts only: substeps and candidate-list builds
         add_time("builds", 0.0, int(self._cand_state[3]) - builds)
