@@ -13,31 +13,23 @@ import numpy as np
 import pytest
 
 from garmentfw.cli.main import main
-from garmentfw.config.recipes import compose_recipe
 from garmentfw.hooks import hookimpl
 from garmentfw.report import RUNS, Catalogue, RowSpec, TableSpec, catalogue_named, select_runs
 from garmentfw.report.catalogue import PaperNumbers
-from garmentfw.rollout.runner import run_recipe
+from garmentfw.testing.runs import fake_eval_runs
 
-FAKE = ["sim=fake", "task=fake", "episodes=3", "max_steps=2", "num_workers=1", "snapshots=false"]
 CHROMIUM, CHROMEDRIVER = Path("/usr/bin/chromium"), Path("/usr/bin/chromedriver")
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Three finished fake runs: random (recorded), scripted (not recorded), random seed 1 (recorded)."""
-    root = tmp_path_factory.mktemp("runs")
-    made = {}
-    for name, extra in (("random", ["policy=random", "recorder=mcap"]),
-                        ("scripted", ["policy=scripted", "recorder=none"]),
-                        ("other", ["policy=random", "recorder=mcap", "seed=1"])):
-        run_recipe(compose_recipe("eval", [*FAKE, *extra]), root / name)
-        made[name] = root / name
-    return made
+    """:func:`garmentfw.testing.runs.fake_eval_runs`: ``random``, ``scripted``, ``other``."""
+    return fake_eval_runs(tmp_path_factory.mktemp("runs"))
 
 
 @pytest.fixture(scope="module")
 def report(runs, tmp_path_factory):
+    """The page of the three runs with the core's catalogue; ``other`` named ``seed1``."""
     out = tmp_path_factory.mktemp("out") / "report"
     assert main(["report", str(runs["random"]), str(runs["scripted"]), f"seed1={runs['other']}",
                  "--catalogue", "runs", "--out", str(out)]) == 0

@@ -20,21 +20,13 @@ from garmentfw.config.recipes import compose_recipe
 from garmentfw.hooks import hookimpl
 from garmentfw.report import select_runs
 from garmentfw.rollout.runner import run_recipe
-
-FAKE = ["sim=fake", "task=fake", "episodes=3", "max_steps=2", "num_workers=1", "snapshots=false"]
+from garmentfw.testing.runs import fake_eval_runs
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """Three finished fake runs: random (recorded), scripted (not recorded), random seed 1 (recorded)."""
-    root = tmp_path_factory.mktemp("runs")
-    made = {}
-    for name, extra in (("random", ["policy=random", "recorder=mcap"]),
-                        ("scripted", ["policy=scripted", "recorder=none"]),
-                        ("other", ["policy=random", "recorder=mcap", "seed=1"])):
-        run_recipe(compose_recipe("eval", [*FAKE, *extra]), root / name)
-        made[name] = root / name
-    return made
+    return fake_eval_runs(tmp_path_factory.mktemp("runs"))
 
 
 @pytest.fixture(scope="module")
