@@ -32,7 +32,8 @@ def pytest_runtest_makereport(item, call):
     from garmentfw.hooks.manager import autoload_disabled
 
     if report.failed and call.excinfo is not None and autoload_disabled():
-        text = f"{call.excinfo.value} {report.longreprtext[-4000:]}"
+        captured = " ".join(content for _, content in report.sections)
+        text = f"{call.excinfo.value} {report.longreprtext[-4000:]} {captured[-4000:]}"
         found = _NEEDS_PLUGIN.search(text)
         if found:
             report.outcome = "skipped"

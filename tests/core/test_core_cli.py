@@ -102,12 +102,13 @@ def example_plugin():
 
 
 def test_third_party_policy_runs_without_core_change(example_plugin, tmp_path):
-    listing = json.loads(garmentfw("plugins", "--json").stdout)
+    autoload = {"GARMENTFW_DISABLE_PLUGIN_AUTOLOAD": ""}  # an installed package loads by its entry point
+    listing = json.loads(garmentfw("plugins", "--json", env=autoload).stdout)
     entry = next(e for e in listing["policy"] if e["name"] == example_plugin)
     assert entry["distribution"] == "garmentfw-example-policy"
     result = garmentfw("run", f"policy={example_plugin}", "policy.pull_m=0.08", "sim=fake",
                        "task=fake", "recorder=none", "episodes=1", "max_steps=2",
-                       f"hydra.run.dir={tmp_path}/run", cwd=tmp_path)
+                       f"hydra.run.dir={tmp_path}/run", cwd=tmp_path, env=autoload)
     assert result.returncode == 0, result.stderr
     summary = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert summary["episodes"][0]["primitives"] == ["pick_place", "pick_place"]

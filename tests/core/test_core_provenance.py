@@ -36,6 +36,8 @@ def _distribution(site, dist, module, *, entry_point=True):
 
 @pytest.fixture
 def site(tmp_path, monkeypatch):
+    """A folder on sys.path for the tests' distributions; they load by entry point (autoload on)."""
+    monkeypatch.delenv("GARMENTFW_DISABLE_PLUGIN_AUTOLOAD", raising=False)
     monkeypatch.syspath_prepend(str(tmp_path / "site"))
     (tmp_path / "site").mkdir()
     yield tmp_path / "site"
@@ -49,7 +51,8 @@ def test_versions_name_every_loaded_plugin_distribution(site):
     found = versions()
     assert found["acme-lab"] == "4.5.6"  # an entry-point plugin
     assert found["garmentfw"] == importlib.metadata.version("garmentfw")
-    assert found["garmentfw-sapien-cloth"] == importlib.metadata.version("garmentfw-sapien-cloth")
+    if "garmentfw-sapien-cloth" in manager.plugin_distributions():  # installed with the core
+        assert found["garmentfw-sapien-cloth"] == importlib.metadata.version("garmentfw-sapien-cloth")
     assert {"numpy", "mcap"} <= set(found) <= {"garmentfw", *LIBRARIES, *manager.plugin_distributions()}
     assert list(found) == sorted(found)
 

@@ -30,6 +30,8 @@ def _distribution(site, dist, module, name):
 
 @pytest.fixture
 def site(tmp_path, monkeypatch):
+    """A folder on sys.path for the tests' distributions; they load by entry point (autoload on)."""
+    monkeypatch.delenv("GARMENTFW_DISABLE_PLUGIN_AUTOLOAD", raising=False)
     monkeypatch.syspath_prepend(str(tmp_path))
     yield tmp_path
     for module in [m for m in sys.modules if m.startswith("gfw_test_")]:

@@ -5,7 +5,9 @@ import json
 import pytest
 
 from garmentfw.cli.main import main
-from garmentfw.report import r_cik, results_table
+from garmentfw.hooks import hookimpl
+from garmentfw.report import Catalogue, RowSpec, r_cik, results_table
+from garmentfw.report.catalogue import PaperNumbers
 from garmentfw.report.results import row
 
 
@@ -28,9 +30,19 @@ def test_r_cik_of_a_final_state_and_the_table_row(tmp_path):
     assert text.endswith("| 50 |")  # half the steps are flings
 
 
+class PaperCatalogue:
+    @hookimpl
+    def garmentfw_report_catalogues(self):
+        rows = {"flingbot": RowSpec("flingbot", "FlingBot", PaperNumbers(80.1, 60.9, 2.084))}
+        return {"paper": Catalogue(name="paper", title="a paper", summary="", rows=rows)}
+
+
 def test_the_paper_column_and_a_run_without_metrics(tmp_path, capsys):
+    from garmentfw.hooks import manager
+
+    manager.plugin_manager().register(PaperCatalogue(), name="gfw_tests_results_paper")
     run = _run(tmp_path / "fb", (0.5,), kinds=("fling",))
-    lines = results_table([f"flingbot_cpu={run}", f"mine={run}"], paper=True).splitlines()
+    lines = results_table([f"flingbot_cpu={run}", f"mine={run}"], paper=True, catalogue="paper").splitlines()
     assert lines[0].endswith("paper: Cov / IoU / KD |")
     assert lines[2].endswith("| 100 | 80.1 / 60.9 / 2.084 |") and lines[3].endswith("| 100 |  |")
     assert main(["results", f"x={tmp_path / 'missing'}"]) != 0

@@ -9,6 +9,10 @@ from garmentfw.errors import ConfigError
 
 
 def test_the_benchmark_reports_every_value_map_policy():
+    from garmentfw.hooks.manager import autoload_disabled
+
+    if autoload_disabled():
+        pytest.skip("needs a plugin: the value-map policies apsnet, flingbot, cloth_funnels")
     names = set(value_map_policies())
     assert {"apsnet", "flingbot", "cloth_funnels"} <= names
     assert "random" not in names and "scripted" not in names  # no learner, no value maps
