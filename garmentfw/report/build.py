@@ -84,7 +84,8 @@ def _row_inputs(spec: TableSpec, catalogue: Catalogue, selection: Selection, bud
 def _strips(selection: Selection, catalogue: Catalogue, folds: dict[str, Any], folder: Path) -> list[Strip]:
     """Strips of the figure's rows and the fold rows that have runs."""
     methods = [k for k in catalogue.figure_rows(tuple(selection.runs)) if k in selection.runs]
-    fold_keys = [k for k in selection.runs if k in catalogue.fold_rows()]
+    fold_rows = catalogue.fold_rows()
+    fold_keys = [k for k in selection.runs if k in fold_rows]
     strips = []
     for key in tqdm([*methods, *fold_keys], desc="episode strips", unit="run", disable=None):
         run = selection.runs[key]
@@ -174,7 +175,8 @@ def build_report(items: Sequence[str], out: str | Path, *, allow_missing: bool =
     steps = layout.reference_env_steps
     provenance = [provenance_of(run, reference_steps=steps) for run in selection.runs.values()]
     budgets = {p.key: p.budget for p in provenance}
-    fold_runs = {k: r for k, r in selection.runs.items() if k in layout.fold_rows()}
+    fold_rows = layout.fold_rows()
+    fold_runs = {k: r for k, r in selection.runs.items() if k in fold_rows}
     folds: dict[str, Any] = fold_results(fold_runs, list(layout.categories), targets=fold_targets) if fold_runs else {}
     specs = layout.tables_for((*selection.runs, *(k for k in selection.missing if k not in selection.runs)))
     tables = [eval_table(spec, _row_inputs(spec, layout, selection, budgets, folds)) if spec.kind == "eval"
