@@ -119,7 +119,7 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="garmentfw bench masks", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--preset", default="apsnet", help="transform set (default apsnet)")
+    parser.add_argument("--preset", default="standard", help="transform set (default standard)")
     parser.add_argument("--sim", default="fake", help="registered simulator (default fake)")
     parser.add_argument("--task", default="fake", help="registered task sampler (default fake)")
     parser.add_argument("--observations", type=int, default=30,

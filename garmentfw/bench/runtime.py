@@ -1,7 +1,6 @@
 """``garmentfw bench runtime [--json]``: ONNX Runtime against eager torch at decision time.
 
-For each value-map policy with a learner (APS-Net, FlingBot, Cloth Funnels; ``--policy`` to
-choose) and its shipped ``cpu`` weights, on the first observation of each of the first
+For each registered value-map policy with a learner (``--policy`` to choose) and its shipped ``cpu`` weights, on the first observation of each of the first
 ``--tasks`` stored held-out test tasks (``task=stored``, rendered by ``--sim``, default the
 SAPIEN simulator): the network's maps by eager torch and by ONNX Runtime on the same input,
 one thread each (the setting of a rollout worker), and the greedy action each gives.
@@ -26,7 +25,7 @@ from typing import Any
 
 import torch
 
-from garmentfw.bench.policy import _median_ms
+from garmentfw.bench.policy import _median_ms, value_map_policies
 from garmentfw.errors import ConfigError
 from garmentfw.registry import ComponentKind
 
@@ -83,7 +82,7 @@ def main(argv: list[str]) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--policy", action="append", default=[],
-                        help="policy to measure (repeatable; default apsnet, flingbot, cloth_funnels)")
+                        help="policy to measure (repeatable; default: every value-map policy)")
     parser.add_argument("--tasks", type=int, default=50, help="stored test tasks (default 50)")
     parser.add_argument("--sim", default="sapien_cloth", help="simulator that renders them")
     parser.add_argument("--rounds", type=int, default=3, help="timing repeats per task")
@@ -93,7 +92,7 @@ def main(argv: list[str]) -> int:
     torch.set_num_threads(1)
     seen = observations(args.sim, args.tasks)
     rows = [agreement(name, seen, rounds=max(1, args.rounds))
-            for name in args.policy or ["apsnet", "flingbot", "cloth_funnels"]]
+            for name in args.policy or value_map_policies()]
     if args.json:
         print(json.dumps({"rows": rows, "sim": args.sim}))
     else:

@@ -1,6 +1,7 @@
 """``garmentfw bench workers [--json]``: environment steps per hour against the number of rollout workers.
 
-For each policy (``--policy``, default ``apsnet``) and each worker count of ``--workers``
+For each policy (``--policy``; default the first registered value-map policy with a learner
+by name, ``apsnet`` with the shipped plugins) and each worker count of ``--workers``
 (default ``1,2``), ``N`` Ray rollout workers (one CPU and one compute thread each, the setting
 of ``garmentfw train num_workers=N``) run ``--episodes-per-worker`` x ``N`` greedy training
 episodes of ``train=<policy>_cpu`` (the plugin's cpu recipe) on the SAPIEN simulator (10 steps each, not
@@ -35,7 +36,7 @@ import os
 from collections.abc import Sequence
 from typing import Any
 
-from garmentfw.bench.policy import env_steps_per_h
+from garmentfw.bench.policy import env_steps_per_h, value_map_policies
 from garmentfw.bench.profile import format_profile, profile_policy
 from garmentfw.errors import ConfigError
 
@@ -47,13 +48,20 @@ MIN_TRAIN_STEPS = 120
 """Fewest steps of a training run whose rate can be read (two 10-step episodes after step 100)."""
 
 
-def measure(policies: Sequence[str] = ("apsnet",), workers: Sequence[int] = (1, 2), *,
+def measure(policies: Sequence[str] = (), workers: Sequence[int] = (1, 2), *,
             episodes_per_worker: int = 3, overrides: Sequence[str] = (),
             train_steps: int = 0) -> dict[str, Any]:
     """The benchmark's rows (see the module docstring); ``overrides`` change the recipe.
 
     ``train_steps`` > 0 adds each policy's training run (``training``: its rate and profile).
+    No ``policies``: the first value-map policy with a learner by name.
     """
+    if not policies:
+        known = list(value_map_policies())
+        if not known:
+            raise ConfigError("no value-map policy with a learner is registered; install one "
+                              "(garmentfw-apsnet) or give --policy NAME")
+        policies = known[:1]
     if not workers or min(workers) < 1:
         raise ConfigError(f"--workers {','.join(map(str, workers))}: give worker counts >= 1, "
                           "e.g. --workers 1,2")
@@ -101,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--policy", action="append", default=[],
-                        help="measure this policy (repeatable; default: apsnet)")
+                        help="measure this policy (repeatable; default: the first value-map policy)")
     parser.add_argument("--workers", default="1,2", help="comma-separated worker counts")
     parser.add_argument("--episodes-per-worker", type=int, default=3,
                         help="timed episodes per worker (10 steps each)")
@@ -121,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     if 0 < args.train_steps < MIN_TRAIN_STEPS:  # the rate is read after step 100
         raise ConfigError(f"--train-steps {args.train_steps}: give 0 (no training run) or at "
                           f"least {MIN_TRAIN_STEPS}, e.g. 500")
-    result = measure(args.policy or ["apsnet"], counts,
+    result = measure(args.policy, counts,
                      episodes_per_worker=max(1, args.episodes_per_worker), overrides=args.overrides,
                      train_steps=max(0, args.train_steps))
     if args.json:

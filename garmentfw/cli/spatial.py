@@ -26,7 +26,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     show.add_argument("--out", default="spatial.png", help="output PNG path (default spatial.png)")
     show.add_argument(
-        "--transforms", default="apsnet", help="preset: apsnet, cloth_funnels, flingbot"
+        "--transforms", default="standard",
+        help="transform set: standard or one a plugin registers (apsnet, cloth_funnels, flingbot)"
     )
     show.add_argument("--category", default="long_sleeve", help="garment category")
     show.add_argument("--rotation-deg", type=float, default=25.0, help="garment rotation, degrees")

@@ -1,7 +1,9 @@
 """``garmentfw train [train=NAME] KEY=VALUE ...``: train the recipe's policy (Hydra app).
 
-The default recipe with the training settings of the ``train`` group option ``NAME`` (``recipes/train/`` and the plugins' ``recipes/train/``) (default
-``apsnet_cpu``) and the overrides; checked in one line before anything runs.
+The default recipe with the training settings of the ``train`` group option ``NAME``
+(``recipes/train/`` and the plugins' ``recipes/train/``; default: the option named like the
+recipe's policy choice, ``policy=NAME`` or the recipe's own) and the overrides; checked in one
+line before anything runs.
 """
 
 from __future__ import annotations
@@ -10,22 +12,22 @@ import argparse
 import shlex
 from pathlib import Path
 
+import yaml
 from omegaconf import DictConfig
 
 from garmentfw.cli.run import check_before_running, hydra_job
-from garmentfw.config.recipes import DEFAULT_RECIPE
-
-DEFAULT_TRAIN = "apsnet_cpu"
-"""Training settings used when no ``train=NAME`` is given."""
+from garmentfw.config.recipes import DEFAULT_RECIPE, find_recipe
+from garmentfw.errors import ConfigError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``train`` subcommand."""
     parser = subparsers.add_parser(
         "train",
-        help="train a learned policy (train=apsnet_cpu|apsnet; KEY=VALUE overrides)",
+        help="train a learned policy (train=NAME; KEY=VALUE overrides)",
         description="Train the recipe's policy on rollout workers with the settings of "
-        "the train group option NAME (train=NAME, default apsnet_cpu; garmentfw recipes lists them). The run directory holds "
+        "the train group option NAME (train=NAME; default: the option named like the policy "
+        "chosen, policy=NAME or the recipe's; garmentfw recipes lists them). The run directory holds "
         "config.yaml, run.json, train_log.jsonl, checkpoints/ (latest: resumable; final: for "
         "policy.checkpoint=...), episodes/ and tensorboard/. Example: garmentfw train "
         "train.env_steps=200 num_workers=1; resume: garmentfw train train.resume_from=RUN_DIR.",
@@ -38,12 +40,33 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=_train)
 
 
-def training_overrides(overrides: list[str]) -> list[str]:
-    """``train=NAME`` (or the default) as the group selection ``+train=NAME``, then the rest."""
+def training_overrides(overrides: list[str], recipe: str = DEFAULT_RECIPE) -> list[str]:
+    """``train=NAME`` as the group selection ``+train=NAME``, then the rest.
+
+    Without ``train=NAME`` the name is the policy choice: the last ``policy=NAME`` override, else
+    the recipe's own ``policy`` default.
+
+    Raises:
+        ConfigError: No ``train=NAME`` and no policy chosen to name it after.
+
+    """
     chosen = [o for o in overrides if o.startswith(("train=", "+train="))]
     rest = [o for o in overrides if o not in chosen]
-    name = chosen[-1].split("=", 1)[1] if chosen else DEFAULT_TRAIN
+    name = chosen[-1].split("=", 1)[1] if chosen else _policy_choice(rest, recipe)
     return [f"+train={name}", *rest]
+
+
+def _policy_choice(overrides: list[str], recipe: str) -> str:
+    picked = [o.split("=", 1)[1] for o in overrides if o.lstrip("+").startswith("policy=")]
+    if picked:
+        return picked[-1]
+    source = find_recipe(recipe)
+    text = (source.folder / f"{source.name}.yaml").read_text()
+    for entry in (yaml.safe_load(text) or {}).get("defaults", []):
+        if isinstance(entry, dict) and "policy" in entry:
+            return str(entry["policy"])
+    raise ConfigError(f"{source.label} chooses no policy: give train=NAME "
+                      "(`garmentfw recipes` lists the train options)")
 
 
 def resume_command(overrides: list[str], run_dir: Path, recipe: str = DEFAULT_RECIPE) -> str:
@@ -60,7 +83,7 @@ def _train(args: argparse.Namespace) -> int:
     from garmentfw.errors import Interrupted
     from garmentfw.learning.train import train
 
-    overrides = training_overrides(list(args.overrides))
+    overrides = training_overrides(list(args.overrides), args.recipe)
 
     def job(cfg: DictConfig, run_dir: Path) -> None:
         try:

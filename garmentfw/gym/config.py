@@ -78,8 +78,8 @@ class UnfoldEnvConfig:
     """As a recipe's (:class:`garmentfw.config.schema.OnDiverge`): ``error``, a diverging
     simulation raises :class:`garmentfw.errors.SimulationError`; ``stop``, the step is
     ``truncated`` with ``info["stopped"]`` and the state before it."""
-    transforms: str = "apsnet"
-    """Transform set preset of the action map (:data:`garmentfw.spatial.PRESETS`)."""
+    transforms: str = "standard"
+    """Transform set of the action map (:func:`garmentfw.spatial.known_sets`)."""
     fling_assignments: FlingAssignments = FlingAssignments.BOTH
     """Fling workspace mask (:class:`~garmentfw.types.FlingAssignments`): ``both`` (the paper) or ``ordered``."""
     invalid_action: InvalidAction = InvalidAction.REFUSE

@@ -109,3 +109,11 @@ def garmentfw_report_catalogues() -> Mapping[str, Any]:
     ``garmentfw report --catalogue NAME`` lays its page out by one: a paper's rows, tables and
     numbers, and how a run's config picks its row.
     """
+
+
+@hookspec
+def garmentfw_transform_sets() -> Mapping[str, Any]:
+    """Named transform sets (:class:`garmentfw.spatial.TransformSet`) by their ``name``.
+
+    Chosen with ``policy.transforms=<name>``.
+    """

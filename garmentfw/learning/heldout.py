@@ -15,7 +15,10 @@ learned nothing about the image would say):
   targets all equal the training mean (a reward term that is off), which is never flagged.
 
 - ``holdout_slope_<head>``: the least-squares slope of the held-out targets on the head's
-  predictions (:func:`head_scales` makes it the map's factor at decision time).
+  predictions.
+
+:func:`head_scales` turns a check into each map's factor at decision time, by one of the
+:class:`Calibration` rules.
 
 A head whose ratio is :data:`UNLEARNED_RATIO` or more after ``train.holdout_warmup_updates``
 is reported once (:func:`unlearned_heads`).
@@ -23,17 +26,36 @@ is reported once (:func:`unlearned_heads`).
 
 from __future__ import annotations
 
+import enum
 import hashlib
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.learner import CheckedLearner
 from garmentfw.learning.transitions import TERM_PREFIX
+from garmentfw.types import ByValue
 
-__all__ = ["HOLDOUT_PREFIX", "MIN_CALIBRATION", "UNLEARNED_RATIO", "VALUE", "HeadCheck", "check_heads",
-           "head_scales", "is_held_out", "log_row", "unlearned_heads", "warning_text"]
+__all__ = ["HOLDOUT_PREFIX", "MIN_CALIBRATION", "UNLEARNED_RATIO", "VALUE", "Calibration", "HeadCheck",
+           "check_heads", "factors_by_rule", "head_scales", "is_held_out", "log_row", "rule_factors",
+           "saved_factors", "unlearned_heads", "warning_text"]
+
+
+class Calibration(enum.StrEnum, metaclass=ByValue):
+    """How a value-map policy weights each map by its head's held-out check at decision time."""
+
+    OFF = "off"
+    """The configured weights alone (the papers)."""
+    SLOPE = "slope"
+    """Factor ``slope - 2 slope_se``: the lower bound of the least-squares slope of the held-out
+    targets on the predictions (what the held-out transitions vouch for a difference between two
+    predictions to be worth)."""
+    EXPLAINED = "explained"
+    """Factor ``1 - ratio``: the share of the held-out targets' variance about the training mean
+    that the head explains; a head no better than the mean gets no say."""
 
 UNLEARNED_RATIO = 0.95
 """A head whose held-out MSE is this share of the mean predictor's or more learned nothing the
@@ -140,21 +162,57 @@ def _slope(guess: np.ndarray, truth: np.ndarray) -> tuple[float, float]:
     return slope, float(np.sqrt(np.sum(residual**2) / (len(guess) - 2) / spread))
 
 
-def head_scales(checks: tuple[HeadCheck, ...], *, minimum_count: int = MIN_CALIBRATION) -> dict[str, float]:
-    """Head name -> the factor its map gets at decision time, in [0, 1].
+def head_scales(checks: tuple[HeadCheck, ...], rule: Calibration = Calibration.SLOPE, *,
+                minimum_count: int = MIN_CALIBRATION) -> dict[str, float]:
+    """Head name -> the factor its map gets at decision time under ``rule``, in [0, 1].
 
     The best linear estimate of a head's target from its prediction ``p`` is ``a + slope p``;
     within one decision ``a`` is the same for every action, so weighting each map by its slope
-    ranks the actions by what the held-out transitions say the maps are worth. The factor is
-    the slope's lower bound, ``slope - 2 slope_se`` (what the held-out transitions vouch for),
-    clipped to [0, 1]: a head that predicts nothing gets no say, one that predicts well keeps
-    its weight. Empty (every factor 1) until ``minimum_count`` transitions are held out. The
-    weighted ``value`` is not a head of its own here.
+    ranks the actions by what the held-out transitions say the maps are worth.
+    :attr:`Calibration.SLOPE` takes the slope's lower bound, ``slope - 2 slope_se``;
+    :attr:`Calibration.EXPLAINED` the explained share ``1 - ratio`` (0 for a head no better than
+    the mean, and for a constant target). Both clipped to [0, 1]: a head that predicts nothing
+    gets no say, one that predicts well keeps its weight. Empty (every factor 1) under
+    :attr:`Calibration.OFF` or until ``minimum_count`` transitions are held out. The weighted
+    ``value`` is not a head of its own here.
     """
-    if not checks or checks[0].count < minimum_count:
+    rule = Calibration(rule)
+    if rule is Calibration.OFF or not checks or checks[0].count < minimum_count:
         return {}
-    return {c.head: min(1.0, max(0.0, c.slope - 2.0 * c.slope_se))
-            for c in checks if c.head != VALUE}
+    return {c.head: min(1.0, max(0.0, _factor(c, rule))) for c in checks if c.head != VALUE}
+
+
+def _factor(check: HeadCheck, rule: Calibration) -> float:
+    if rule is Calibration.SLOPE:
+        return check.slope - 2.0 * check.slope_se
+    return 0.0 if check.constant else 1.0 - check.ratio
+
+
+def factors_by_rule(checks: tuple[HeadCheck, ...], *,
+                    minimum_count: int = MIN_CALIBRATION) -> dict[str, dict[str, float]]:
+    """Rule value -> :func:`head_scales` under it, for every rule but :attr:`Calibration.OFF`.
+
+    What a training run keeps in its checkpoints, so that a policy may decide by any rule later.
+    """
+    return {rule.value: head_scales(checks, rule, minimum_count=minimum_count)
+            for rule in Calibration if rule is not Calibration.OFF}
+
+
+def saved_factors(saved: Mapping[str, Any]) -> dict[str, dict[str, float]]:
+    """A checkpoint's ``head_scales`` as rule -> head -> factor (:func:`factors_by_rule`).
+
+    A checkpoint written before the rules existed holds the slope factors alone (head -> factor).
+    """
+    if saved and all(isinstance(v, (int, float)) for v in saved.values()):
+        saved = {Calibration.SLOPE.value: saved}
+    return {str(rule): {str(k): float(v) for k, v in dict(factors).items()}
+            for rule, factors in saved.items()}
+
+
+def rule_factors(saved: Mapping[str, Any], rule: Calibration) -> dict[str, float]:
+    """The factors of ``rule`` in a checkpoint's (or a job's) ``head_scales``; {} under ``off``."""
+    rule = Calibration(rule)
+    return {} if rule is Calibration.OFF else saved_factors(saved).get(rule.value, {})
 
 
 def log_row(checks: tuple[HeadCheck, ...]) -> dict[str, float]:

@@ -52,8 +52,12 @@ class TrainablePolicy(Protocol):
 class HeadScaledPolicy(Protocol):
     """A policy whose maps take the factors of the learner's held-out check (value-map policies)."""
 
-    def set_head_scales(self, scales: Mapping[str, float]) -> None:
-        """Weight each head's map by ``scales[name]`` (1 for a name not given)."""
+    def set_head_scales(self, scales: Mapping[str, Any]) -> None:
+        """Weight each head's map by its factor under the policy's rule.
+
+        ``scales``: rule -> head name -> factor (:func:`garmentfw.learning.heldout.factors_by_rule`);
+        1 for a name not given.
+        """
         ...
 
 
@@ -69,8 +73,8 @@ class Job:
     """The run seed."""
     env_steps: int
     """The learner's environment-step count when the job was handed out."""
-    head_scales: Mapping[str, float] = field(default_factory=dict)
-    """Head name -> factor of its map (:func:`garmentfw.learning.heldout.head_scales`)."""
+    head_scales: Mapping[str, Any] = field(default_factory=dict)
+    """Rule -> head name -> factor of its map (:func:`garmentfw.learning.heldout.factors_by_rule`)."""
 
 
 @dataclass(frozen=True, eq=False)

@@ -50,9 +50,10 @@ from garmentfw.errors import ConfigError, Interrupted
 from garmentfw.learning.buffer import ReplayBuffer
 from garmentfw.learning.heldout import (
     check_heads,
-    head_scales,
+    factors_by_rule,
     is_held_out,
     log_row,
+    saved_factors,
     unlearned_heads,
     warning_text,
 )
@@ -258,7 +259,7 @@ class _Run:
         self.last: dict[str, float] = {}  # the latest update's losses, logged with every episode
         self.checked: dict[str, float] = {}  # the latest held-out check, logged with every episode
         self.warned: list[str] = []  # heads already reported as unlearned
-        self.scales: dict[str, float] = {}  # the maps' factors from the latest held-out check
+        self.scales: dict[str, Any] = {}  # rule -> the maps' factors from the latest held-out check
         node = self.policy_node
         self.schedule = EpsilonSchedule.of_policy(node)
         self.max_steps = int(resolved.get("max_steps", 10))
@@ -290,7 +291,7 @@ class _Run:
         self.last = dict(saved.config.get("losses", {}))  # logged until the first update here
         self.checked = dict(saved.config.get("holdout", {}))
         self.warned = list(saved.config.get("warned_heads", []))
-        self.scales = dict(saved.config.get("head_scales", {}))
+        self.scales = saved_factors(saved.config.get("head_scales") or {})
         self.pushed = {k.removeprefix(PUSHED): v for k, v in saved.learner.weights.items()
                        if k.startswith(PUSHED)}
         self.origin = dict(saved.config.get("run") or self.resolved)
@@ -305,7 +306,7 @@ class _Run:
         checks = check_heads(self.learner, self.holdout, self.buffer, self.settings.holdout_eval_size)
         self.checked.clear()
         self.checked.update(log_row(checks))
-        self.scales = head_scales(checks)
+        self.scales = factors_by_rule(checks)
         if self.progress.updates < self.settings.holdout_warmup_updates:
             return
         flagged = unlearned_heads(checks)
@@ -483,7 +484,8 @@ class _Run:
                "episode_wall_s": outcome.wall_time_s, "wall_s": elapsed,
                "steps_per_s": (progress.env_steps - first_step) / max(elapsed, 1e-9),
                "holdout_size": len(self.holdout), **self.last, **self.checked,
-               **{f"head_scale_{k}": v for k, v in self.scales.items()},
+               **{f"head_scale_{rule}_{k}": v for rule, factors in self.scales.items()
+                  for k, v in factors.items()},
                **{f"map_spread_{k}": v for k, v in outcome.map_spread.items()}}
         # the episode's parts on its worker and the driver's since the last row (seconds)
         timings = merge(take(), dict(outcome.timings))

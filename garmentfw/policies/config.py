@@ -21,8 +21,8 @@ class RandomPolicyConfig:
 
     fling_probability: float = field(default=0.5, metadata=between(0, 1))
     """Probability of choosing a fling (else pick-and-place) when both have valid actions."""
-    transforms: str = "apsnet"
-    """Transform set preset: ``apsnet``, ``cloth_funnels`` or ``flingbot``."""
+    transforms: str = "standard"
+    """Transform set name (:func:`garmentfw.spatial.known_sets`: ``standard`` or a plugin's)."""
     fling_assignments: FlingAssignments = FlingAssignments.ORDERED
     """Fling workspace mask (:class:`~garmentfw.types.FlingAssignments`): ``both`` (the paper's) or ``ordered``."""
 

@@ -32,7 +32,7 @@ from garmentfw.spatial.select import (
     select_action,
     value_map_to_observation,
 )
-from garmentfw.spatial.transforms import PRESETS, SpatialTransform, TransformSet, transform_set
+from garmentfw.spatial.transforms import STANDARD, SpatialTransform, TransformSet, known_sets, transform_set
 from garmentfw.spatial.warp import (
     TransformedObservation,
     lookup_nearest,
@@ -45,7 +45,7 @@ __all__ = [
     "EncodedAction",
     "encode_action",
     "AOM_THRESHOLD_PX",
-    "PRESETS",
+    "STANDARD",
     "ActionMasks",
     "NoValidActionError",
     "SpatialTransform",
@@ -53,6 +53,7 @@ __all__ = [
     "TransformedObservation",
     "action_masks",
     "action_offsets_px",
+    "known_sets",
     "apply_mask",
     "arms_for",
     "decode_action",

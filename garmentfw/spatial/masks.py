@@ -366,7 +366,7 @@ def action_masks_reference(
 
     Maps every action point of every transformed pixel back to the observation and looks up
     the garment mask and the reach there, as the module docstring says: a few hundred
-    milliseconds for the 80 transforms of 128 x 128 of the ``apsnet`` preset. The arguments are
+    milliseconds for the 80 transforms of 128 x 128 of the ``standard`` set. The arguments are
     those of :func:`action_masks`.
     """
     garment_mask, fling_assignments = _checked(transforms, garment_mask, fling_assignments)

@@ -30,9 +30,10 @@ from garmentfw.camera import pixel_to_world
 from garmentfw.types import CameraModel
 
 __all__ = [
-    "PRESETS",
+    "STANDARD",
     "SpatialTransform",
     "TransformSet",
+    "known_sets",
     "transform_set",
 ]
 
@@ -167,42 +168,30 @@ class TransformSet:
         return self.to_original(k, grid[None])
 
 
-def _apsnet() -> TransformSet:
-    return TransformSet(
-        rotations_rad=tuple(math.radians(-180.0 + 22.5 * i) for i in range(16)),
-        scales=(0.75, 1.0, 1.5, 2.0, 2.5),
-        name="apsnet",
-    )
+STANDARD = TransformSet(
+    rotations_rad=tuple(math.radians(-180.0 + 22.5 * i) for i in range(16)),
+    scales=(0.75, 1.0, 1.5, 2.0, 2.5),
+    name="standard",
+)
+"""The core's transform set: 16 rotations over 360 deg (22.5 deg apart) x scales
+{0.75, 1, 1.5, 2, 2.5}, a 16-pixel fling half-width and a 10-pixel pick-and-place distance."""
 
 
-def _cloth_funnels() -> TransformSet:
-    # linspace(-180, 180, 17): both ends kept, as published; flings use the 9 in [-90, 90].
-    return TransformSet(
-        rotations_rad=tuple(np.radians(np.linspace(-180.0, 180.0, 17)).tolist()),
-        scales=(1.0, 1.5, 2.0, 2.5, 3.0),
-        fling_half_width_px=16.0,
-        place_distance_px=10.0,
-        name="cloth_funnels",
-    )
+def known_sets() -> dict[str, TransformSet]:
+    """Every named transform set by name: :data:`STANDARD` and the plugins' ones.
 
+    Plugins register theirs with the ``garmentfw_transform_sets`` hook.
+    """
+    from garmentfw.hooks import plugin_manager
 
-def _flingbot() -> TransformSet:
-    # Fling only: rotations over [-90, 90] deg, scales 1.0 - 2.75.
-    return TransformSet(
-        rotations_rad=tuple(np.radians(np.linspace(-90.0, 90.0, 17)).tolist()),
-        scales=(1.0, 1.5, 2.0, 2.5, 2.75),
-        name="flingbot",
-    )
-
-
-PRESETS = {"apsnet": _apsnet, "cloth_funnels": _cloth_funnels, "flingbot": _flingbot}
-"""Named transform sets: ``apsnet`` (16 rotations over 360 deg x {0.75, 1, 1.5, 2, 2.5}, the
-paper's default), ``cloth_funnels`` (linspace(-180, 180, 17) x {1, 1.5, 2, 2.5, 3}) and
-``flingbot`` (17 rotations over [-90, 90] deg x {1, 1.5, 2, 2.5, 2.75})."""
+    found = {STANDARD.name: STANDARD}
+    for registered in plugin_manager().hook.garmentfw_transform_sets():
+        found.update(registered or {})
+    return found
 
 
 def transform_set(
-    name: str = "apsnet",
+    name: str = STANDARD.name,
     *,
     image_size: tuple[int, int] | None = None,
     rotations_deg: Sequence[float] | None = None,
@@ -213,7 +202,7 @@ def transform_set(
     """Build a named preset, optionally with some of its fields replaced.
 
     Args:
-        name: ``apsnet``, ``cloth_funnels`` or ``flingbot``.
+        name: A name of :func:`known_sets` (``standard``, or one a plugin registers).
         image_size: (height, width) of the observation, pixels.
         rotations_deg: Replacement rotations, degrees.
         scales: Replacement scales.
@@ -221,11 +210,13 @@ def transform_set(
         place_distance_px: Replacement pick-to-place distance, transformed pixels.
 
     """
-    if name not in PRESETS:
+    found = known_sets()
+    if name not in found:
         from garmentfw.errors import ConfigError
 
-        raise ConfigError(f"unknown transform set '{name}'; known: {', '.join(PRESETS)}")
-    base = PRESETS[name]()
+        raise ConfigError(f"unknown transform set '{name}'; known: {', '.join(sorted(found))} "
+                          "(install the plugin that provides it; `garmentfw plugins` lists them)")
+    base = found[name]
     return TransformSet(
         rotations_rad=base.rotations_rad
         if rotations_deg is None

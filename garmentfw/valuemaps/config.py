@@ -10,6 +10,8 @@ from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
+from garmentfw.learning.heldout import Calibration
+from garmentfw.spatial.transforms import STANDARD
 from garmentfw.types import ByValue, FlingAssignments, PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 
@@ -69,8 +71,8 @@ class ValueMapConfig:
     ARCHITECTURE: ClassVar[tuple[str, ...]] = ()
     """Fields that shape the network: a checkpoint trained with other values cannot load."""
 
-    transforms: str = "apsnet"
-    """Transform set preset (:data:`garmentfw.spatial.PRESETS`)."""
+    transforms: str = STANDARD.name
+    """Transform set name (:func:`garmentfw.spatial.known_sets`)."""
     primitives: tuple[str, ...] = ("fling", "pick_place")
     """Primitives the policy may choose (``fling``, ``pick_place``); the others are masked out
     and their recorded transitions are not trained on."""
@@ -99,13 +101,14 @@ class ValueMapConfig:
     """Seed of the network's initial weights."""
     learning_rate: float = field(default=1e-3, metadata=positive("1"))
     """Adam learning rate."""
-    calibrate_heads: bool = False
+    calibrate_heads: Calibration = Calibration.OFF
     """Weight each encoder's map at decision time by how much its predictions are worth on the
-    training run's held-out transitions (the lower bound of the least-squares slope of the
-    targets on the predictions, in [0, 1]; :func:`garmentfw.learning.heldout.head_scales`),
-    times its configured weight, so that a map that predicts nothing does not decide. False
-    (the papers): the configured weights alone. Checkpoints without slopes decide as with
-    False."""
+    training run's held-out transitions, times its configured weight, so that a map that
+    predicts nothing does not decide: ``slope`` (the lower bound of the least-squares slope of
+    the targets on the predictions) or ``explained`` (the share of the targets' variance the
+    head explains), each in [0, 1] (:func:`garmentfw.learning.heldout.head_scales`). ``off``
+    (the papers): the configured weights alone. Checkpoints without factors decide as with
+    ``off``."""
 
     def __post_init__(self) -> None:
         validate(self)
@@ -120,9 +123,14 @@ class ValueMapConfig:
                               f"{' or '.join(r.value for r in Runtime)}") from None
         if self.device not in ("auto", "cpu", "cuda"):
             raise ConfigError(f"policy.device = {self.device!r}; use auto, cpu or cuda")
-        from garmentfw.spatial import PRESETS as TRANSFORM_SETS
+        try:
+            self.calibrate_heads = Calibration[str(self.calibrate_heads)]
+        except ValueError:
+            raise ConfigError(f"policy.calibrate_heads = {self.calibrate_heads!r}; use "
+                              f"{', '.join(c.value for c in Calibration)}") from None
+        from garmentfw.spatial import known_sets
 
-        check_choice("transforms", self.transforms, TRANSFORM_SETS)
+        check_choice("transforms", self.transforms, known_sets())
         if self.checkpoint:
             from garmentfw.valuemaps.checkpoints import check_checkpoint
 

@@ -28,6 +28,7 @@ from torch import nn
 from garmentfw.core import seeded_rng
 from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
+from garmentfw.learning.heldout import rule_factors
 from garmentfw.spatial import (
     AOM_THRESHOLD_PX,
     ActionMasks,
@@ -100,7 +101,7 @@ class ValueMapPolicy:
         self.base_weights = tuple(float(w) for w in weights)
         """(E,) each encoder's weight as configured (``alpha``, ``beta``, ...)."""
         self.head_scales: dict[str, float] = {}
-        """Encoder name -> factor of its map (the held-out slope, ``calibrate_heads``); 1 when absent."""
+        """Encoder name -> factor of its map under ``config.calibrate_heads``; 1 when absent."""
         self._weights = torch.tensor(list(weights), dtype=torch.float32, device=self.device)
         self.env_steps = 0
         """Environment steps taken so far in training (sets epsilon); workers set it."""
@@ -127,15 +128,15 @@ class ValueMapPolicy:
         if isinstance(self._infer, OnnxNetwork):
             self._infer.reload()
 
-    def set_head_scales(self, scales: Mapping[str, float]) -> None:
-        """Weight each encoder's map by ``scales[name]`` too (when ``config.calibrate_heads``).
+    def set_head_scales(self, scales: Mapping[str, Any]) -> None:
+        """Weight each encoder's map by its factor under ``config.calibrate_heads`` too.
 
-        The factors are the held-out slopes of the training run
-        (:func:`garmentfw.learning.heldout.head_scales`); a missing name keeps factor 1, and
-        when every weighted factor is 0 (no map predicts anything yet) the configured weights
-        stand alone.
+        ``scales``: rule -> encoder name -> factor, from the training run's held-out check
+        (:func:`garmentfw.learning.heldout.factors_by_rule`; a checkpoint written before the
+        rules holds the slope factors alone). A missing name keeps factor 1, and when every
+        weighted factor is 0 (no map predicts anything yet) the configured weights stand alone.
         """
-        self.head_scales = {str(k): float(v) for k, v in scales.items()} if self.config.calibrate_heads else {}
+        self.head_scales = rule_factors(scales, self.config.calibrate_heads)
         effective = [w * self.head_scales.get(name, 1.0)
                      for name, w in zip(self.encoders, self.base_weights, strict=True)]
         if not any(effective):

@@ -62,7 +62,7 @@ def test_spaces_are_the_images_and_the_spatial_action_map():
     assert obs_space["particles"].shape == (4096, 3)
     assert env.primitive_kinds == (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
     assert act_space["primitive"].n == 2
-    assert act_space["transform"].n == 80  # apsnet: 16 rotations x 5 scales
+    assert act_space["transform"].n == 80  # standard: 16 rotations x 5 scales
     assert list(act_space["pixel"].nvec) == [128, 128]
     obs, info = env.reset(seed=0)
     state = env.observation.state

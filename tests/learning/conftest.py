@@ -58,7 +58,7 @@ class Collect:
 def steps() -> list[StepRecord]:
     """Three steps of a random-map policy with APS-Net's reward on a 32 px fake simulator."""
     sim = FakeSimulator(FakeSimulatorConfig(image_size=IMAGE, spacing_m=0.05))
-    transforms = transform_set("apsnet", image_size=(IMAGE, IMAGE), rotations_deg=[0.0, 90.0],
+    transforms = transform_set("standard", image_size=(IMAGE, IMAGE), rotations_deg=[0.0, 90.0],
                                scales=[1.0, 1.5])
     task = FakeTaskSampler().sample(np.random.default_rng(0))
     sink = Collect()

@@ -97,7 +97,7 @@ def test_a_learned_head_beats_the_mean_and_a_head_fed_noise_is_flagged():
         row["holdout_mse_learnable"] / row["holdout_mean_mse_learnable"])
     assert row["holdout_count"] == after["noise"].count == len(holdout)
     # the maps' decision-time factors: the learnable head's slope near 1, the noise head's near 0
-    from garmentfw.learning.heldout import head_scales
+    from garmentfw.learning.heldout import Calibration, factors_by_rule, head_scales
 
     learnable, noise = after["learnable"], after["noise"]
     assert 0.9 < learnable.slope < 1.1 and learnable.slope_se < 0.05
@@ -106,6 +106,11 @@ def test_a_learned_head_beats_the_mean_and_a_head_fed_noise_is_flagged():
     assert set(scales) == {"learnable", "noise"} and scales["learnable"] > 0.85
     assert scales["noise"] == 0.0 and row["holdout_slope_noise"] == noise.slope
     assert head_scales(checks, minimum_count=len(holdout) + 1) == {}  # too few held out yet
+    explained = head_scales(checks, Calibration.EXPLAINED)  # the explained share, 1 - ratio
+    assert explained["learnable"] == pytest.approx(1.0 - learnable.ratio) and explained["learnable"] > 0.8
+    assert explained["noise"] == 0.0  # no better than the mean: no say
+    assert head_scales(checks, Calibration.OFF) == {}
+    assert factors_by_rule(checks) == {"slope": scales, "explained": explained}
 
 
 def test_the_split_is_a_stable_share_by_seed_episode_and_step():

@@ -20,7 +20,7 @@ from garmentfw.testing.episodes import demo_episode
 from garmentfw.types import PrimitiveAction, PrimitiveKind
 
 REPO = "garmentfw/test_learn"
-TRANSFORMS = transform_set("apsnet")
+TRANSFORMS = transform_set("standard")
 FLING_K = 9 * 5 + 1  # rotation 22.5 deg, scale 1.0: its mirror (-157.5 deg) may not fling
 PLACE_K = 3 * 5 + 2  # rotation -112.5 deg, scale 1.5
 # per step: a decoded fling, a decoded pick-and-place, a fold (not spatial), a 40 px move (too
@@ -155,7 +155,7 @@ def test_an_old_export_and_no_transform_set_are_refused(run, tmp_path):
     assert "\n" not in str(caught.value) and "garmentfw export lerobot" in str(caught.value)
     with pytest.raises(ConfigError, match="not a LeRobot dataset"):
         lerobot_transitions(tmp_path, TRANSFORMS, max_error_px=1.0)
-    small = transform_set("apsnet", image_size=(64, 64))
+    small = transform_set("standard", image_size=(64, 64))
     with pytest.raises(ConfigError, match=r"image_size=\(128, 128\)"):
         lerobot_transitions(sparse, small, max_error_px=1.0)
 

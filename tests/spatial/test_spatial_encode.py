@@ -12,7 +12,7 @@ from garmentfw.types import PrimitiveAction, PrimitiveKind
 
 @pytest.mark.parametrize("kind", [PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE])
 def test_a_decoded_action_encodes_back_exactly(kind):
-    transforms, observation = transform_set("apsnet"), garment_observation()
+    transforms, observation = transform_set("standard"), garment_observation()
     rng = np.random.default_rng(3)
     allowed = np.flatnonzero(transforms.fling_allowed if kind is PrimitiveKind.FLING
                              else np.ones(len(transforms), bool))
@@ -26,7 +26,7 @@ def test_a_decoded_action_encodes_back_exactly(kind):
 
 
 def test_an_arbitrary_action_encodes_to_its_nearest_and_says_how_far():
-    transforms, observation = transform_set("apsnet"), garment_observation()
+    transforms, observation = transform_set("standard"), garment_observation()
     grasps = np.array([[64.0, 40.3], [70.0, 81.7]])  # not on the transform grid
     action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=np.zeros((2, 3)),
                              picks_pixel=grasps)
@@ -43,8 +43,8 @@ def test_an_arbitrary_action_encodes_to_its_nearest_and_says_how_far():
 def test_an_action_without_pixels_needs_a_camera():
     action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=np.zeros((2, 3)))
     with pytest.raises(ValueError, match="camera"):
-        encode_action(transform_set("apsnet"), action)
+        encode_action(transform_set("standard"), action)
     observation = garment_observation()
     world = np.array([[-0.1, 0.0, 0.0], [0.1, 0.05, 0.0]])
     action = PrimitiveAction(kind=PrimitiveKind.FLING, picks_world=world)
-    assert encode_action(transform_set("apsnet"), action, observation.camera).error_px < 4.0
+    assert encode_action(transform_set("standard"), action, observation.camera).error_px < 4.0

@@ -79,7 +79,7 @@ def reach_cases(camera):
     }
 
 
-@pytest.mark.parametrize("preset", ["apsnet", "cloth_funnels", "flingbot"])
+@pytest.mark.parametrize("preset", ["standard", "cloth_funnels", "flingbot"])
 def test_masks_equal_the_reference_on_every_preset(preset):
     size = 48  # every preset's rotations and scales, on a small image (the oracle is slow)
     ts = transform_set(preset, image_size=(size, size))
@@ -95,7 +95,7 @@ def test_masks_equal_the_reference_on_every_preset(preset):
 
 @pytest.mark.parametrize("reach", ["discs", "maps"])
 def test_masks_equal_the_reference_on_the_full_apsnet_set(reach):
-    ts = transform_set("apsnet")
+    ts = transform_set("standard")
     camera = top_down_camera(height_m=FAKE.camera_height_m)
     masks = garment_masks(128)
     reach_maps = reach_cases(camera)[reach]
@@ -108,7 +108,7 @@ def test_masks_equal_the_reference_on_the_full_apsnet_set(reach):
 
 
 def test_one_or_no_arm_equals_the_reference():
-    ts = transform_set("apsnet", image_size=(32, 32))
+    ts = transform_set("standard", image_size=(32, 32))
     camera = top_down_camera(width=32, height=32)
     garment = blob(32, np.random.default_rng(1))
     for arms in (ARMS[:1], ()):
@@ -224,7 +224,7 @@ def test_the_masks_benchmark_is_registered_and_reports_json(capsys):
     main = registry.get(ComponentKind.BENCHMARK, "masks").factory.load()
     assert main(["--json", "--observations", "1", "--reference", "1", "--cold", "1"]) == 0
     result = json.loads(capsys.readouterr().out)
-    assert (result["preset"], result["transforms"], result["image_size"]) == ("apsnet", 80, [128, 128])
+    assert (result["preset"], result["transforms"], result["image_size"]) == ("standard", 80, [128, 128])
     for row in result["reach"].values():  # the run checked every timed result against the reference
         assert row["ratio"] == pytest.approx(row["reference_ms"] / row["warm_ms"])
         assert min(row["cold_ms"], row["warm_ms"], row["reference_ms"]) > 0

@@ -18,15 +18,12 @@ from garmentfw.spatial.demo import garment_observation
 from garmentfw.types import PrimitiveKind
 
 
-def test_presets():
-    aps = transform_set("apsnet")
+def test_the_standard_set():
+    aps = transform_set("standard")
     assert len(aps) == 80
     np.testing.assert_allclose(np.degrees(aps.rotations_rad), np.arange(16) * 22.5 - 180.0)
     assert aps.scales == (0.75, 1.0, 1.5, 2.0, 2.5)
     assert aps.fling_allowed.sum() == 9 * 5  # -90 .. 90 deg
-    funnels = transform_set("cloth_funnels")
-    assert len(funnels) == 17 * 5 and funnels.fling_allowed.sum() == 9 * 5
-    assert transform_set("flingbot").fling_allowed.all()
     assert aps.index(3, 2) == 17 and aps.transforms[17].scale == 1.5
 
 

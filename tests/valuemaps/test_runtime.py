@@ -28,7 +28,7 @@ BOTH = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
 
 
 def _policy(runtime: str, seed: int = 0) -> ValueMapPolicy:
-    inputs = ValueMapInputs(transform_set("apsnet"))
+    inputs = ValueMapInputs(transform_set("standard"))
     network = seeded(lambda: FactorizedUNet(inputs.channels, PRESET, encoders=3), seed)
     return ValueMapPolicy(ValueMapConfig(runtime=runtime, device="cpu", threads=1), network, inputs,
                           [0.2, 0.4, 0.4], BOTH, name="three")

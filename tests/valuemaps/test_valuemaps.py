@@ -29,7 +29,7 @@ BOTH = (PrimitiveKind.FLING, PrimitiveKind.PICK_PLACE)
 
 
 def _policy(**config):
-    inputs = ValueMapInputs(transform_set("apsnet"))
+    inputs = ValueMapInputs(transform_set("standard"))
     network = seeded(lambda: FactorizedUNet(inputs.channels, TINY, encoders=2), 0)
     return ValueMapPolicy(ValueMapConfig(**config), network, inputs, [0.5, 0.5], BOTH, name="tiny")
 
@@ -57,7 +57,7 @@ def test_unknown_or_missing_primitives_fail_in_one_line():
         ValueMapConfig(primitives=("fold",))
     with pytest.raises(ConfigError, match="choose one or both"):
         ValueMapConfig(primitives=())
-    inputs = ValueMapInputs(transform_set("apsnet"))
+    inputs = ValueMapInputs(transform_set("standard"))
     net = FactorizedUNet(inputs.channels, TINY, encoders=1, primitives=1)
     with pytest.raises(ConfigError, match="decoders for"):
         ValueMapPolicy(ValueMapConfig(primitives=("pick_place",)), net, inputs, [1.0],
@@ -65,7 +65,7 @@ def test_unknown_or_missing_primitives_fail_in_one_line():
 
 
 def test_the_fitter_reads_the_executed_primitives_decoder():
-    inputs = ValueMapInputs(transform_set("apsnet"), height=False)
+    inputs = ValueMapInputs(transform_set("standard"), height=False)
     net = FactorizedUNet(inputs.channels, TINY, encoders=1)
     fitter = ValueMapFitter(ValueMapConfig(primitives=("fling",)), net, inputs,
                             [("coverage", "delta_coverage", 1.0)], BOTH)
@@ -96,7 +96,7 @@ def test_offline_data_keeps_the_policys_primitives_and_takes_the_runs_reward(tmp
                 for step in episode.steps]
     flings = sum(step.action.kind is PrimitiveKind.FLING for step in recorded)
     assert 0 < flings < len(recorded)
-    transforms = transform_set("apsnet")
+    transforms = transform_set("standard")
     data = load_offline([tmp_path / "scripted"], transforms, kinds=(PrimitiveKind.PICK_PLACE,),
                         reward=CoverageReward())
     assert data.other_primitive == flings
@@ -132,21 +132,26 @@ def test_a_greedy_action_reports_each_maps_spread_over_the_valid_pixels(shirt):
     value = torch.cat([combined[k][torch.as_tensor(masks.for_kind(k))] for k in BOTH])
     assert spread["value"] == pytest.approx(float(value.double().std()), rel=1e-5)
     with pytest.raises(ValueError, match="encoder names"):
-        inputs = ValueMapInputs(transform_set("apsnet"))
+        inputs = ValueMapInputs(transform_set("standard"))
         ValueMapPolicy(ValueMapConfig(), FactorizedUNet(inputs.channels, TINY, encoders=2), inputs,
                        [0.5, 0.5], BOTH, name="tiny", encoders=["only_one"])
 
 
 def test_held_out_slopes_weight_the_maps_at_decision_time(shirt):
-    policy = _policy(runtime="torch", calibrate_heads=True)
+    policy = _policy(runtime="torch", calibrate_heads="slope")
     raw = policy.value_maps(shirt)
     kind = PrimitiveKind.FLING
-    policy.set_head_scales({"e0": 1.0, "e1": 0.0})  # e1 predicted nothing: it has no say
-    assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0])
-    policy.set_head_scales({"e1": 0.5})  # e0 keeps factor 1
+    policy.set_head_scales({"slope": {"e0": 1.0, "e1": 0.0}, "explained": {"e0": 0.0}})
+    assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0])  # e1 predicted nothing
+    policy.set_head_scales({"slope": {"e1": 0.5}})  # e0 keeps factor 1
     assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0] + 0.25 * raw[:, 1, 0])
-    policy.set_head_scales({"e0": 0.0, "e1": 0.0})  # no map vouched for: the weights alone
+    policy.set_head_scales({"e1": 0.5})  # a checkpoint from before the rules: slope factors
+    assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0] + 0.25 * raw[:, 1, 0])
+    policy.set_head_scales({"slope": {"e0": 0.0, "e1": 0.0}})  # no map vouched for: the weights alone
     assert torch.allclose(policy.combine(raw)[kind], 0.5 * raw[:, 0, 0] + 0.5 * raw[:, 1, 0])
-    paper = _policy(runtime="torch", calibrate_heads=False)
-    paper.set_head_scales({"e0": 1.0, "e1": 0.0})
+    explained = _policy(runtime="torch", calibrate_heads="explained")
+    explained.set_head_scales({"slope": {"e0": 1.0, "e1": 0.0}, "explained": {"e0": 0.0, "e1": 0.4}})
+    assert torch.allclose(explained.combine(raw)[kind], 0.2 * raw[:, 1, 0])
+    paper = _policy(runtime="torch", calibrate_heads="off")
+    paper.set_head_scales({"slope": {"e0": 1.0, "e1": 0.0}})
     assert paper.head_scales == {} and torch.allclose(paper.combine(raw)[kind], policy.combine(raw)[kind])

@@ -7,16 +7,18 @@ well under a second on two CPU cores (measured by ``garmentfw bench policy``).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.rewards.config import CIKRewardConfig
+from garmentfw.spatial.transforms import STANDARD, TransformSet
 from garmentfw.validation import between, non_negative
 from garmentfw.valuemaps.config import Target, UNetPreset, ValueMapConfig, check_choice
 
-__all__ = ["ENCODERS", "PRESETS", "REGRESS", "APSNetConfig"]
+__all__ = ["ENCODERS", "PRESETS", "REGRESS", "TRANSFORMS", "APSNetConfig"]
 
 ENCODERS = ("coverage", "iou", "keypoint")
 """The three encoders in network order; each predicts the change of its own reward term
@@ -32,6 +34,10 @@ PRESETS: dict[str, UNetPreset] = {
 }
 """Network presets by name."""
 
+TRANSFORMS: TransformSet = dataclasses.replace(STANDARD, name="apsnet")
+"""APS-Net's transform set (``policy.transforms=apsnet``): the core's standard one, 16 rotations
+over 360 deg x scales {0.75, 1, 1.5, 2, 2.5}; flings use the 9 rotations in [-90, 90] deg."""
+
 
 @dataclass
 class APSNetConfig(ValueMapConfig):
@@ -46,6 +52,8 @@ class APSNetConfig(ValueMapConfig):
     ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset", "coordinate_channels", "iou_reward",
                                                "keypoint_reward")
 
+    transforms: str = TRANSFORMS.name
+    """Transform set (:data:`TRANSFORMS`)."""
     preset: str = "cpu"
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""
     coordinate_channels: bool = False

@@ -141,3 +141,12 @@ def test_the_shipped_checkpoint_loads_by_name_and_a_wrong_name_says_what_is_ship
         APSNetConfig(checkpoint="cpu", keypoint_reward=False)
     with pytest.raises(ConfigError, match="shipped: cpu"):
         checkpoint_path("no_such_checkpoint")
+
+
+def test_apsnet_flings_over_the_standard_transform_set():
+    from garmentfw.spatial import STANDARD, transform_set
+
+    aps = transform_set("apsnet")
+    assert aps.name == "apsnet" and (aps.rotations_rad, aps.scales) == (STANDARD.rotations_rad, STANDARD.scales)
+    assert (aps.fling_half_width_px, aps.place_distance_px) == (STANDARD.fling_half_width_px,
+                                                                STANDARD.place_distance_px)

@@ -42,7 +42,8 @@ def test_a_short_run_learns_and_writes_its_checkpoints(tmp_path):
                           for m in ("coverage", "iou", "keypoint", "value"))
     assert 1 <= rows[-1]["holdout_count"] <= held  # as many as were held out at the last check
     for head in ("coverage", "iou", "keypoint"):  # the maps' factors once 32 are held out
-        assert all(0.0 <= row[f"head_scale_{head}"] <= 1.0 for row in rows if f"head_scale_{head}" in row)
+        assert all(0.0 <= row[f"head_scale_slope_{head}"] <= 1.0 for row in rows
+                   if f"head_scale_slope_{head}" in row)
     losses = [row["loss"] for row in rows if "loss" in row]
     assert losses and all(loss >= 0.0 for loss in losses)
     final = load_checkpoint(tmp_path / "run" / "checkpoints" / "final", load_buffer=False)

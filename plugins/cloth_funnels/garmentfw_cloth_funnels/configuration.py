@@ -13,10 +13,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
 
+import numpy as np
+
+from garmentfw.spatial.transforms import TransformSet
 from garmentfw.validation import between
 from garmentfw.valuemaps.config import Target, UNetPreset, ValueMapConfig, check_choice
 
-__all__ = ["ENCODERS", "PRESETS", "ClothFunnelsConfig"]
+__all__ = ["ENCODERS", "PRESETS", "TRANSFORMS", "ClothFunnelsConfig"]
 
 ENCODERS = {"rigid": "rigid_decrease", "deformable": "deformable_decrease"}
 """Encoder -> the reward term (of :class:`garmentfw.rewards.FunnelsReward`) it regresses."""
@@ -27,6 +30,13 @@ PRESETS: dict[str, UNetPreset] = {
 }
 """Network presets by name: ``paper`` is the published factorized UNet (32-64-128-256-256 at
 full resolution), ``cpu`` the strided narrow one of APS-Net's cpu preset."""
+
+TRANSFORMS = TransformSet(  # linspace(-180, 180, 17): both ends kept, as published
+    rotations_rad=tuple(np.radians(np.linspace(-180.0, 180.0, 17)).tolist()),
+    scales=(1.0, 1.5, 2.0, 2.5, 3.0), fling_half_width_px=16.0, place_distance_px=10.0,
+    name="cloth_funnels")
+"""Cloth Funnels' transform set (``policy.transforms=cloth_funnels``): 17 rotations over
+[-180, 180] deg x scales {1, 1.5, 2, 2.5, 3}; flings use the 9 in [-90, 90]."""
 
 
 @dataclass
@@ -39,8 +49,8 @@ class ClothFunnelsConfig(ValueMapConfig):
     SHIPPED: ClassVar[Path | None] = Path(__file__).resolve().parent / "checkpoints"
     ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset", "coordinate_channels", "height")
 
-    transforms: str = "cloth_funnels"
-    """Transform set preset: linspace(-180, 180, 17) x scales 1-3, flings on the 9 in [-90, 90]."""
+    transforms: str = TRANSFORMS.name
+    """Transform set (:data:`TRANSFORMS`)."""
     preset: str = "cpu"
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""
     deformable_weight: float = field(default=0.65, metadata=between(0, 1))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from garmentfw.hooks import hookimpl
 from garmentfw.registry import ComponentFactory
+from garmentfw.spatial.transforms import TransformSet
 from garmentfw_cloth_funnels.configuration import ClothFunnelsConfig
 
 
@@ -31,3 +32,11 @@ def garmentfw_register_learners() -> dict[str, ComponentFactory]:
 def garmentfw_recipe_search_paths() -> list[str]:
     """The plugin's recipe groups: ``policy=cloth_funnels_cpu``, ``train=cloth_funnels_cpu`` and the rest."""
     return ["pkg://garmentfw_cloth_funnels.recipes"]
+
+
+@hookimpl
+def garmentfw_transform_sets() -> dict[str, TransformSet]:
+    """``policy.transforms=cloth_funnels``."""
+    from garmentfw_cloth_funnels.configuration import TRANSFORMS
+
+    return {TRANSFORMS.name: TRANSFORMS}

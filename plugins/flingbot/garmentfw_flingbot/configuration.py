@@ -11,10 +11,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
 
+import numpy as np
+
 from garmentfw.errors import ConfigError
+from garmentfw.spatial.transforms import TransformSet
 from garmentfw.valuemaps.config import Runtime, ValueMapConfig, check_choice
 
-__all__ = ["PRESETS", "REWARD_TERM", "FlingBotConfig", "ResidualPreset"]
+__all__ = ["PRESETS", "REWARD_TERM", "TRANSFORMS", "FlingBotConfig", "ResidualPreset"]
 
 REWARD_TERM = "delta_coverage"
 """The reward term the value map regresses: the change of ``C / C_max`` (reward ``coverage``)."""
@@ -39,6 +42,11 @@ PRESETS: dict[str, ResidualPreset] = {
 """Network presets by name. ``paper`` is our size for a GPU (the reference's exact depth is not
 carried over); ``cpu`` decides in well under a second on two cores (``garmentfw bench policy``)."""
 
+TRANSFORMS = TransformSet(rotations_rad=tuple(np.radians(np.linspace(-90.0, 90.0, 17)).tolist()),
+                          scales=(1.0, 1.5, 2.0, 2.5, 2.75), name="flingbot")
+"""FlingBot's transform set (``policy.transforms=flingbot``): fling only, 17 rotations over
+[-90, 90] deg x scales {1, 1.5, 2, 2.5, 2.75}."""
+
 
 @dataclass
 class FlingBotConfig(ValueMapConfig):
@@ -50,8 +58,8 @@ class FlingBotConfig(ValueMapConfig):
     SHIPPED: ClassVar[Path | None] = Path(__file__).resolve().parent / "checkpoints"
     ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset",)
 
-    transforms: str = "flingbot"
-    """Transform set preset: ``flingbot``, 17 rotations over [-90, 90] deg x scales 1.0-2.75."""
+    transforms: str = TRANSFORMS.name
+    """Transform set (:data:`TRANSFORMS`)."""
     primitives: tuple[str, ...] = ("fling",)
     """FlingBot flings only."""
     preset: str = "cpu"

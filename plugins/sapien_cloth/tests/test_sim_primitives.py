@@ -171,7 +171,7 @@ def test_the_arms_can_follow_the_actions_the_masks_allow(sim):
     from garmentfw.spatial import observation_masks, sample_valid_action, transform_set
 
     observation = sim.reset(make_task("long_sleeve", "train", 4))
-    transforms, rng = transform_set("apsnet"), np.random.default_rng(0)
+    transforms, rng = transform_set("standard"), np.random.default_rng(0)
     masks = observation_masks(transforms, observation)
     failed = {PrimitiveKind.FLING: 0, PrimitiveKind.PICK_PLACE: 0}
     for kind in failed:
