@@ -98,6 +98,9 @@ class UnfoldEnvConfig:
 
     def __post_init__(self) -> None:
         validate(self, path="env")
+        from garmentfw.spatial.transforms import known_set
+
+        known_set(self.transforms, "env transforms")
         object.__setattr__(self, "invalid_action",
                            parse_choice(InvalidAction, self.invalid_action, "invalid_action"))
         object.__setattr__(self, "on_diverge",

@@ -28,6 +28,9 @@ class RandomPolicyConfig:
 
     def __post_init__(self) -> None:
         validate(self)
+        from garmentfw.spatial.transforms import known_set
+
+        known_set(self.transforms, "policy.transforms")
 
 
 @dataclass

@@ -33,6 +33,7 @@ __all__ = [
     "STANDARD",
     "SpatialTransform",
     "TransformSet",
+    "known_set",
     "known_sets",
     "transform_set",
 ]
@@ -190,6 +191,23 @@ def known_sets() -> dict[str, TransformSet]:
     return found
 
 
+def known_set(name: str, key: str = "") -> TransformSet:
+    """The transform set ``name`` of :func:`known_sets`.
+
+    Raises:
+        ConfigError: No set has that name (the message names the config field ``key``, if given).
+
+    """
+    found = known_sets()
+    if name not in found:
+        from garmentfw.errors import ConfigError
+
+        field_name = f"{key} = {name!r}: " if key else ""
+        raise ConfigError(f"{field_name}unknown transform set '{name}'; known: {', '.join(sorted(found))} "
+                          "(install the plugin that provides it; `garmentfw plugins` lists them)")
+    return found[name]
+
+
 def transform_set(
     name: str = STANDARD.name,
     *,
@@ -210,13 +228,7 @@ def transform_set(
         place_distance_px: Replacement pick-to-place distance, transformed pixels.
 
     """
-    found = known_sets()
-    if name not in found:
-        from garmentfw.errors import ConfigError
-
-        raise ConfigError(f"unknown transform set '{name}'; known: {', '.join(sorted(found))} "
-                          "(install the plugin that provides it; `garmentfw plugins` lists them)")
-    base = found[name]
+    base = known_set(name)
     return TransformSet(
         rotations_rad=base.rotations_rad
         if rotations_deg is None

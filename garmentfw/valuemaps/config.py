@@ -11,7 +11,7 @@ from typing import ClassVar
 from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
 from garmentfw.learning.heldout import Calibration
-from garmentfw.spatial.transforms import STANDARD
+from garmentfw.spatial.transforms import STANDARD, known_set
 from garmentfw.types import ByValue, FlingAssignments, PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 
@@ -128,9 +128,7 @@ class ValueMapConfig:
         except ValueError:
             raise ConfigError(f"policy.calibrate_heads = {self.calibrate_heads!r}; use "
                               f"{', '.join(c.value for c in Calibration)}") from None
-        from garmentfw.spatial import known_sets
-
-        check_choice("transforms", self.transforms, known_sets())
+        known_set(self.transforms, "policy.transforms")
         if self.checkpoint:
             from garmentfw.valuemaps.checkpoints import check_checkpoint
 

@@ -80,6 +80,8 @@ KNOWN_AT_COMPOSITION = [
     (["task=stored", "task.category=hat"], "task.category = 'hat'"),
     (["train.data=[/no/such/run]"], "train.data: /no/such/run does not exist"),
     (["train.resume_from=/no/such/run"], "train.resume_from = '/no/such/run' is neither a checkpoint"),
+    (["task=fake", "policy=random", "policy.transforms=nine"],
+     "policy.transforms = 'nine': unknown transform set 'nine'; known: "),
 ]
 
 
