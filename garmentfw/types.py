@@ -324,6 +324,10 @@ class ArmBase:
     """Largest horizontal distance from the base at which the picker reaches the table, metres
     (>= 0): the radius of the reach disc that spatial action masks use where the observation
     has no reach map for this arm."""
+    robot: str = ""
+    """What moves this arm's picker, as its simulator names it (e.g. ``ur5``, or ``pickers`` for
+    a free picker); recorded with every observation, so an episode says which rig made it.
+    Empty when not known."""
 
     def __post_init__(self) -> None:
         position = np.asarray(self.position_m, dtype=np.float64)

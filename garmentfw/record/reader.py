@@ -249,7 +249,7 @@ def _frame(sample: Mapping[str, Any]) -> Frame:
 def _arm(value: Mapping[str, Any]) -> ArmBase:
     x, y, z = (float(v) for v in value["position_m"])
     return ArmBase(name=str(value["name"]), position_m=(x, y, z), yaw_rad=float(value["yaw_rad"]),
-                   reach_m=float(value["reach_m"]))
+                   reach_m=float(value["reach_m"]), robot=str(value.get("robot", "")))
 
 
 def _optional_array(value: Any) -> np.ndarray | None:

@@ -2,12 +2,24 @@
 
 from __future__ import annotations
 
+import enum
 import math
 from dataclasses import dataclass, field
 
+from garmentfw.types import ByValue
 from garmentfw.validation import at_least, between, non_negative, positive, validate
 
-__all__ = ["ArmsConfig", "CameraConfig", "ClothLookConfig", "SapienClothConfig"]
+__all__ = ["ArmsConfig", "CameraConfig", "ClothLookConfig", "RigKind", "SapienClothConfig"]
+
+
+class RigKind(enum.StrEnum, metaclass=ByValue):
+    """Which robots move the pickers (``sim.rig``; :mod:`garmentfw_sapien_cloth.robot.rig`)."""
+
+    UR5 = "ur5"
+    """Two kinematic UR5 arms facing each other (IK along every path, joint limits)."""
+    PICKERS = "pickers"
+    """Two free pickers, as in the paper's simulation (no joints; every path reached; the
+    UR5 rig's bases and reach for the action masks)."""
 
 
 @dataclass
@@ -77,7 +89,7 @@ class ClothLookConfig:
 
 @dataclass
 class SapienClothConfig:
-    """The SAPIEN dual-UR5 cloth simulator."""
+    """The SAPIEN cloth simulator (dual UR5 or free pickers, ``rig``)."""
 
     camera: CameraConfig = field(default_factory=CameraConfig)
     """The observation camera."""
@@ -91,8 +103,10 @@ class SapienClothConfig:
     """Position of the picture camera, metres; it looks at ``view_camera_target_m``."""
     view_camera_target_m: tuple[float, float, float] = (0.0, 0.0, 0.2)
     """Point the picture camera looks at, metres."""
+    rig: RigKind = RigKind.UR5
+    """Which robots move the pickers: ``ur5`` or ``pickers`` (:class:`RigKind`)."""
     arms: ArmsConfig = field(default_factory=ArmsConfig)
-    """The arms."""
+    """The arms (the UR5s; with ``rig=pickers`` their bases and reach still set the masks)."""
     cloth_look: ClothLookConfig = field(default_factory=ClothLookConfig)
     """Cloth colour ranges."""
     table_width_m: float = field(default=1.53, metadata=positive("m"))
@@ -128,3 +142,9 @@ class SapienClothConfig:
 
     def __post_init__(self) -> None:
         validate(self)
+        try:
+            self.rig = RigKind[str(self.rig)]
+        except ValueError:
+            from garmentfw.errors import ConfigError
+
+            raise ConfigError(f"sim.rig = {self.rig!r}; use {' or '.join(r.value for r in RigKind)}") from None

@@ -1,7 +1,7 @@
-"""The SAPIEN scene: table, two UR5 arms, lights, cameras and the cloth render mesh.
+"""The SAPIEN scene: table, rig, lights, cameras and the cloth render mesh.
 
-SAPIEN draws; it simulates nothing here. The arms are kinematic (their joint angles are set from
-IK), and the cloth's vertices come from the cloth solver: each observation replaces the cloth's
+The rig is two UR5 arms or two picker spheres. SAPIEN draws; it simulates nothing here. The arms are kinematic (their joint angles are set from
+IK), the free pickers are spheres put at the picker positions, and the cloth's vertices come from the cloth solver: each observation replaces the cloth's
 render shape with one built from the current particle positions (SAPIEN 3 has no CPU API to
 update a mesh's vertices in place).
 """
@@ -16,6 +16,7 @@ import numpy as np
 import sapien
 
 from garmentfw.types import CameraModel
+from garmentfw_sapien_cloth.config import RigKind
 from garmentfw_sapien_cloth.render import depth_from_position, sapien_camera_pose, vertex_normals
 from garmentfw_sapien_cloth.robot.kinematics import ur5_package_dir, ur5_urdf_path
 from garmentfw_sapien_cloth.shaders import lean_shader_dir
@@ -25,6 +26,8 @@ __all__ = ["ClothScene", "Picture"]
 _TABLE_RGBA = (0.55, 0.52, 0.48, 1.0)
 _TABLE_THICKNESS_M = 0.04
 _FLOOR_Z_M = -0.75
+_PICKER_RADIUS_M = 0.02
+_PICKER_RGBA = (0.15, 0.35, 0.85, 1.0)
 
 
 @functools.cache
@@ -52,11 +55,12 @@ class Picture:
 
 
 class ClothScene:
-    """Builds and draws the dual-UR5 table scene.
+    """Builds and draws the table scene with its rig.
 
     Args:
         table_size_m: (x, y) size of the table top, metres; its top is at z = 0.
         arm_bases: Arm name -> (base position (3,) metres, yaw about z in radians).
+        rig: ``ur5``, a UR5 at each base; ``pickers``, a sphere per arm at its picker.
         cameras: Camera name -> camera model (OpenCV frame, see :mod:`garmentfw.camera`).
         lean_cameras: Cameras drawn with the lean shader pack (:mod:`.shaders`: the same mask
             and depth, faster); the others use SAPIEN's default pack.
@@ -70,6 +74,7 @@ class ClothScene:
         arm_bases: Mapping[str, tuple[np.ndarray, float]],
         cameras: Mapping[str, CameraModel],
         lean_cameras: tuple[str, ...] = (),
+        rig: RigKind = RigKind.UR5,
     ) -> None:
         _renderer()
         self.scene = sapien.Scene()
@@ -80,20 +85,29 @@ class ClothScene:
                       (table_size_m[0] / 2, table_size_m[1] / 2, _TABLE_THICKNESS_M / 2), _TABLE_RGBA)
         self._add_box("floor", (0.0, 0.0, _FLOOR_Z_M - 0.01), (4.0, 4.0, 0.01), (0.3, 0.3, 0.32, 1.0))
         self.arms: dict[str, sapien.physx.PhysxArticulation] = {}
-        loader = self.scene.create_urdf_loader()
-        loader.fix_root_link = True
-        for name, (position, yaw) in arm_bases.items():
-            arm = loader.load(str(ur5_urdf_path()), package_dir=str(ur5_package_dir()))
-            arm.set_root_pose(sapien.Pose(np.asarray(position, np.float32),
-                                          _quat_z(float(yaw))))
-            arm.set_name(name)
-            self.arms[name] = arm
-        self._arm_ids = np.array(sorted(
-            link.entity.per_scene_id for arm in self.arms.values() for link in arm.links
-        ))
+        self.pickers: dict[str, sapien.Entity] = {}
+        entities: list[sapien.Entity] = []
+        if RigKind(rig) is RigKind.UR5:
+            loader = self.scene.create_urdf_loader()
+            loader.fix_root_link = True
+            for name, (position, yaw) in arm_bases.items():
+                arm = loader.load(str(ur5_urdf_path()), package_dir=str(ur5_package_dir()))
+                arm.set_root_pose(sapien.Pose(np.asarray(position, np.float32),
+                                              _quat_z(float(yaw))))
+                arm.set_name(name)
+                self.arms[name] = arm
+            entities = [link.entity for arm in self.arms.values() for link in arm.links]
+        else:
+            for name in arm_bases:
+                builder = self.scene.create_actor_builder()
+                builder.add_sphere_visual(radius=_PICKER_RADIUS_M, material=sapien.render.RenderMaterial(
+                    base_color=list(_PICKER_RGBA), roughness=0.5))
+                self.pickers[name] = builder.build_kinematic(name=f"{name}_picker")
+            entities = list(self.pickers.values())
+        self._arm_ids = np.array(sorted(entity.per_scene_id for entity in entities))
         self._arm_bodies = [
-            body for arm in self.arms.values() for link in arm.links
-            if (body := link.entity.find_component_by_type(sapien.render.RenderBodyComponent))
+            body for entity in entities
+            if (body := entity.find_component_by_type(sapien.render.RenderBodyComponent))
         ]
         self._arms_shown = True
         self.cameras = dict(cameras)
@@ -173,6 +187,14 @@ class ClothScene:
         for name, q in joints.items():
             self.arms[name].set_qpos(np.asarray(q, dtype=np.float32))
 
+    def set_robot(self, joints: Mapping[str, np.ndarray], tips: Mapping[str, np.ndarray]) -> None:
+        """Pose the rig: the UR5s' joint angles (radians), or the pickers at ``tips`` (metres)."""
+        if self.arms:
+            self.set_joint_positions(joints)
+        for name, tip in tips.items():
+            if name in self.pickers:
+                self.pickers[name].set_pose(sapien.Pose(np.asarray(tip, np.float32)))
+
     def show_arms(self, shown: bool) -> None:
         """Draw the arms or leave them out of the next pictures."""
         if shown == self._arms_shown:
@@ -182,7 +204,7 @@ class ClothScene:
         self._arms_shown = shown
 
     def take(self, camera: str, *, with_arms: bool = True) -> Picture:
-        """Render the named camera, with or without the arms."""
+        """Render the named camera, with or without the rig (arms or pickers)."""
         self.show_arms(with_arms)
         self.scene.update_render()
         cam = self._sapien_cameras[camera]

@@ -1,8 +1,10 @@
-"""The SAPIEN cloth simulator: the cloth solver, two kinematic UR5 arms and RGB-D rendering.
+"""The SAPIEN cloth simulator: the cloth solver, a rig of two pickers and RGB-D rendering.
 
 Implements :class:`garmentfw.core.Simulator`. The cloth solver moves the particles; each arm's
-picker drives the particles it grasped along straight lines, and the arm's joints follow the
-picker by IK along the same path (joint angles are part of every observation and frame). The
+picker drives the particles it grasped along straight lines. The rig (``sim.rig``,
+:mod:`garmentfw_sapien_cloth.robot.rig`) moves the pickers: two kinematic UR5s whose joints
+follow the picker by IK along the same path (joint angles are part of every observation and
+frame), or two free pickers that reach everywhere. The
 observation camera draws the table and the cloth only: a real rig parks its arms outside the
 view before taking the picture, and here the arms are simply left out of that render (they are
 drawn by the view camera).
@@ -11,7 +13,6 @@ drawn by the view camera).
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -34,7 +35,8 @@ from garmentfw.types import (
 from garmentfw_sapien_cloth.config import CameraConfig, SapienClothConfig
 from garmentfw_sapien_cloth.gripper import MeshGraph, contact_particle, pinch
 from garmentfw_sapien_cloth.render import sample_cloth_rgb
-from garmentfw_sapien_cloth.robot.kinematics import PARK_Q, ArmKinematics
+from garmentfw_sapien_cloth.robot.kinematics import ArmKinematics
+from garmentfw_sapien_cloth.robot.rig import Path, make_rig
 
 __all__ = ["SapienClothSimulator", "camera_model", "look_at_camera"]
 
@@ -67,7 +69,7 @@ def look_at_camera(config: CameraConfig, eye: tuple[float, float, float],
 
 
 class SapienClothSimulator:
-    """Dual-UR5 garment simulator on SAPIEN 3 with the plugin's XPBD cloth solver.
+    """Garment simulator on SAPIEN 3 with the plugin's XPBD cloth solver and a two-picker rig.
 
     Args:
         config: Simulator settings (defaults if None).
@@ -94,15 +96,12 @@ class SapienClothSimulator:
                                 axis_tolerance_rad=c.arms.ik_orientation_tolerance_rad)
             for name, (base, yaw) in bases.items()
         }
+        self.rig = make_rig(c.rig, self.kinematics, path_step_m=c.arms.path_step_m)
         self._mounts = mounts
         self._arm_bases: tuple[ArmBase, ...] | None = None
         self.scene = ClothScene(table_size_m=(c.table_width_m, c.table_depth_m), arm_bases=bases,
                                 cameras={OBSERVATION: self.camera, VIEW: self.view_camera},
-                                lean_cameras=(OBSERVATION,))
-        self._joints = {arm: PARK_Q.copy() for arm in self.arms}
-        self._park_tips = {arm: self.kinematics[arm].tip_pose(PARK_Q)[0] for arm in self.arms}
-        self._grippers = dict(self._park_tips)
-        self._reach: dict[tuple[str, float], tuple[float, float]] = {}
+                                lean_cameras=(OBSERVATION,), rig=self.rig.kind)
         self._reach_maps: dict[str, np.ndarray] | None = None
         self._models: dict[tuple, Any] = {}
         self._targets: dict[tuple, GarmentTarget] = {}
@@ -164,8 +163,7 @@ class SapienClothSimulator:
         look = self.config.cloth_look
         self.scene.set_cloth_mesh(mesh.triangles,
                                   sample_cloth_rgb(rng, look.hue, look.saturation, look.value))
-        self._joints = {arm: PARK_Q.copy() for arm in self.arms}
-        self._grippers = dict(self._park_tips)
+        self.rig.park()
         return self.observe()
 
     def _require_task(self) -> None:
@@ -191,13 +189,14 @@ class SapienClothSimulator:
 
         An arm's ``reach_m`` is the largest horizontal distance from its base that its picker
         reaches at every height of ``reach_map_heights_m`` (inverse kinematics), less
-        ``reach_margin_m``.
+        ``reach_margin_m``; its ``robot`` is the rig (``ur5`` or ``pickers``).
         """
         if self._arm_bases is None:
             heights = self.config.reach_map_heights_m
             self._arm_bases = tuple(
                 dataclasses.replace(arm, reach_m=min(self.reach_interval(arm.name, h)[1]
-                                                     for h in heights) - self.config.reach_margin_m)
+                                                     for h in heights) - self.config.reach_margin_m,
+                                    robot=str(self.rig.kind))
                 for arm in self._mounts
             )
         return self._arm_bases
@@ -213,14 +212,13 @@ class SapienClothSimulator:
         return self._reach_maps
 
     def link_poses(self) -> dict[str, np.ndarray]:
-        """``<arm>/<joint frame>`` -> 4x4 world pose of every arm link frame, metres."""
-        return {f"{arm}/{name}": pose for arm in self.arms
-                for name, pose in self.kinematics[arm].link_poses(self._joints[arm]).items()}
+        """``<arm>/<link>`` -> 4x4 world pose of every link frame of the rig, metres."""
+        return self.rig.link_poses()
 
     def render_view(self) -> np.ndarray:
-        """(H, W, 3) uint8 picture from the view camera, arms included (for figures)."""
+        """(H, W, 3) uint8 picture from the view camera, arms or pickers included (for figures)."""
         self._require_task()
-        self.scene.set_joint_positions(self._joints)
+        self.scene.set_robot(self.rig.joint_positions(), self.rig.tips())
         self.scene.set_cloth_vertices(self._cloth_state.positions)
         return self.scene.take(VIEW, with_arms=True).rgb
 
@@ -234,20 +232,20 @@ class SapienClothSimulator:
                                triangles=self._mesh.triangles)
 
     def joint_positions(self) -> dict[str, np.ndarray]:
-        """Arm name -> six joint angles, radians."""
-        return {arm: q.copy() for arm, q in self._joints.items()}
+        """Arm name -> six joint angles, radians (empty with free pickers)."""
+        return self.rig.joint_positions()
 
     def gripper_positions(self) -> dict[str, np.ndarray]:
         """Arm name -> picker tip position, metres."""
-        return {arm: p.copy() for arm, p in self._grippers.items()}
+        return self.rig.tips()
 
     # -- reachability --------------------------------------------------------------------------
     def reach_interval(self, arm: str, height_m: float = 0.0) -> tuple[float, float]:
-        """(min, max) horizontal distance from ``arm``'s base it reaches at ``height_m``, metres."""
-        key = (arm, round(float(height_m), 3))
-        if key not in self._reach:
-            self._reach[key] = self.kinematics[arm].reach_interval(float(height_m))
-        return self._reach[key]
+        """(min, max) horizontal distance from ``arm``'s base it reaches at ``height_m``, metres.
+
+        The UR5's (IK), also with free pickers: it sets the masks, not where a picker may go.
+        """
+        return self.rig.reach_interval(arm, height_m)
 
     def reachability_map(self, arm: str, *, height_m: float = 0.0) -> np.ndarray:
         """(H, W) bool map of the observation pixels whose table point ``arm`` can reach.
@@ -265,24 +263,12 @@ class SapienClothSimulator:
         return (distance >= r_min + margin) & (distance <= r_max - margin)
 
     def reachable(self, paths: Mapping[str, np.ndarray]) -> dict[str, bool]:
-        """Whether each arm can follow its polyline path (K, 3) metres within joint limits."""
-        return {arm: bool(self._plan(arm, np.asarray(points, float))[2].all())
+        """Whether each arm can follow its polyline path (K, 3) metres (always, with free pickers)."""
+        return {arm: self.rig.plan(arm, np.asarray(points, float)).reached
                 for arm, points in paths.items()}
 
-    def _plan(self, arm: str, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """IK along a polyline sampled every ``path_step_m``: (samples, joints, ok)."""
-        step = self.config.arms.path_step_m
-        samples = [points[:1]]
-        for a, b in itertools.pairwise(points):
-            count = max(1, math.ceil(float(np.linalg.norm(b - a)) / step))
-            samples.append(a + (b - a) * (np.arange(1, count + 1)[:, None] / count))
-        dense = np.concatenate(samples)
-        with span("ik"):
-            q, ok = self.kinematics[arm].solve_path(dense, self._joints[arm])
-        return dense, q, ok
-
-    def _check(self, arm: str, ok: np.ndarray, what: str) -> None:
-        if not ok.all():
+    def _check(self, arm: str, path: Path, what: str) -> None:
+        if not path.reached:
             raise UnreachableError(
                 f"the {arm} arm cannot {what} within its joint limits; choose points within "
                 "reach (Observation.reach_maps, reachability_map)")
@@ -336,10 +322,9 @@ class SapienClothSimulator:
         """Move each arm's picker to its point (IK) and hold the given particles there."""
         counts: dict[str, int] = {}
         for arm, (point, held) in picks.items():
-            _dense, q, ok = self._plan(arm, point[None])
-            self._check(arm, ok, f"reach the grasp point {np.round(point, 3).tolist()}")
-            self._joints[arm] = q[-1]
-            self._grippers[arm] = point
+            path = self.rig.plan(arm, point[None])
+            self._check(arm, path, f"reach the grasp point {np.round(point, 3).tolist()}")
+            self.rig.put(arm, point, path.joints[-1])
             grasp = self._control.hold(arm, self._cloth_state, held, point)
             counts[arm] = len(grasp.indices)
         return counts
@@ -366,14 +351,15 @@ class SapienClothSimulator:
         if not 0.0 < speed_m_s <= self.config.max_speed_m_s:
             raise GarmentfwError(f"speed {speed_m_s} m/s outside (0, {self.config.max_speed_m_s}]"
                                  " m/s; give the primitive a speed in that range")
-        starts = {arm: self._grippers[arm].copy() for arm in targets_world}
+        tips = self.rig.tips()
+        starts = {arm: tips[arm] for arm in targets_world}
         ends = {arm: np.asarray(t, dtype=np.float64).reshape(3) for arm, t in targets_world.items()}
         plans = {}
         for arm in targets_world:
-            _dense, q, ok = self._plan(arm, np.stack([starts[arm], ends[arm]]))
-            self._check(arm, ok, f"follow the path {np.round(starts[arm], 3).tolist()} -> "
+            path = self.rig.plan(arm, np.stack([starts[arm], ends[arm]]))
+            self._check(arm, path, f"follow the path {np.round(starts[arm], 3).tolist()} -> "
                         f"{np.round(ends[arm], 3).tolist()}")
-            plans[arm] = q
+            plans[arm] = path.joints
         from garmentfw_sapien_cloth.solver import straight_path
 
         distance = max(float(np.linalg.norm(ends[a] - starts[a])) for a in targets_world)
@@ -390,8 +376,8 @@ class SapienClothSimulator:
             else:  # the pickers move empty: the cloth only settles meanwhile
                 self._solver.simulate(self._cloth_state, self._control, (k1 - k0) * dt)
             for arm, q in plans.items():
-                self._grippers[arm] = paths[arm][k1 - 1].copy()
-                self._joints[arm] = q[min(len(q) - 1, round(k1 / steps * (len(q) - 1)))]
+                self.rig.put(arm, paths[arm][k1 - 1].copy(),
+                             q[min(len(q) - 1, round(k1 / steps * (len(q) - 1)))])
             if on_frame is not None:
                 on_frame(self._frame())
 
