@@ -27,16 +27,20 @@ from garmentfw.metrics.observation import (
     require_target,
 )
 from garmentfw.metrics.particles import (
+    Alignment,
     DeformableDistance,
     aligned_particle_distance,
     deformable_distance,
     particle_coverage,
     particle_distance,
     particle_grid_area_m2,
+    particle_symmetries,
     rigid_align_2d,
+    symmetric_alignment,
 )
 
 __all__ = [
+    "Alignment",
     "CoverageMetric",
     "DeformableDistance",
     "DeformableDistanceMetric",
@@ -60,9 +64,11 @@ __all__ = [
     "aligned_particle_distance",
     "particle_distance",
     "particle_grid_area_m2",
+    "particle_symmetries",
     "pixel_area_map_m2",
     "require_state",
     "require_target",
     "rigid_align_2d",
+    "symmetric_alignment",
     "symmetric_keypoint_distance",
 ]

@@ -12,13 +12,16 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = [
+    "Alignment",
     "DeformableDistance",
     "deformable_distance",
     "particle_coverage",
     "aligned_particle_distance",
     "particle_distance",
     "particle_grid_area_m2",
+    "particle_symmetries",
     "rigid_align_2d",
+    "symmetric_alignment",
 ]
 
 
@@ -121,6 +124,101 @@ def rigid_align_2d(
     d = np.sign(np.linalg.det(vt.T @ u.T)) or 1.0
     rotation = vt.T @ np.diag([1.0, d]) @ u.T
     return rotation, mu_t - rotation @ mu_s
+
+
+def particle_symmetries(flat_positions: np.ndarray, *, tolerance_m: float = 0.015
+                        ) -> tuple[np.ndarray, ...]:
+    """The particle relabellings under which a flat garment looks the same from above.
+
+    The identity first, then each reflection of the table plane about the particles' centroid
+    (x -> -x, y -> -y, each turning the garment over: its layers swap heights; and a half
+    turn) that lays every particle within ``tolerance_m`` of another: ``perm[i]`` is the
+    particle nearest in 3-D to particle ``i``'s image. A shirt lying face down is the face-up
+    one turned over, so its particle ``i`` lies where the face-up shirt's ``perm[i]`` lies.
+
+    Args:
+        flat_positions: (N, 3) particle positions of the canonical flat pose, metres.
+        tolerance_m: Matching distance, metres.
+
+    Returns:
+        (N,) int index arrays, one per symmetry.
+
+    """
+    flat = np.asarray(flat_positions, np.float64)
+    centre = flat.mean(0)
+    centre[2] = 0.5 * (flat[:, 2].min() + flat[:, 2].max())
+    found = [np.arange(len(flat))]
+    for sx, sy in ((-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)):
+        image = centre + (flat - centre) * np.array([sx, sy, sx * sy])
+        perm, gap = _nearest(image, flat)
+        if gap.max() <= tolerance_m and not any(np.array_equal(perm, f) for f in found):
+            found.append(perm)
+    return tuple(found)
+
+
+def _nearest(points: np.ndarray, of: np.ndarray, chunk: int = 512) -> tuple[np.ndarray, np.ndarray]:
+    """Index of the nearest row of ``of`` to each row of ``points``, and its distance."""
+    index, gap = np.empty(len(points), np.int64), np.empty(len(points))
+    for start in range(0, len(points), chunk):
+        d = np.linalg.norm(points[start:start + chunk, None] - of[None], axis=2)
+        index[start:start + chunk] = d.argmin(1)
+        gap[start:start + chunk] = d.min(1)
+    return index, gap
+
+
+_MIRROR_X = np.diag([-1.0, 1.0])
+
+
+@dataclass(frozen=True)
+class Alignment:
+    """The best table-plane motion of a state onto a target over the garment's symmetries."""
+
+    distance_m: float
+    """Mean particle distance after the motion, metres."""
+    symmetry: int
+    """Index of the relabelling used (0: the identity; :func:`particle_symmetries`)."""
+    mirrored: bool
+    """The state was mirrored (x -> -x) before the rotation: it is the target's mirror image."""
+    rotation: np.ndarray
+    """(2, 2) rotation applied to the state's x, y (after the mirror, if any)."""
+    shift_m: np.ndarray
+    """(2,) translation applied after it, metres."""
+
+    def apply(self, positions: np.ndarray) -> np.ndarray:
+        """``positions`` (N, 3) moved by the motion (heights kept), metres."""
+        p = np.asarray(positions, np.float64)
+        xy = p[:, :2] @ _MIRROR_X if self.mirrored else p[:, :2]
+        return np.column_stack([xy @ self.rotation.T + self.shift_m, p[:, 2]])
+
+
+def symmetric_alignment(positions: np.ndarray, target_positions: np.ndarray,
+                        symmetries: tuple[np.ndarray, ...] = (), *,
+                        mirror: bool = True) -> Alignment:
+    """The smallest mean particle distance of ``positions`` moved onto the target, with the motion.
+
+    Tried: the target relabelled by each of ``symmetries`` (particle ``i`` against target
+    particle ``perm[i]``: a garment that lay face down, folded by where its sides lie), each
+    with the state as it is and, with ``mirror``, mirrored (the target's mirror image: a
+    garment folded by its own sides while face down); each moved by the least-squares rigid
+    motion in the table plane, or not at all, whichever is closer. No symmetries: the identity.
+    """
+    a, b = _check_pair(positions, target_positions)
+    best: Alignment | None = None
+    for k, perm in enumerate(symmetries or (np.arange(len(a)),)):
+        target = b[perm]
+        for mirrored in (False, True) if mirror else (False,):
+            xy = a[:, :2] @ _MIRROR_X if mirrored else a[:, :2]
+            rotation, shift = rigid_align_2d(xy, target[:, :2])
+            moved = np.column_stack([xy @ rotation.T + shift, a[:, 2]])
+            candidates = [(float(np.linalg.norm(moved - target, axis=1).mean()), rotation, shift)]
+            if not mirrored:
+                candidates.append((particle_distance(a, target), np.eye(2), np.zeros(2)))
+            distance, r, t = min(candidates, key=lambda c: c[0])
+            if best is None or distance < best.distance_m:
+                best = Alignment(distance_m=distance, symmetry=k, mirrored=mirrored, rotation=r,
+                                 shift_m=t)
+    assert best is not None
+    return best
 
 
 @dataclass(frozen=True)

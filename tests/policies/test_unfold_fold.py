@@ -125,6 +125,10 @@ def test_fold_eval_compares_each_final_state_with_its_folded_target(tmp_path):
         assert ok is (distance < FOLD_SUCCESS_M)
     assert result.success.mean == sum(ok for *_, ok in result.per_episode) / 2
     assert result.reachable_targets == 2
+    # against the ideal fold too: a mask IoU and an aligned distance for every episode
+    assert result.ideal_iou is not None and 0.0 <= result.ideal_iou.mean <= 1.0
+    assert result.ideal_distance_m is not None and result.ideal_distance_m.mean >= 0.0
+    assert result.ideal_success is not None and 0.0 <= result.ideal_success.mean <= 1.0
     assert main(["fold-eval", f"x={tmp_path / 'nothing'}"]) != 0
 
 
