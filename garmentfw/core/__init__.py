@@ -1,6 +1,6 @@
 """The interfaces every component implements, one Protocol per module."""
 
-from garmentfw.core.folder import Folder
+from garmentfw.core.folder import Folder, StepwiseFolder
 from garmentfw.core.keypoints import KeypointDetector
 from garmentfw.core.policy import Policy, seeded_rng
 from garmentfw.core.primitive import Primitive
@@ -12,6 +12,7 @@ from garmentfw.core.task import TaskSampler, TaskSet
 __all__ = [
     "EpisodeSink",
     "Folder",
+    "StepwiseFolder",
     "FrameCallback",
     "KeypointDetector",
     "Metric",

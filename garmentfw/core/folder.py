@@ -22,3 +22,25 @@ class Folder(Protocol):
     ) -> Sequence[PrimitiveAction]:
         """Fold steps (kind ``fold_step``) in execution order; keypoints in metres."""
         ...
+
+
+@runtime_checkable
+class StepwiseFolder(Folder, Protocol):
+    """A folder that plans one step at a time from the keypoints as they are now (closed loop)."""
+
+    def plan_step(
+        self,
+        observation: Observation,
+        keypoints_world: Mapping[str, np.ndarray],
+        category: GarmentCategory,
+        done: Sequence[PrimitiveAction],
+    ) -> PrimitiveAction | None:
+        """The next fold step after the steps ``done``, from keypoints found after them (metres).
+
+        None when the fold is complete.
+        """
+        ...
+
+    def step_keypoints(self, category: GarmentCategory, index: int) -> tuple[str, ...]:
+        """The keypoints whose layout is checked against the garment before step ``index``."""
+        ...

@@ -86,6 +86,19 @@ class UnfoldThenFoldConfig:
     observation's target) reaches this, or after ``max_unfold_steps``."""
     max_unfold_steps: int = field(default=10, metadata=at_least(0))
     """Unfolding decisions at most."""
+    fold_below_threshold: bool = False
+    """Fold whatever the unfolding left after ``max_unfold_steps`` decisions; False: a garment
+    still below ``coverage_threshold`` then ends its episode unfolded (``stopped: not folded:
+    coverage ...``), and its fold counts as failed."""
+    closed_loop: bool = True
+    """Take the keypoints again before every fold step and plan that step from them (a folder
+    that plans step by step, :class:`garmentfw.core.StepwiseFolder`); False, or another
+    folder: the keypoints once, the whole plan from them."""
+    plausibility_tolerance: float = field(default=0.35, metadata=between(0, 10))
+    """Before each fold step its keypoints must lie within this fraction of the garment's own
+    distances, with their left and right in one order
+    (:func:`garmentfw.folding.checks.implausible`); else the episode ends there, unfolded or
+    part folded, with the reason (dimensionless)."""
 
     def __post_init__(self) -> None:
         validate(self)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from garmentfw.types import ByValue
-from garmentfw.validation import non_negative, positive, validate
+from garmentfw.validation import at_least, non_negative, positive, validate
 
 __all__ = ["CarryConfig", "FlingConfig", "FoldStepConfig", "OnUnreachable", "PickPlaceConfig"]
 
@@ -113,6 +113,14 @@ class CarryConfig:
     held point comes to rest before the release)."""
     settle_time_s: float = field(default=1.0, metadata=non_negative("s"))
     """Longest simulated settling after the release, seconds."""
+    arc_height_ratio: float = field(default=0.0, metadata=non_negative("1"))
+    """Carry along an arc instead of at one height: the picker rises and falls on a half
+    ellipse over its pick-to-place line whose height is this share of the carry distance
+    (0.5: a half circle, the path a flap's edge takes when it turns about the fold line; at
+    least ``lift_height_m`` high); 0: lift, carry straight at ``lift_height_m``, lower
+    (dimensionless)."""
+    arc_segments: int = field(default=8, metadata=at_least(2))
+    """Straight segments of the arc (each one simulator move at ``move_speed_m_s``)."""
     on_unreachable: OnUnreachable = OnUnreachable.FLAG
     """Reject (``error``) or skip and flag (``flag``) actions the arms cannot follow, when the
     simulator can tell (:class:`OnUnreachable`)."""

@@ -92,11 +92,19 @@ def _episodes(tmp_path, *overrides):
 
 
 def test_it_unfolds_for_its_step_budget_then_folds_once_and_stops(tmp_path):
-    episodes = _episodes(tmp_path / "run", "policy.max_unfold_steps=2", "policy.coverage_threshold=1.0")
+    episodes = _episodes(tmp_path / "run", "policy.max_unfold_steps=2", "policy.coverage_threshold=1.0",
+                         "policy.fold_below_threshold=true")
     for episode in episodes:
         assert episode["primitives"][:2] != ["fold_step", "fold_step"]
         assert episode["primitives"][2:] == ["fold_step"]  # 2 unfolding decisions, then the plan
         assert episode["stopped"].startswith("folded")
+
+
+def test_a_garment_still_crumpled_after_the_budget_is_not_folded(tmp_path):
+    episodes = _episodes(tmp_path / "run", "policy.max_unfold_steps=2", "policy.coverage_threshold=1.0")
+    for episode in episodes:
+        assert "fold_step" not in episode["primitives"] and episode["steps"] == 2
+        assert episode["stopped"].startswith("not folded: coverage") and "below 1.0" in episode["stopped"]
 
 
 def test_a_flat_enough_garment_is_folded_at_once(tmp_path):
@@ -147,7 +155,7 @@ def test_detected_keypoints_plan_the_fold_and_are_recorded_with_their_source(tmp
 
 def test_a_keypoint_the_detector_misses_ends_that_episode_unfolded_not_the_run(tmp_path):
     episodes = _episodes(tmp_path / "run", "policy.max_unfold_steps=1", "policy.coverage_threshold=1.0",
-                         "policy.keypoints={name: half_blind}")
+                         "policy.fold_below_threshold=true", "policy.keypoints={name: half_blind}")
     assert len(episodes) == 2
     for episode in episodes:
         assert "fold_step" not in episode["primitives"] and episode["steps"] == 1

@@ -24,7 +24,7 @@ def garmentfw_register_simulators() -> dict[str, ComponentFactory]:
 
 @hookimpl
 def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench sim``, ``unfold``, ``cloth`` and ``soak`` (the ``bench`` package)."""
+    """``garmentfw bench sim``, ``unfold``, ``cloth``, ``soak`` and ``fold`` (the ``bench`` package)."""
     return {
         "sim": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.sim:main",
@@ -41,5 +41,9 @@ def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
         "soak": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.soak:main",
             summary="N random valid primitives over every garment category: divergences named",
+        ),
+        "fold": ComponentFactory(
+            target="garmentfw_sapien_cloth.bench.fold:main",
+            summary="flat garments folded with ground-truth keypoints against their ideal fold",
         ),
     }

@@ -9,7 +9,11 @@ with the simulator):
   the stored test tasks, and the pick-and-place corner moves;
 - ``garmentfw bench cloth`` (:mod:`.cloth`): the cloth solver's speed against Newton's XPBD
   (:mod:`.peer`) and, with ``--fidelity``, its reference scenarios against Newton's VBD
-  (:mod:`.fidelity`).
+  (:mod:`.fidelity`);
+- ``garmentfw bench soak`` (:mod:`.soak`): random primitives over every category, divergences
+  named;
+- ``garmentfw bench fold`` (:mod:`.fold`): flat garments folded with ground-truth keypoints,
+  scored against their ideal fold, the configured fold motion against a straight carry.
 
 ``python -m garmentfw_sapien_cloth.bench.figures OUT_DIR`` redraws the simulator figures of
 ``docs/``. The arrow runs one way: these modules import the simulator and the solver, which
