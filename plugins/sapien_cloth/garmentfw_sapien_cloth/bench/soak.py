@@ -2,7 +2,7 @@
 
 Episode ``i`` runs on training task ``i // C`` of category ``i % C`` (the C categories in
 :class:`garmentfw.types.GarmentCategory` order, or ``--category``), with the random policy
-(uniform over the valid flings and pick-and-places of the APS-Net transform set) seeded from
+(uniform over the valid flings and pick-and-places of the standard transform set) seeded from
 ``(--seed, i)``, for ``--steps`` primitives or until it stops. A simulation that diverges (NaN,
 explosion: :class:`garmentfw.errors.SimulationError`) ends its episode and is listed with its
 task id, its seed and the command that replays it (``--replay i``); any other error of ours is
