@@ -98,7 +98,7 @@ class UnfoldEnvConfig:
 
     def __post_init__(self) -> None:
         validate(self, path="env")
-        from garmentfw.spatial.transforms import known_set
+        from garmentfw.spatial import known_set
 
         known_set(self.transforms, "env transforms")
         object.__setattr__(self, "invalid_action",

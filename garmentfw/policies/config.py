@@ -28,7 +28,7 @@ class RandomPolicyConfig:
 
     def __post_init__(self) -> None:
         validate(self)
-        from garmentfw.spatial.transforms import known_set
+        from garmentfw.spatial import known_set
 
         known_set(self.transforms, "policy.transforms")
 

@@ -32,7 +32,14 @@ from garmentfw.spatial.select import (
     select_action,
     value_map_to_observation,
 )
-from garmentfw.spatial.transforms import STANDARD, SpatialTransform, TransformSet, known_sets, transform_set
+from garmentfw.spatial.transforms import (
+    STANDARD,
+    SpatialTransform,
+    TransformSet,
+    known_set,
+    known_sets,
+    transform_set,
+)
 from garmentfw.spatial.warp import (
     TransformedObservation,
     lookup_nearest,
@@ -53,6 +60,7 @@ __all__ = [
     "TransformedObservation",
     "action_masks",
     "action_offsets_px",
+    "known_set",
     "known_sets",
     "apply_mask",
     "arms_for",

@@ -11,7 +11,7 @@ from typing import ClassVar
 from garmentfw.errors import ConfigError
 from garmentfw.learning import EpsilonSchedule
 from garmentfw.learning.heldout import Calibration
-from garmentfw.spatial.transforms import STANDARD, known_set
+from garmentfw.spatial import STANDARD, known_set
 from garmentfw.types import ByValue, FlingAssignments, PrimitiveKind
 from garmentfw.validation import at_least, between, positive, validate
 

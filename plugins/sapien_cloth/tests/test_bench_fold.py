@@ -21,8 +21,9 @@ def test_one_long_sleeve_folds_with_both_motions(capsys):
 
 
 def test_an_unknown_field_is_one_line():
-    from garmentfw.errors import ConfigError
     from garmentfw_sapien_cloth.bench.fold import main as bench
+
+    from garmentfw.errors import ConfigError
 
     with pytest.raises(ConfigError, match="--set 'arc=1': give FIELD=VALUE with a fold_step field"):
         bench(["--set", "arc=1"])
