@@ -39,9 +39,10 @@ from garmentfw.folding.target import FOLD_SUCCESS_M, fold_success, folded_target
 from garmentfw.metrics import aligned_particle_distance
 from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
 from garmentfw.registry import ComponentKind
-from garmentfw.types import CameraModel, Observation, PrimitiveAction, TaskSpec
+from garmentfw.types import CameraModel, GarmentCategory, Observation, PrimitiveAction, TaskSpec
 
-__all__ = ["FoldEvaluation", "IdealTarget", "evaluate_folds", "fold_table", "ideal_target", "score_folds"]
+__all__ = ["FoldEvaluation", "IdealTarget", "evaluate_folds", "fold_table", "ideal_of_task", "ideal_target",
+           "score_folds"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,6 +61,30 @@ class IdealTarget:
     def score(self, positions: np.ndarray) -> FoldScore:
         """``positions`` (N, 3) against this ideal fold (:func:`~garmentfw.folding.ideal.score_fold`)."""
         return score_fold(positions, self.positions, self.flat_positions, self.triangles, self.camera)
+
+
+def ideal_of_task(observation: Observation, task: TaskSpec, folder: Any) -> IdealTarget:
+    """The ideal fold of ``task``'s garment by ``folder``, from any recorded observation of it.
+
+    The observation's target gives the canonical flat pose and its keypoints, the garment's
+    mesh its thickness, the observation its camera, arms and triangles; ``folder`` plans on
+    them. Nothing is simulated.
+
+    Raises:
+        ConfigError: The observation has no target or no privileged state.
+
+    """
+    from garmentfw.garments import build_mesh
+
+    if observation.target is None or observation.state is None:
+        raise ConfigError("the observation has no target or no privileged state: no ideal fold")
+    mesh = build_mesh(task.garment)
+    flat_positions = np.asarray(observation.target.particle_positions, np.float64)
+    keypoints = {k: np.asarray(v, np.float64) for k, v in observation.target.keypoints_world.items()}
+    flat = dataclasses.replace(observation, state=dataclasses.replace(
+        observation.state, particle_positions=flat_positions.astype(np.float32), keypoints=keypoints))
+    steps = folder.plan(flat, keypoints, GarmentCategory(task.garment.category))
+    return ideal_target(flat, steps, thickness_m=mesh.layer_gap_m)
 
 
 def ideal_target(flat: Observation, steps: Sequence[PrimitiveAction], *, thickness_m: float) -> IdealTarget:
@@ -190,7 +215,7 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
                 made = folded_target(sim, task, fold_folder, fold_step,
                                      flat_positions=mesh.rest_positions if same else None)
                 targets[key] = (made.positions.copy(), all(made.reachable),
-                                _ideal(sim, task, made.steps, mesh.layer_gap_m, mesh.rest_positions if same else None))
+                                ideal_of_task(episode.steps[0].before, task, fold_folder))
             target, target_reachable, ideal = targets[key]
             finals.append((task.task_id, state.state.particle_positions, target, target_reachable))
             ideals.append(ideal)
@@ -202,15 +227,6 @@ def evaluate_folds(runs: Iterable[str]) -> list[FoldEvaluation]:
         results.append(score_folds(name, finals, ideals))
     return results
 
-
-def _ideal(sim: Any, task: TaskSpec, steps: Sequence[PrimitiveAction], thickness_m: float,
-           flat_positions: np.ndarray | None) -> IdealTarget:
-    """The ideal fold of ``task``'s garment by the plan ``steps`` made on its flat pose."""
-    if flat_positions is None:
-        target = sim.reset(task).target
-        flat_positions = target.particle_positions
-    flat = sim.reset(dataclasses.replace(task, initial_positions=np.asarray(flat_positions, np.float32)))
-    return ideal_target(flat, steps, thickness_m=thickness_m)
 
 
 def fold_table(results: Iterable[FoldEvaluation]) -> str:

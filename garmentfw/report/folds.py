@@ -6,7 +6,9 @@ the category's ``gt_flat`` run does to each task (``task.flat=true``, no unfoldi
 keypoints, on a deterministic simulator). So the targets are that run's recorded final states,
 and a target is made when each of its fold steps was within reach. Every fold row of the
 category is then scored as ``garmentfw fold-eval`` scores it (success below 0.03 m, Wilson
-intervals, the aligned columns). ``targets="simulate"`` computes the targets anew with
+intervals, the aligned columns), and against each task's ideal fold
+(:func:`garmentfw.folding.evaluation.ideal_of_task`, from the episode's own first observation
+and the row's folder; nothing simulated). ``targets="simulate"`` computes the targets anew with
 :func:`garmentfw.folding.evaluation.evaluate_folds` instead (the simulator of each run).
 """
 
@@ -14,12 +16,22 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
+from garmentfw.config import build, component_node
 from garmentfw.errors import ConfigError, GarmentfwError
-from garmentfw.folding.evaluation import FoldEvaluation, evaluate_folds, score_folds
+from garmentfw.folding.config import DEFAULT_FOLDER
+from garmentfw.folding.evaluation import (
+    FoldEvaluation,
+    IdealTarget,
+    evaluate_folds,
+    ideal_of_task,
+    score_folds,
+)
+from garmentfw.registry import ComponentKind
 from garmentfw.report.runs import RunRecord
 
 __all__ = ["FinalState", "final_states", "fold_key", "fold_results"]
@@ -37,6 +49,8 @@ class FinalState:
     task_id: str
     positions: np.ndarray
     """(N, 3) particle positions, metres."""
+    ideal: IdealTarget | None = None
+    """The task's ideal fold by the run's folder (None: the first observation has no target)."""
 
 
 def final_states(run: RunRecord) -> list[FinalState]:
@@ -50,6 +64,8 @@ def final_states(run: RunRecord) -> list[FinalState]:
 
     if not list(episode_files(run.path)):
         raise ConfigError(f"{run.path}: no recorded episodes (a fold row needs recorder=mcap)")
+    folder = build(ComponentKind.FOLDER, component_node((run.config.get("policy") or {}).get("folder"),
+                                                        DEFAULT_FOLDER))
     states = []
     try:
         for episode in tqdm(iter_episodes(run.path, allow_incomplete=True, frames=False),
@@ -58,10 +74,26 @@ def final_states(run: RunRecord) -> list[FinalState]:
             if after is None or after.state is None:
                 raise ConfigError(f"{run.path}: episode {episode.meta.episode_id} has no recorded "
                                   "privileged state to compare")
-            states.append(FinalState(episode.meta.task.task_id, after.state.particle_positions.copy()))
+            states.append(FinalState(episode.meta.task.task_id, after.state.particle_positions.copy(),
+                                     _ideal(episode, folder)))
     except GarmentfwError as error:
         raise ConfigError(f"{run.path}: {error}") from None
     return states
+
+
+def _ideal(episode: Any, folder: Any) -> IdealTarget | None:
+    """The episode's task's ideal fold, or None.
+
+    None when its first observation has no target or the folder cannot plan its garment (e.g.
+    a towel for the heuristic folder).
+    """
+    first = episode.steps[0].before if episode.steps else None
+    if first is None or first.target is None:
+        return None
+    try:
+        return ideal_of_task(first, episode.meta.task, folder)
+    except GarmentfwError:
+        return None
 
 
 def _made(run: RunRecord) -> dict[str, bool]:
@@ -82,7 +114,8 @@ def _score(key: str, states: list[FinalState], targets: Mapping[str, tuple[np.nd
             raise ConfigError(f"row {key}: task {state.task_id} has {len(state.positions)} particles, "
                               f"its target {len(target)}; use --fold-targets simulate")
         finals.append((state.task_id, state.positions, target, made))
-    return score_folds(key, finals)
+    ideals = [s.ideal for s in states]
+    return score_folds(key, finals, None if any(i is None for i in ideals) else ideals)  # type: ignore[arg-type]
 
 
 def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str, FoldEvaluation | str]:

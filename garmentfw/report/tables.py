@@ -124,11 +124,17 @@ def eval_table(spec: TableSpec, rows: Sequence[RowInput]) -> Table:
 
 
 def fold_table(spec: TableSpec, rows: Sequence[RowInput], notes: Mapping[str, str]) -> Table:
-    """The folding table (success with Wilson intervals, distances, reachable targets)."""
-    header = ("row", "episodes", "fold success", "mean particle distance (m)", "aligned: fold success",
+    """The folding table: against the ideal fold, then the simulated target.
+
+    Ideal fold: the share with a mask IoU above 0.8, the mean IoU; simulated target: success
+    with Wilson intervals, distances, reachable targets.
+    """
+    header = ("row", "episodes", "success (IoU > 0.8, ideal fold)", "mask IoU (ideal fold)",
+              "simulated target: fold success", "mean particle distance (m)", "aligned: fold success",
               "aligned: distance (m)", "reachable targets", "paper", "training budget", "run")
     csv_header = ("row", "label", "status", "run_dir", "episodes",
-                  *(f"{m}_{s}" for m in ("success", "distance_m", "aligned_success", "aligned_distance_m")
+                  *(f"{m}_{s}" for m in ("ideal_success", "ideal_iou", "success", "distance_m",
+                                         "aligned_success", "aligned_distance_m")
                     for s in ("mean", "low", "high")), "reachable_targets", "paper_fold", "budget")
     cells: list[tuple[str, ...]] = []
     values: list[tuple[Cell, ...]] = []
@@ -137,13 +143,16 @@ def fold_table(spec: TableSpec, rows: Sequence[RowInput], notes: Mapping[str, st
         fold = row.fold
         if fold is None:
             status = notes.get(row.key) or (f"{NOT_RUN} ({row.missing})" if row.missing else NOT_RUN)
-            cells.append((label, status, "-", "-", "-", "-", "-", paper, row.budget or "-", row.run_dir or "-"))
-            values.append((row.key, label, status, row.run_dir, None, *[None] * 12, None, paper, row.budget))
+            cells.append((label, status, "-", "-", "-", "-", "-", "-", "-", paper, row.budget or "-",
+                          row.run_dir or "-"))
+            values.append((row.key, label, status, row.run_dir, None, *[None] * 18, None, paper, row.budget))
             continue
-        cells.append((label, str(fold.episodes), _cell(fold.success, digits=2), _cell(fold.distance_m),
+        cells.append((label, str(fold.episodes), _cell(fold.ideal_success, digits=2),
+                      _cell(fold.ideal_iou, digits=2), _cell(fold.success, digits=2), _cell(fold.distance_m),
                       _cell(fold.aligned_success, digits=2), _cell(fold.aligned_distance_m),
                       str(fold.reachable_targets), paper, row.budget, row.run_dir))
-        values.append((row.key, label, "finished", row.run_dir, fold.episodes, *_values(fold.success),
+        values.append((row.key, label, "finished", row.run_dir, fold.episodes, *_values(fold.ideal_success),
+                       *_values(fold.ideal_iou), *_values(fold.success),
                        *_values(fold.distance_m), *_values(fold.aligned_success),
                        *_values(fold.aligned_distance_m), fold.reachable_targets, paper, row.budget))
     return Table(spec.ident, spec.title, spec.caption, header, tuple(cells), csv_header, tuple(values),

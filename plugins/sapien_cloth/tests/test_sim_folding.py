@@ -38,7 +38,7 @@ def test_a_flat_long_sleeve_folds_in_two_reachable_steps_to_less_than_half_its_a
 def test_the_picker_rig_folds_a_flat_long_sleeve_close_to_its_ideal_fold():
     from garmentfw_sapien_cloth.config import RigKind, SapienClothConfig
 
-    from garmentfw.folding.evaluation import ideal_target
+    from garmentfw.folding.evaluation import ideal_of_task, ideal_target
     from garmentfw.garments import build_mesh
     from garmentfw.types import TaskSpec
 
@@ -50,6 +50,10 @@ def test_the_picker_rig_folds_a_flat_long_sleeve_close_to_its_ideal_fold():
         outcome = folded_target(pickers, flat_task, HeuristicFolder(), FoldStep(),
                                 flat_positions=mesh.rest_positions)
         ideal = ideal_target(pickers.reset(flat_task), outcome.steps, thickness_m=mesh.layer_gap_m)
+        # the same from any observation of the task (its target's pose and keypoints), unsimulated
+        crumpled = pickers.reset(task)
+        np.testing.assert_allclose(ideal_of_task(crumpled, task, HeuristicFolder()).positions,
+                                   ideal.positions, atol=1e-5)
     finally:
         pickers.close()
     folded, flat = ideal.score(outcome.positions), ideal.score(mesh.rest_positions)
