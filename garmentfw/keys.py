@@ -64,6 +64,8 @@ class TOPIC:
     """foxglove.FrameTransforms: world, table, camera, arm bases, pickers and robot links."""
     JOINT_STATES: Final = "/robot/joint_states"
     """foxglove.JointStates of both arms, radians."""
+    PICKERS: Final = "/robot/pickers"
+    """foxglove.SceneUpdate: a 4 cm sphere at each picker of a dense frame (either rig), world frame."""
     KEYPOINTS: Final = "/garment/keypoints"
     """foxglove.ImageAnnotations: garment keypoints in the top image."""
     KEYPOINTS_3D: Final = "/garment/keypoints_3d"

@@ -38,6 +38,7 @@ __all__ = [
     "decode_points",
     "dumps",
     "encode_calibration",
+    "encode_pickers",
     "encode_image",
     "encode_action_3d",
     "encode_joint_states",
@@ -332,22 +333,37 @@ def encode_keypoints_2d(pixels: Mapping[str, np.ndarray], time_ns: int, *,
     return message.SerializeToString()
 
 
-def encode_keypoints_3d(points: Mapping[str, np.ndarray], time_ns: int, *,
-                        source: str = "privileged") -> bytes:
-    """SceneUpdate bytes: one 2 cm sphere entity per keypoint, id ``source/name``."""
+def _spheres(points: Mapping[str, np.ndarray], time_ns: int, *, prefix: str, size_m: float,
+             rgba: tuple[float, float, float, float]) -> bytes:
+    """SceneUpdate bytes: one sphere entity of diameter ``size_m`` per point, id ``prefix/name``."""
     message = SceneUpdate()
-    r, g, b, a = _KEYPOINT_RGBA.get(source, _KEYPOINT_RGBA["detected"])
+    r, g, b, a = rgba
     for name, position in sorted(points.items()):
         entity = message.entities.add()
         entity.timestamp.CopyFrom(_stamp(time_ns))
-        entity.frame_id, entity.id = WORLD_FRAME, f"{source}/{name}"
+        entity.frame_id, entity.id = WORLD_FRAME, f"{prefix}/{name}"
         sphere = entity.spheres.add()
         x, y, z = (float(v) for v in np.asarray(position).ravel()[:3])
         sphere.pose.position.x, sphere.pose.position.y, sphere.pose.position.z = x, y, z
         sphere.pose.orientation.w = 1.0
-        sphere.size.x = sphere.size.y = sphere.size.z = 0.02
+        sphere.size.x = sphere.size.y = sphere.size.z = size_m
         sphere.color.r, sphere.color.g, sphere.color.b, sphere.color.a = r, g, b, a
     return message.SerializeToString()
+
+
+def encode_keypoints_3d(points: Mapping[str, np.ndarray], time_ns: int, *,
+                        source: str = "privileged") -> bytes:
+    """SceneUpdate bytes: one 2 cm sphere entity per keypoint, id ``source/name``."""
+    return _spheres(points, time_ns, prefix=source, size_m=0.02,
+                    rgba=_KEYPOINT_RGBA.get(source, _KEYPOINT_RGBA["detected"]))
+
+
+_PICKER_RGBA = (0.15, 0.35, 0.85, 1.0)
+
+
+def encode_pickers(positions: Mapping[str, np.ndarray], time_ns: int) -> bytes:
+    """SceneUpdate bytes: a 4 cm blue sphere per picker (arm name -> position, metres), id ``picker/<arm>``."""
+    return _spheres(positions, time_ns, prefix="picker", size_m=0.04, rgba=_PICKER_RGBA)
 
 
 _REACHABLE_RGBA = (0.1, 0.8, 0.2, 1.0)

@@ -60,6 +60,7 @@ _CHANNELS = {
     TOPIC.TF: SCHEMA.FRAME_TRANSFORMS,
     TOPIC.MESH: SCHEMA.SCENE_UPDATE,
     TOPIC.JOINT_STATES: SCHEMA.JOINT_STATES,
+    TOPIC.PICKERS: SCHEMA.SCENE_UPDATE,
     TOPIC.KEYPOINTS: SCHEMA.IMAGE_ANNOTATIONS,
     TOPIC.KEYPOINTS_3D: SCHEMA.SCENE_UPDATE,
     TOPIC.ACTION: SCHEMA.ACTION,
@@ -392,6 +393,8 @@ class McapSink:
             self._add(TOPIC.TF, sample, t,
                       msg.encode_transforms(t, camera=None, grippers=frame.gripper_positions,
                                                static=False, links=frame.link_poses))
+            if frame.gripper_positions:
+                self._add(TOPIC.PICKERS, sample, t, msg.encode_pickers(frame.gripper_positions, t))
         joints = _key(frame.joint_positions)
         if frame.joint_positions and joints != self._frame_joints:
             self._add(TOPIC.JOINT_STATES, sample, t, msg.encode_joint_states(frame.joint_positions, t))

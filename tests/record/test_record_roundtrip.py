@@ -90,6 +90,7 @@ def test_schema_names_are_foxglove_and_decode_from_the_embedded_schemas(episode,
         TOPIC.TF: "foxglove.FrameTransforms", TOPIC.JOINT_STATES: "foxglove.JointStates",
         TOPIC.KEYPOINTS: "foxglove.ImageAnnotations", TOPIC.KEYPOINTS_3D: "foxglove.SceneUpdate",
         TOPIC.ACTION_3D: "foxglove.SceneUpdate", TOPIC.LOG: "foxglove.Log",
+        TOPIC.PICKERS: "foxglove.SceneUpdate",
     }
     for topic, name in expected.items():
         assert schema_of[topic].name == name
@@ -106,7 +107,7 @@ def test_schema_names_are_foxglove_and_decode_from_the_embedded_schemas(episode,
                   for c, n in summary.statistics.channel_message_counts.items()}
         decoded = {}
         for _, channel, _, message in reader.iter_decoded_messages(
-                topics=[TOPIC.DEPTH, TOPIC.CALIBRATION, TOPIC.JOINT_STATES]):
+                topics=[TOPIC.DEPTH, TOPIC.CALIBRATION, TOPIC.JOINT_STATES, TOPIC.PICKERS]):
             decoded.setdefault(channel.topic, message)
     depth = decoded[TOPIC.DEPTH]
     assert (depth.encoding, depth.width, depth.height, depth.step) == ("32FC1", 128, 128, 512)
@@ -116,6 +117,8 @@ def test_schema_names_are_foxglove_and_decode_from_the_embedded_schemas(episode,
                        first.camera.intrinsics)
     assert [j.name for j in decoded[TOPIC.JOINT_STATES].joints][:2] == ["left_joint_0",
                                                                        "left_joint_1"]
+    pickers = decoded[TOPIC.PICKERS]  # a sphere per picker of the first dense frame that moved
+    assert pickers.entities and all(e.id.startswith("picker/") and e.spheres for e in pickers.entities)
     assert counts[TOPIC.METRICS] == counts[TOPIC.ACTION] == 4
     assert counts[TOPIC.DEPTH] == 5  # the reset observation and one after each step
     assert counts[TOPIC.VALUE_MAP] == 2  # the demo's flings carry value maps
