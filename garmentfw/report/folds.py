@@ -122,19 +122,28 @@ def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str,
     results: dict[str, FoldEvaluation | str] = {}
     for category in categories:
         keys = [k for k in runs if k.startswith(fold_key(category, ""))]
-        reference = runs.get(fold_key(category, "gt_flat"))
-        if reference is None:
-            for key in keys:
+        references = [runs[k] for k in keys if k.startswith(fold_key(category, "gt_flat"))]
+        made: dict[str, tuple[list[FinalState], dict[str, tuple[np.ndarray, bool]]]] = {}
+        for key in keys:
+            reference = _reference(runs[key], references, runs.get(fold_key(category, "gt_flat")))
+            if reference is None:
                 results[key] = (f"no fold targets: give the {category} gt_flat run "
                                 "(or --fold-targets simulate)")
-            continue
-        made = _made(reference)
-        reference_states = final_states(reference)
-        targets = {s.task_id: (s.positions, made.get(s.task_id, False)) for s in reference_states}
-        for key in keys:
+                continue
+            if reference.key not in made:
+                done, states = _made(reference), final_states(reference)
+                made[reference.key] = (states, {s.task_id: (s.positions, done.get(s.task_id, False))
+                                                for s in states})
+            reference_states, targets = made[reference.key]
             states = reference_states if key == reference.key else final_states(runs[key])
             results[key] = _score(key, states, targets)
     return results
+
+
+def _reference(run: RunRecord, references: list[RunRecord], default: RunRecord | None) -> RunRecord | None:
+    """The gt_flat run whose simulator settings are the row's (its rig, say), else ``default``."""
+    same = [r for r in references if r.config.get("sim") == run.config.get("sim")]
+    return same[0] if same else default
 
 
 def fold_results(runs: Mapping[str, RunRecord], categories: list[str], *,

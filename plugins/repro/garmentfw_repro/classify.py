@@ -2,7 +2,8 @@
 
 - ``policy.name == unfold_fold``: a fold row, ``fold_<task.category>_<condition>`` with the
   condition from ``task.flat`` with ``policy.max_unfold_steps == 0`` (flat) or not
-  (pipeline) and ``policy.keypoints`` (unset or ``privileged``: ground truth; else detected).
+  (pipeline) and ``policy.keypoints`` (unset or ``privileged``: ground truth; else detected),
+  with ``_pickers`` on the picker rig (``sim.rig: pickers``).
 - APS-Net (``policy.name == apsnet``) with one primitive: ``pp`` or ``sfling``; with both, the
   ablation its settings make (``keypoint_reward: false`` or a keypoint weight
   ``1 - alpha - beta`` of 0: ``apsnet_no_kpr``; ``iou_reward: false`` or ``beta`` 0:
@@ -24,7 +25,7 @@ from typing import Any
 
 from garmentfw.report.folds import fold_key
 from garmentfw.rewards import CIKRewardConfig
-from garmentfw_repro.rows import CATEGORIES, ROWS
+from garmentfw_repro.rows import CATEGORIES, PICKERS, ROWS
 
 __all__ = ["row_of"]
 
@@ -46,7 +47,10 @@ def _fold_row(config: Mapping[str, Any], category: str) -> str | None:
         condition = "gt_flat" if ground_truth else "detected_flat"
     else:
         condition = "pipeline_gt" if ground_truth else "pipeline"
-    return fold_key(category, condition) if category in CATEGORIES else None
+    if str((config.get("sim") or {}).get("rig", "ur5")) == "pickers":
+        condition += PICKERS
+    key = fold_key(category, condition)
+    return key if category in CATEGORIES and key in ROWS else None
 
 
 def _apsnet_row(policy: Mapping[str, Any], category: str) -> str | None:

@@ -24,8 +24,15 @@ FOLD_CONDITIONS = {
     "detected_flat": "detected keypoints, flat",
     "pipeline": "unfold (APS-Net), then fold with detected keypoints",
     "pipeline_gt": "unfold (APS-Net), then fold with ground-truth keypoints",
+    "gt_flat_pickers": "ground-truth keypoints, flat, picker rig",
+    "detected_flat_pickers": "detected keypoints, flat, picker rig",
+    "pipeline_pickers": "unfold (APS-Net), then fold with detected keypoints, picker rig",
 }
-"""Fold condition -> its description (docs/folding.md); ``pipeline_gt`` is optional."""
+"""Fold condition -> its description (docs/folding.md); ``pipeline_gt`` is optional. The
+``_pickers`` conditions run on the SAPIEN simulator's free pickers (``sim.rig=pickers``), the
+others on its UR5s."""
+PICKERS = "_pickers"
+"""Suffix of the fold conditions on the picker rig."""
 
 _PAPER_FOLD = {"long_sleeve": "12/15", "pants": "14/15", "skirt": "11/15"}
 

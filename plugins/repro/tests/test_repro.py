@@ -43,6 +43,8 @@ DOCS = {  # row -> the recipe and overrides docs/baselines.md, apsnet.md and fol
        for c in ("long_sleeve", "pants", "skirt")},
     **{f"fold_{c}_pipeline": ("unfold_fold", [f"task.category={c}", DETECTED]) for c in ("long_sleeve", "pants", "skirt")},
 }
+DOCS.update({f"{row}_pickers": (recipe, [*overrides, "sim.rig=pickers"])
+             for row, (recipe, overrides) in list(DOCS.items()) if row.startswith("fold_")})
 
 
 def _plain(cfg):

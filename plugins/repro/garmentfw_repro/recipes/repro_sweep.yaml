@@ -19,7 +19,10 @@ hydra:
         apsnet_pants,apsnet_skirt,
         fold_long_sleeve_gt_flat,fold_long_sleeve_detected_flat,fold_long_sleeve_pipeline,
         fold_pants_gt_flat,fold_pants_detected_flat,fold_pants_pipeline,
-        fold_skirt_gt_flat,fold_skirt_detected_flat,fold_skirt_pipeline
+        fold_skirt_gt_flat,fold_skirt_detected_flat,fold_skirt_pipeline,
+        fold_long_sleeve_gt_flat_pickers,fold_long_sleeve_detected_flat_pickers,fold_long_sleeve_pipeline_pickers,
+        fold_pants_gt_flat_pickers,fold_pants_detected_flat_pickers,fold_pants_pipeline_pickers,
+        fold_skirt_gt_flat_pickers,fold_skirt_detected_flat_pickers,fold_skirt_pipeline_pickers
   sweep:
     dir: runs/repro/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}_${hydra.runtime.choices.repro}

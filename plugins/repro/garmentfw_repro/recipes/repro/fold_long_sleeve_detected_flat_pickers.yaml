@@ -1,0 +1,13 @@
+# @package _global_
+# Folding, long sleeve: the flat garment folded with detected keypoints, on the picker rig.
+defaults:
+  - part/unfold_fold
+
+task:
+  category: long_sleeve
+  flat: true
+policy:
+  max_unfold_steps: 0
+  keypoints: {name: deeplab, checkpoint: cpu}
+sim:
+  rig: pickers
