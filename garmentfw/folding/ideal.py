@@ -18,11 +18,14 @@ thickness above the highest cloth that stays beneath their new place (within
 :func:`score_fold` compares a final state with the ideal fold over the garment's symmetries
 (:func:`garmentfw.metrics.particle_symmetries`, so a garment folded face down scores as face
 up) after the best table-plane rigid motion: the mean particle distance, and the IoU of their
-top-down masks (the paper's real-world criterion: IoU above :data:`IOU_SUCCESS`).
+top-down masks (the paper's real-world criterion: IoU above :data:`IOU_SUCCESS`), drawn
+:data:`MASK_SCALE` times finer than the observation camera so that a folded garment a few
+dozen pixels wide is not judged by its pixel edges.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -33,12 +36,14 @@ from garmentfw.garments.raster import rasterize_triangles
 from garmentfw.metrics import iou, particle_symmetries, symmetric_alignment
 from garmentfw.types import CameraModel, PrimitiveAction
 
-__all__ = ["FOOTPRINT_M", "IOU_SUCCESS", "SAME_WAY", "Crease", "FoldScore", "creases", "ideal_fold", "score_fold"]
+__all__ = ["FOOTPRINT_M", "IOU_SUCCESS", "MASK_SCALE", "SAME_WAY", "Crease", "FoldScore", "creases", "ideal_fold", "score_fold"]
 
 FOOTPRINT_M = 0.03
 """Cloth within this horizontal distance of a landing flap particle lies beneath it, metres."""
 SAME_WAY = 0.5
 """Grasps whose moves have a cosine above this fold together about one line."""
+MASK_SCALE = 4
+"""The masks of :func:`score_fold` have this many pixels per observation pixel along each axis."""
 IOU_SUCCESS = 0.8
 """A fold succeeds when its aligned top-down mask has an IoU above this with the ideal fold's
 (the paper's real-world criterion)."""
@@ -156,7 +161,19 @@ def score_fold(positions: np.ndarray, ideal: np.ndarray, flat_positions: np.ndar
     """
     alignment = symmetric_alignment(positions, ideal, particle_symmetries(flat_positions))
     moved = alignment.apply(positions)
+    camera = finer(camera, MASK_SCALE)
     shape = (camera.height, camera.width)
     ours = rasterize_triangles(world_to_pixel(camera, moved), triangles, shape)
     theirs = rasterize_triangles(world_to_pixel(camera, ideal), triangles, shape)
     return FoldScore(distance_m=alignment.distance_m, iou=iou(ours, theirs))
+
+
+def finer(camera: CameraModel, scale: int) -> CameraModel:
+    """The same camera with ``scale`` times the pixels along each axis (pixel centres at integers)."""
+    k = np.array(camera.intrinsics, np.float64)
+    k[0, 0] *= scale
+    k[1, 1] *= scale
+    k[0, 2] = scale * (k[0, 2] + 0.5) - 0.5
+    k[1, 2] = scale * (k[1, 2] + 0.5) - 0.5
+    return dataclasses.replace(camera, width=camera.width * scale, height=camera.height * scale,
+                               intrinsics=k)
