@@ -23,7 +23,7 @@ from tqdm import tqdm
 
 from garmentfw.config import build, component_node
 from garmentfw.errors import ConfigError, GarmentfwError
-from garmentfw.folding.config import DEFAULT_FOLDER
+from garmentfw.folding import DEFAULT_FOLDER
 from garmentfw.folding.evaluation import (
     FoldEvaluation,
     IdealTarget,
