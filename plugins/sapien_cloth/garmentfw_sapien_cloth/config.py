@@ -120,6 +120,10 @@ class SapienClothConfig:
     """Reach of the gripper pads from the contact particle, metres: the pinch holds the
     contact's mesh neighbours within it (at 2 cm spacing: the contact and its four edge
     neighbours, also where the cloth is stretched a little; not the diagonal ones)."""
+    grasp_stack_depth_m: float = field(default=0.0, metadata=non_negative("m"))
+    """A pinch also holds the cloth within ``pad_radius_m`` under the contact down to this
+    depth, metres, whichever sheet it belongs to (fingers that close through a stack of folded
+    layers, as the paper's pickers take the particles near them); 0: the contact's sheet only."""
     reach_map_heights_m: tuple[float, ...] = field(default=(0.03, 0.13, 0.25), metadata=positive("m"))
     """Picker heights at which the per-arm reachability maps sent with every observation must
     hold, metres: a pixel is reachable when it is at every height (grasp, rise, pick-and-place

@@ -74,11 +74,14 @@ def contact_particle(positions: np.ndarray, triangles: np.ndarray, point_xy: np.
     return int(near[np.argmax(pos[near, 2])])
 
 
-def pinch(positions: np.ndarray, graph: MeshGraph, contact: int, *, pad_radius_m: float) -> np.ndarray:
+def pinch(positions: np.ndarray, graph: MeshGraph, contact: int, *, pad_radius_m: float,
+          stack_depth_m: float = 0.0) -> np.ndarray:
     """The particles a pinch at ``contact`` holds, as sorted int32 indices.
 
     The contact and, walking the mesh edges from it, every particle within ``pad_radius_m``
-    (metres, in space) of the contact.
+    (metres, in space) of the contact; with ``stack_depth_m`` > 0 also every particle within
+    ``pad_radius_m`` of it on the table and at most ``stack_depth_m`` below it, whatever sheet
+    it belongs to (fingers that close through a stack of layers).
     """
     pos = np.asarray(positions, dtype=np.float64)
     centre = pos[contact]
@@ -91,4 +94,9 @@ def pinch(positions: np.ndarray, graph: MeshGraph, contact: int, *, pad_radius_m
             if j not in held and np.linalg.norm(pos[j] - centre) <= pad_radius_m:
                 held.add(j)
                 queue.append(j)
+    if stack_depth_m > 0.0:
+        below = centre[2] - pos[:, 2]
+        stack = (np.linalg.norm(pos[:, :2] - centre[:2], axis=1) <= pad_radius_m) & (below >= 0.0) \
+            & (below <= stack_depth_m)
+        held.update(int(i) for i in np.flatnonzero(stack))
     return np.array(sorted(held), dtype=np.int32)

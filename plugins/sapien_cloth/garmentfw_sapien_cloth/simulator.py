@@ -291,7 +291,8 @@ class SapienClothSimulator:
             held = np.zeros(0, np.int32)
             if contact is not None:
                 p[2] = float(positions[contact, 2])
-                held = pinch(positions, self._graph, contact, pad_radius_m=self.config.pad_radius_m)
+                held = pinch(positions, self._graph, contact, pad_radius_m=self.config.pad_radius_m,
+                             stack_depth_m=self.config.grasp_stack_depth_m)
             picks[arm] = (p, held)
         return self._hold(picks)
 

@@ -53,6 +53,19 @@ def test_pinch_on_a_fold_takes_the_top_layer_and_its_neighbours_only():
         assert (rest[sphere, 0] < 0).any()
 
 
+def test_a_pinch_through_the_stack_takes_the_layers_below_too():
+    folded, rest, triangles = _folded_towel()
+    graph = MeshGraph.from_triangles(triangles, len(rest))
+    contact = contact_particle(folded, triangles, np.array([-0.1, 0.0]), search_radius_m=0.025)
+    top = pinch(folded, graph, contact, pad_radius_m=PAD_M)
+    stack = pinch(folded, graph, contact, pad_radius_m=PAD_M, stack_depth_m=0.03)
+    assert set(top.tolist()) < set(stack.tolist())
+    below = np.setdiff1d(stack, top)
+    assert (rest[below, 0] < 0).all()  # the extra ones are the layer below, under the pads
+    assert (np.linalg.norm(folded[below, :2] - folded[contact, :2], axis=1) <= PAD_M + 1e-9).all()
+    assert (folded[below, 2] <= folded[contact, 2]).all()
+
+
 def test_pinch_on_a_garment_takes_one_layer_and_both_at_a_seam():
     mesh = build_mesh(default_spec("long_sleeve"))
     pos = mesh.rest_positions.astype(np.float64)

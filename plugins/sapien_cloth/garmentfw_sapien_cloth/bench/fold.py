@@ -4,7 +4,8 @@ For each category of ``--category`` (default long sleeve, pants, skirt), the gar
 first ``--tasks`` stored test tasks lie flat in their canonical pose on the SAPIEN simulator
 (``--rig``, default the free pickers) and are folded by the heuristic folder with the
 simulator's keypoints, once with the fold step's configured motion (``fold_step`` defaults,
-changed by ``--set FIELD=VALUE``) and once with the straight carry of the peer (lift, carry at
+changed by ``--set FIELD=VALUE``; ``--sim FIELD=VALUE`` changes the simulator for both) and
+once with the straight carry of the peer (lift, carry at
 ``lift_height_m``, lower: ``arc_height_ratio=0`` and the older release, ``place_offset_m``
 0.02 m, no slow approach), in the same process. Each fold is scored against the garment's
 ideal fold (:func:`garmentfw.folding.ideal.ideal_fold`, aligned over its symmetries and mirror):
@@ -45,21 +46,20 @@ def _value(text: str) -> Any:
         return text
 
 
-def _overrides(items: Sequence[str]) -> dict[str, Any]:
-    from garmentfw.primitives.config import FoldStepConfig
-
-    fields = {f.name for f in dataclasses.fields(FoldStepConfig)}
+def _overrides(items: Sequence[str], config: type, flag: str, what: str) -> dict[str, Any]:
+    fields = {f.name for f in dataclasses.fields(config)}
     out = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or key not in fields:
-            raise ConfigError(f"--set {item!r}: give FIELD=VALUE with a fold_step field "
+            raise ConfigError(f"{flag} {item!r}: give FIELD=VALUE with a {what} field "
                               f"({', '.join(sorted(fields))})")
         out[key] = _value(value)
     return out
 
 
-def fold_scores(category: str, tasks: int, rig: str, configs: dict[str, Any]) -> dict[str, dict[str, float]]:
+def fold_scores(category: str, tasks: int, rig: str, configs: dict[str, Any],
+                sim_fields: dict[str, Any] | None = None) -> dict[str, dict[str, float]]:
     """Motion name -> the benchmark's fields over the flat garments of ``tasks`` stored test tasks."""
     from garmentfw.folding import HeuristicFolder, folded_target
     from garmentfw.folding.evaluation import ideal_target
@@ -70,7 +70,7 @@ def fold_scores(category: str, tasks: int, rig: str, configs: dict[str, Any]) ->
     from garmentfw_sapien_cloth.config import SapienClothConfig
     from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 
-    sim = SapienClothSimulator(SapienClothConfig(rig=rig))
+    sim = SapienClothSimulator(SapienClothConfig(rig=rig, **(sim_fields or {})))
     scores: dict[str, list[tuple[float, float, bool]]] = {name: [] for name in configs}
     try:
         for index in tqdm(range(tasks), desc=f"fold {category}", unit="task", disable=None):
@@ -108,18 +108,23 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--rig", default="pickers", help="ur5 or pickers (default pickers)")
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                         help="change a field of the configured motion (repeatable)")
+    parser.add_argument("--sim", action="append", default=[], metavar="FIELD=VALUE",
+                        help="change a field of the simulator for both motions (repeatable)")
     args = parser.parse_args(argv)
     if args.tasks < 1:
         raise ConfigError(f"--tasks {args.tasks}: give at least 1")
-    configured = FoldStepConfig(**_overrides(args.set))
+    from garmentfw_sapien_cloth.config import SapienClothConfig
+
+    configured = FoldStepConfig(**_overrides(args.set, FoldStepConfig, "--set", "fold_step"))
+    sim_fields = _overrides(args.sim, SapienClothConfig, "--sim", "sim")
     configs = {"configured": configured, "straight": dataclasses.replace(configured, **PEER)}
-    result: dict[str, Any] = {"rig": args.rig, "tasks": args.tasks,
+    result: dict[str, Any] = {"rig": args.rig, "tasks": args.tasks, "sim": sim_fields,
                               "configured": {k: v for k, v in dataclasses.asdict(configured).items()
                                              if k in {"arc_height_ratio", "place_offset_m", "approach_m",
                                                       "approach_speed_m_s", "move_speed_m_s"}},
                               "categories": {}}
     for category in args.category or CATEGORIES:
-        result["categories"][category] = fold_scores(category, args.tasks, args.rig, configs)
+        result["categories"][category] = fold_scores(category, args.tasks, args.rig, configs, sim_fields)
     if args.json:
         print(json.dumps(result))
         return 0
