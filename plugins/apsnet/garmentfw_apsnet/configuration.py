@@ -14,7 +14,7 @@ from typing import ClassVar
 
 from garmentfw.errors import ConfigError
 from garmentfw.rewards.config import CIKRewardConfig
-from garmentfw.spatial.transforms import STANDARD, TransformSet
+from garmentfw.spatial import AOM_THRESHOLD_PX, STANDARD, TransformSet
 from garmentfw.validation import between, non_negative
 from garmentfw.valuemaps.config import Target, UNetPreset, ValueMapConfig, check_choice
 
@@ -80,7 +80,7 @@ class APSNetConfig(ValueMapConfig):
     aom: bool = True
     """Snap predicted fling grasps to the shoulder keypoints when both are within
     ``aom_threshold_px`` (the Action Optimized Module)."""
-    aom_threshold_px: float = field(default=5.0, metadata=non_negative("px"))
+    aom_threshold_px: float = field(default=AOM_THRESHOLD_PX, metadata=non_negative("px"))
     """AOM ``delta``, pixels of the observation image (the paper: 5)."""
     keypoint_source: str = "privileged"
     """Where the AOM's shoulders come from: ``privileged`` (the simulator's keypoints) or the
