@@ -34,7 +34,7 @@ from garmentfw.errors import ConfigError
 
 __all__ = ["PEER", "fold_scores", "main"]
 
-PEER = {"arc_height_ratio": 0.0, "place_offset_m": 0.02, "approach_m": 0.0}
+PEER: dict[str, Any] = {"arc_height_ratio": 0.0, "place_offset_m": 0.02, "approach_m": 0.0}
 """The straight carry the configured motion is compared with (``FoldStepConfig`` fields)."""
 CATEGORIES = ("long_sleeve", "pants", "skirt")
 
@@ -67,10 +67,10 @@ def fold_scores(category: str, tasks: int, rig: str, configs: dict[str, Any],
     from garmentfw.primitives import FoldStep
     from garmentfw.tasks import make_task
     from garmentfw.types import TaskSpec
-    from garmentfw_sapien_cloth.config import SapienClothConfig
+    from garmentfw_sapien_cloth.config import RigKind, SapienClothConfig
     from garmentfw_sapien_cloth.simulator import SapienClothSimulator
 
-    sim = SapienClothSimulator(SapienClothConfig(rig=rig, **(sim_fields or {})))
+    sim = SapienClothSimulator(SapienClothConfig(rig=RigKind(rig), **(sim_fields or {})))
     scores: dict[str, list[tuple[float, float, bool]]] = {name: [] for name in configs}
     try:
         for index in tqdm(range(tasks), desc=f"fold {category}", unit="task", disable=None):
