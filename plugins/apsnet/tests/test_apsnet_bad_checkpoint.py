@@ -38,7 +38,7 @@ CASES = [
     (lambda tmp: ["policy=apsnet_no_kpr", "policy.checkpoint=cpu"],
      "was trained with policy.keypoint_reward=True, this run has policy.keypoint_reward=False"),
     (lambda tmp: ["policy=flingbot", f"policy.checkpoint={SHIPPED / 'cpu'}"], "holds a 'apsnet' network"),
-    (lambda tmp: ["policy=apsnet", "policy.transforms=nosuch"], "policy.transforms = 'nosuch' is unknown"),
+    (lambda tmp: ["policy=apsnet", "policy.transforms=nosuch"], "policy.transforms = 'nosuch': unknown transform set 'nosuch'"),
 ]
 
 
