@@ -34,9 +34,9 @@ from tqdm import tqdm
 from garmentfw.config import build, component_node
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.folding.config import DEFAULT_FOLDER
-from garmentfw.folding.ideal import FoldScore, ideal_fold, score_fold
+from garmentfw.folding.ideal import FoldScore, fold_mask, ideal_fold, score_fold
 from garmentfw.folding.target import FOLD_SUCCESS_M, fold_success, folded_target
-from garmentfw.metrics import aligned_particle_distance
+from garmentfw.metrics import aligned_particle_distance, particle_symmetries
 from garmentfw.metrics.stats import Interval, mean_interval, proportion_interval
 from garmentfw.registry import ComponentKind
 from garmentfw.types import CameraModel, GarmentCategory, Observation, PrimitiveAction, TaskSpec
@@ -57,10 +57,15 @@ class IdealTarget:
     """(M, 3) the garment's triangles (its top-down mask)."""
     camera: CameraModel
     """The top-down observation camera."""
+    symmetries: tuple[np.ndarray, ...]
+    """The garment's particle relabellings (:func:`garmentfw.metrics.particle_symmetries`)."""
+    mask: np.ndarray
+    """The ideal fold's top-down mask (:func:`garmentfw.folding.ideal.fold_mask`)."""
 
     def score(self, positions: np.ndarray) -> FoldScore:
         """``positions`` (N, 3) against this ideal fold (:func:`~garmentfw.folding.ideal.score_fold`)."""
-        return score_fold(positions, self.positions, self.flat_positions, self.triangles, self.camera)
+        return score_fold(positions, self.positions, self.flat_positions, self.triangles, self.camera,
+                          symmetries=self.symmetries, ideal_mask=self.mask)
 
 
 def ideal_of_task(observation: Observation, task: TaskSpec, folder: Any) -> IdealTarget:
@@ -97,8 +102,10 @@ def ideal_target(flat: Observation, steps: Sequence[PrimitiveAction], *, thickne
     if flat.state is None or flat.state.triangles is None:
         raise ConfigError("the simulator reports no privileged state with triangles: no ideal fold")
     rest = np.asarray(flat.state.particle_positions, np.float64)
-    return IdealTarget(positions=ideal_fold(rest, steps, thickness_m=thickness_m), flat_positions=rest,
-                       triangles=np.asarray(flat.state.triangles), camera=flat.camera)
+    folded = ideal_fold(rest, steps, thickness_m=thickness_m)
+    triangles = np.asarray(flat.state.triangles)
+    return IdealTarget(positions=folded, flat_positions=rest, triangles=triangles, camera=flat.camera,
+                       symmetries=particle_symmetries(rest), mask=fold_mask(folded, triangles, flat.camera))
 
 
 @dataclass(frozen=True)

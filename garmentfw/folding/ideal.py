@@ -36,7 +36,8 @@ from garmentfw.garments.raster import rasterize_triangles
 from garmentfw.metrics import iou, particle_symmetries, symmetric_alignment
 from garmentfw.types import CameraModel, PrimitiveAction
 
-__all__ = ["FOOTPRINT_M", "IOU_SUCCESS", "MASK_SCALE", "SAME_WAY", "Crease", "FoldScore", "creases", "ideal_fold", "score_fold"]
+__all__ = ["FOOTPRINT_M", "IOU_SUCCESS", "MASK_SCALE", "SAME_WAY", "Crease", "FoldScore", "creases", "finer",
+           "fold_mask", "ideal_fold", "score_fold"]
 
 FOOTPRINT_M = 0.03
 """Cloth within this horizontal distance of a landing flap particle lies beneath it, metres."""
@@ -153,19 +154,28 @@ class FoldScore:
 
 
 def score_fold(positions: np.ndarray, ideal: np.ndarray, flat_positions: np.ndarray,
-               triangles: np.ndarray, camera: CameraModel) -> FoldScore:
+               triangles: np.ndarray, camera: CameraModel, *,
+               symmetries: tuple[np.ndarray, ...] | None = None,
+               ideal_mask: np.ndarray | None = None) -> FoldScore:
     """Score ``positions`` (N, 3) against ``ideal`` (N, 3), metres.
 
     ``flat_positions`` (the canonical flat pose) gives the garment's symmetries, ``triangles``
-    (M, 3) and ``camera`` (the top-down observation camera) the masks.
+    (M, 3) and ``camera`` (the top-down observation camera) the masks. ``symmetries`` and
+    ``ideal_mask`` (:func:`fold_mask` of ``ideal``), when given, are used instead of computing
+    them again (a target scored many times).
     """
-    alignment = symmetric_alignment(positions, ideal, particle_symmetries(flat_positions))
-    moved = alignment.apply(positions)
-    camera = finer(camera, MASK_SCALE)
-    shape = (camera.height, camera.width)
-    ours = rasterize_triangles(world_to_pixel(camera, moved), triangles, shape)
-    theirs = rasterize_triangles(world_to_pixel(camera, ideal), triangles, shape)
+    if symmetries is None:
+        symmetries = particle_symmetries(flat_positions)
+    alignment = symmetric_alignment(positions, ideal, symmetries)
+    ours = fold_mask(alignment.apply(positions), triangles, camera)
+    theirs = fold_mask(ideal, triangles, camera) if ideal_mask is None else ideal_mask
     return FoldScore(distance_m=alignment.distance_m, iou=iou(ours, theirs))
+
+
+def fold_mask(positions: np.ndarray, triangles: np.ndarray, camera: CameraModel) -> np.ndarray:
+    """The top-down mask of ``positions`` (N, 3) metres, :data:`MASK_SCALE` times finer than ``camera``."""
+    fine = finer(camera, MASK_SCALE)
+    return rasterize_triangles(world_to_pixel(fine, positions), triangles, (fine.height, fine.width))
 
 
 def finer(camera: CameraModel, scale: int) -> CameraModel:

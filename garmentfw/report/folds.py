@@ -114,8 +114,8 @@ def _score(key: str, states: list[FinalState], targets: Mapping[str, tuple[np.nd
             raise ConfigError(f"row {key}: task {state.task_id} has {len(state.positions)} particles, "
                               f"its target {len(target)}; use --fold-targets simulate")
         finals.append((state.task_id, state.positions, target, made))
-    ideals = [s.ideal for s in states]
-    return score_folds(key, finals, None if any(i is None for i in ideals) else ideals)  # type: ignore[arg-type]
+    ideals = [s.ideal for s in states if s.ideal is not None]
+    return score_folds(key, finals, ideals if len(ideals) == len(states) else None)
 
 
 def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str, FoldEvaluation | str]:
