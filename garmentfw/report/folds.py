@@ -14,6 +14,7 @@ and the row's folder; nothing simulated). ``targets="simulate"`` computes the ta
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -34,7 +35,7 @@ from garmentfw.folding.evaluation import (
 from garmentfw.registry import ComponentKind
 from garmentfw.report.runs import RunRecord
 
-__all__ = ["FinalState", "final_states", "fold_key", "fold_results"]
+__all__ = ["FinalState", "IdealCache", "final_states", "fold_key", "fold_results"]
 
 
 def fold_key(category: str, condition: str) -> str:
@@ -53,8 +54,16 @@ class FinalState:
     """The task's ideal fold by the run's folder (None: the first observation has no target)."""
 
 
-def final_states(run: RunRecord) -> list[FinalState]:
+IdealCache = dict[tuple[str, str], "IdealTarget | None"]
+"""(task id, the folder's and simulator's configs as JSON) -> that task's ideal fold (shared by a
+report's rows)."""
+
+
+def final_states(run: RunRecord, ideals: IdealCache | None = None) -> list[FinalState]:
     """The final particle positions of every recorded episode of a run, in file order.
+
+    ``ideals`` keeps each task's ideal fold per folder across the calls of one report, so the
+    rows of a category that share a folder compute it once.
 
     Raises:
         ConfigError: The run has no recordings, or an episode has no step with privileged state.
@@ -64,8 +73,10 @@ def final_states(run: RunRecord) -> list[FinalState]:
 
     if not list(episode_files(run.path)):
         raise ConfigError(f"{run.path}: no recorded episodes (a fold row needs recorder=mcap)")
-    folder = build(ComponentKind.FOLDER, component_node((run.config.get("policy") or {}).get("folder"),
-                                                        DEFAULT_FOLDER))
+    node = component_node((run.config.get("policy") or {}).get("folder"), DEFAULT_FOLDER)
+    folder = build(ComponentKind.FOLDER, node)
+    folder_key = json.dumps([node, run.config.get("sim")], sort_keys=True, default=str)
+    ideals = {} if ideals is None else ideals
     states = []
     try:
         for episode in tqdm(iter_episodes(run.path, allow_incomplete=True, frames=False),
@@ -74,8 +85,11 @@ def final_states(run: RunRecord) -> list[FinalState]:
             if after is None or after.state is None:
                 raise ConfigError(f"{run.path}: episode {episode.meta.episode_id} has no recorded "
                                   "privileged state to compare")
-            states.append(FinalState(episode.meta.task.task_id, after.state.particle_positions.copy(),
-                                     _ideal(episode, folder)))
+            task_id = episode.meta.task.task_id
+            if (task_id, folder_key) not in ideals:
+                ideals[task_id, folder_key] = _ideal(episode, folder)
+            states.append(FinalState(task_id, after.state.particle_positions.copy(),
+                                     ideals[task_id, folder_key]))
     except GarmentfwError as error:
         raise ConfigError(f"{run.path}: {error}") from None
     return states
@@ -120,6 +134,7 @@ def _score(key: str, states: list[FinalState], targets: Mapping[str, tuple[np.nd
 
 def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str, FoldEvaluation | str]:
     results: dict[str, FoldEvaluation | str] = {}
+    ideals: IdealCache = {}
     for category in categories:
         keys = [k for k in runs if k.startswith(fold_key(category, ""))]
         references = [runs[k] for k in keys if k.startswith(fold_key(category, "gt_flat"))]
@@ -131,11 +146,11 @@ def _recorded(runs: Mapping[str, RunRecord], categories: list[str]) -> dict[str,
                                 "(or --fold-targets simulate)")
                 continue
             if reference.key not in made:
-                done, states = _made(reference), final_states(reference)
+                done, states = _made(reference), final_states(reference, ideals)
                 made[reference.key] = (states, {s.task_id: (s.positions, done.get(s.task_id, False))
                                                 for s in states})
             reference_states, targets = made[reference.key]
-            states = reference_states if key == reference.key else final_states(runs[key])
+            states = reference_states if key == reference.key else final_states(runs[key], ideals)
             results[key] = _score(key, states, targets)
     return results
 

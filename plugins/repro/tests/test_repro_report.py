@@ -85,6 +85,24 @@ def test_fold_rows_are_scored_against_the_gt_flat_runs_final_states(runs, tmp_pa
     assert folds["fold_pants_pipeline"]["status"] == "not run"
 
 
+def test_the_rows_of_a_category_compute_each_tasks_ideal_fold_once(runs, tmp_path, monkeypatch):
+    from garmentfw.record import iter_episodes
+    from garmentfw.report import folds
+
+    calls, ideal_of_task = [], folds.ideal_of_task
+
+    def counted(observation, task, folder):
+        calls.append(task.task_id)
+        return ideal_of_task(observation, task, folder)
+
+    monkeypatch.setattr(folds, "ideal_of_task", counted)
+    out = tmp_path / "report"
+    assert main(["report", f"fold_long_sleeve_gt_flat={runs['random']}", f"fold_long_sleeve_pipeline={runs['random']}",
+                 f"fold_long_sleeve_pipeline_gt={runs['random']}", "--out", str(out), "--no-strips"]) == 0
+    tasks = [e.meta.task.task_id for e in iter_episodes(runs["random"], frames=False)]
+    assert sorted(calls) == sorted(set(tasks)) and len(calls) >= 1
+
+
 def test_a_run_fills_the_row_its_config_describes():
     def config(policy, category="long_sleeve", **task):
         return {"policy": policy, "task": {"category": category, **task}}
