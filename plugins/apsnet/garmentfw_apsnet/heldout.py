@@ -1,4 +1,4 @@
-"""``python -m garmentfw_apsnet.heldout DATA... [--compare inputs|keypoint]``: held-out value error of variants.
+"""``python -m garmentfw_apsnet.heldout DATA... [--compare inputs|keypoint|target|size]``: held-out value error of variants.
 
 Whether an option helps the heads learn, measured on recorded data instead of on whole
 training runs: the transitions of the recorded runs ``DATA`` (``train.data``'s loader,
@@ -13,7 +13,9 @@ Variants: ``--compare inputs`` (:data:`VARIANTS`): masked RGB-D with and without
 channels, the recorded rewards; ``--compare keypoint`` (:data:`KEYPOINT_VARIANTS`): the steps
 re-scored with the keypoint term matched by name and by the garment's symmetry
 (``CIKRewardConfig.keypoint_symmetry``); ``--compare target`` (:data:`TARGET_VARIANTS`): the
-heads regress each term's change or its value after the action (``APSNetConfig.regress``).
+heads regress each term's change or its value after the action (``APSNetConfig.regress``);
+``--compare size --shares 0.125,0.25,0.5,1`` (:func:`size_errors`): one learner per share of the
+training episodes, on the same held-out episodes (how a head's error falls with more data).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from typing import Any
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from garmentfw.learning import ReplayBuffer, load_offline
 from garmentfw.learning.transitions import Transition, stack_transitions
@@ -34,7 +37,7 @@ from garmentfw_apsnet.configuration import APSNetConfig
 from garmentfw_apsnet.learner import APSNetLearner
 
 __all__ = ["KEYPOINT_VARIANTS", "TARGET_VARIANTS", "VARIANTS", "Variant", "heldout_errors", "input_variants", "main",
-           "split_by_episode"]
+           "size_errors", "split_by_episode"]
 
 Variant = tuple[Sequence[Sequence[Transition]], APSNetConfig]
 """A variant's recorded runs (their transitions, as scored) and the learner's config."""
@@ -83,27 +86,66 @@ def heldout_errors(variants: dict[str, Variant], *, updates: int, batch_size: in
     result: dict[str, Any] = {"variants": {}, "predict_mean": {}}
     for name, (runs, config) in variants.items():
         train, held = split_by_episode(runs, holdout)
-        if not train or not held:
-            raise ValueError(f"{len(train)} training and {len(held)} held-out transitions: "
-                             "record more episodes")
-        buffer = ReplayBuffer(len(train))
-        buffer.extend(train)
-        learner = APSNetLearner(config)
-        mean = learner.targets(stack_transitions(train)).mean(0)
-        held_targets = torch.cat([learner.targets(stack_transitions(held[i:i + 64]))
-                                  for i in range(0, len(held), 64)])
-        result.update(train=len(train), held_out=len(held), encoders=list(learner.encoders))
-        result["predict_mean"][name] = ((held_targets - mean) ** 2).mean(0).tolist()
-        rng = np.random.default_rng(seed)
-        curve = []
-        for update in range(1, updates + 1):
-            learner.update(buffer.sample(batch_size, rng))
-            if update % every == 0 or update == updates:
-                learner.network.eval()
-                curve.append({"updates": update, "mse": _errors(learner, held).tolist()})
-                learner.network.train()
-        result["variants"][name] = curve
+        _check_split(train, held)
+        result.update(train=len(train), held_out=len(held))
+        _fit(result, name, train, held, config, updates=updates, batch_size=batch_size, every=every,
+             seed=seed)
     return result
+
+
+def size_errors(runs: Sequence[Sequence[Transition]], shares: Sequence[float], config: APSNetConfig, *,
+                updates: int, batch_size: int, every: int, holdout: int, seed: int) -> dict[str, Any]:
+    """:func:`heldout_errors` of learners trained on the first ``share`` of the training episodes.
+
+    The held-out episodes are the same for every share; the training episodes are taken in a
+    seeded random order, so each share's episodes hold the smaller shares' (a learning curve in
+    the amount of data: does a head's error fall as it sees more transitions?). Variant names
+    are the training transition counts, e.g. ``"1210 transitions"``.
+    """
+    train, held = split_by_episode(runs, holdout)
+    _check_split(train, held)
+    episodes = list(dict.fromkeys(t.episode_id for t in train))
+    order = [episodes[i] for i in np.random.default_rng(seed).permutation(len(episodes))]
+    result: dict[str, Any] = {"variants": {}, "predict_mean": {}, "held_out": len(held), "train": {}}
+    for share in shares:
+        if not 0 < share <= 1:
+            raise ValueError(f"a share of the training episodes is in (0, 1], not {share}")
+        chosen = set(order[:max(1, round(share * len(order)))])
+        subset = [t for t in train if t.episode_id in chosen]
+        name = f"{len(subset)} transitions"
+        result["train"][name] = len(subset)
+        _fit(result, name, subset, held, config, updates=updates, batch_size=batch_size, every=every,
+             seed=seed)
+    return result
+
+
+def _check_split(train: Sequence[Transition], held: Sequence[Transition]) -> None:
+    if not train or not held:
+        raise ValueError(f"{len(train)} training and {len(held)} held-out transitions: "
+                         "record more episodes")
+
+
+def _fit(result: dict[str, Any], name: str, train: Sequence[Transition], held: Sequence[Transition],
+         config: APSNetConfig, *, updates: int, batch_size: int, every: int, seed: int) -> None:
+    """Train one learner on ``train``; its held-out curve and the mean's error into ``result``."""
+    buffer = ReplayBuffer(len(train))
+    buffer.extend(train)
+    torch.manual_seed(seed)
+    learner = APSNetLearner(config)
+    mean = learner.targets(stack_transitions(train)).mean(0)
+    held_targets = torch.cat([learner.targets(stack_transitions(held[i:i + 64]))
+                              for i in range(0, len(held), 64)])
+    result["encoders"] = list(learner.encoders)
+    result["predict_mean"][name] = ((held_targets - mean) ** 2).mean(0).tolist()
+    rng = np.random.default_rng(seed)
+    curve = []
+    for update in tqdm(range(1, updates + 1), desc=name, unit="update", leave=False, disable=None):
+        learner.update(buffer.sample(batch_size, rng))
+        if update % every == 0 or update == updates:
+            learner.network.eval()
+            curve.append({"updates": update, "mse": _errors(learner, held).tolist()})
+            learner.network.train()
+    result["variants"][name] = curve
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -116,11 +158,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--every", type=int, default=200)
     parser.add_argument("--holdout", type=int, default=5, help="hold out every N-th episode")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--compare", choices=("inputs", "keypoint", "target"), default="inputs",
-                        help="the variants: input channels, or the keypoint term's matching")
+    parser.add_argument("--compare", choices=("inputs", "keypoint", "target", "size"), default="inputs",
+                        help="the variants: input channels, the keypoint term's matching, the regressed "
+                             "target, or the share of the training episodes (--shares)")
+    parser.add_argument("--shares", default="0.125,0.25,0.5,1",
+                        help="--compare size: shares of the training episodes, comma separated")
+    parser.add_argument("--regress", choices=("delta", "after"), default="delta",
+                        help="--compare size: what the heads regress (APSNetConfig.regress)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     transforms = transform_set("apsnet")
+    if args.compare == "size":
+        runs = [load_offline([source], transforms, reward=CIKReward()).transitions for source in args.data]
+        try:
+            shares = [float(v) for v in args.shares.split(",")]
+        except ValueError:
+            parser.error(f"--shares takes numbers separated by commas, not {args.shares!r}")
+        result = size_errors(runs, shares, APSNetConfig(preset="cpu", regress=args.regress),
+                             updates=args.updates, batch_size=args.batch, every=args.every,
+                             holdout=max(2, args.holdout), seed=args.seed)
+        return _print(result, args.json)
     if args.compare == "inputs":
         variants = input_variants([load_offline([source], transforms).transitions
                                    for source in args.data])
@@ -138,11 +195,16 @@ def main(argv: list[str] | None = None) -> int:
             variants[name] = (runs, APSNetConfig(preset="cpu"))
     result = heldout_errors(variants, updates=args.updates, batch_size=args.batch,
                             every=args.every, holdout=max(2, args.holdout), seed=args.seed)
-    if args.json:
+    return _print(result, args.json)
+
+
+def _print(result: dict[str, Any], as_json: bool) -> int:
+    if as_json:
         print(json.dumps(result))
         return 0
     heads = result["encoders"]
-    print(f"{result['train']} training, {result['held_out']} held-out transitions; "
+    train = result["train"] if isinstance(result["train"], int) else "up to " + str(max(result["train"].values()))
+    print(f"{train} training, {result['held_out']} held-out transitions; "
           f"held-out MSE per head ({', '.join(heads)})")
     for name, curve in result["variants"].items():
         mean = result["predict_mean"][name]

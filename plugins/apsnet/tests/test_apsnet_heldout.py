@@ -28,3 +28,21 @@ def test_held_out_errors_of_each_variant_on_recorded_episodes(tmp_path):
         assert all(np.isfinite(p["mse"]).all() and min(p["mse"]) >= 0 for p in curve)
     assert set(result["variants"]) == set(result["predict_mean"]) == {"rgbd", "rgbd+coordinates"}
     assert result["predict_mean"]["rgbd"] == result["predict_mean"]["rgbd+coordinates"]
+
+
+def test_learners_on_growing_shares_of_the_training_episodes_share_the_held_out_set(tmp_path):
+    from garmentfw_apsnet.configuration import APSNetConfig
+    from garmentfw_apsnet.heldout import size_errors
+
+    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=random", "episodes=8",
+                                         "max_steps=2", "num_workers=1", "snapshots=false"]),
+               tmp_path / "random")
+    transitions = load_offline([tmp_path / "random"], transform_set("apsnet")).transitions
+    train, held = split_by_episode([transitions], holdout=4)
+    result = size_errors([transitions], [0.5, 1], APSNetConfig(preset="cpu"), updates=2, batch_size=4,
+                         every=2, holdout=4, seed=0)
+    counts = list(result["train"].values())
+    assert counts == sorted(counts) and counts[-1] == len(train) and 0 < counts[0] < len(train)
+    assert result["held_out"] == len(held)
+    assert set(result["variants"]) == set(result["predict_mean"]) == set(result["train"])
+    assert all(np.isfinite(c[-1]["mse"]).all() for c in result["variants"].values())
