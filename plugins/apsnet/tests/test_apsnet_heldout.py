@@ -11,11 +11,16 @@ from garmentfw.rollout.runner import run_recipe
 from garmentfw.spatial import transform_set
 
 
-def test_held_out_errors_of_each_variant_on_recorded_episodes(tmp_path):
-    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=random", "episodes=4",
-                                         "max_steps=3", "num_workers=1", "snapshots=false"]),
+def _recorded(tmp_path, episodes, max_steps):
+    """The transitions of ``episodes`` random episodes recorded on the fake simulator."""
+    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=random", f"episodes={episodes}",
+                                         f"max_steps={max_steps}", "num_workers=1", "snapshots=false"]),
                tmp_path / "random")
-    transitions = load_offline([tmp_path / "random"], transform_set("apsnet")).transitions
+    return load_offline([tmp_path / "random"], transform_set("apsnet")).transitions
+
+
+def test_held_out_errors_of_each_variant_on_recorded_episodes(tmp_path):
+    transitions = _recorded(tmp_path, 4, 3)
     train, held = split_by_episode([transitions], holdout=4)
     assert held and {t.episode_id for t in held} == {"episode_0003"}  # the 4th of 4 held out
     assert len(train) + len(held) == len(transitions)
@@ -34,10 +39,7 @@ def test_learners_on_growing_shares_of_the_training_episodes_share_the_held_out_
     from garmentfw_apsnet.configuration import APSNetConfig
     from garmentfw_apsnet.heldout import size_errors
 
-    run_recipe(compose_recipe("config", ["sim=fake", "task=fake", "policy=random", "episodes=8",
-                                         "max_steps=2", "num_workers=1", "snapshots=false"]),
-               tmp_path / "random")
-    transitions = load_offline([tmp_path / "random"], transform_set("apsnet")).transitions
+    transitions = _recorded(tmp_path, 8, 2)
     train, held = split_by_episode([transitions], holdout=4)
     result = size_errors([transitions], [0.5, 1], APSNetConfig(preset="cpu"), updates=2, batch_size=4,
                          every=2, holdout=4, seed=0)
