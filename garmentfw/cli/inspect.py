@@ -23,6 +23,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("file", nargs="?", type=Path, help="episode .mcap file or run directory")
     parser.add_argument("--recover", nargs=2, type=Path, metavar=("IN", "OUT"),
                         help="write the complete chunks of IN to OUT")
+    parser.add_argument("--heads", action="store_true",
+                        help="for a training run directory: each head on all of its held-out "
+                             "transitions (latest checkpoint), with bootstrap intervals")
     parser.add_argument("--strip", type=Path, metavar="PNG",
                         help="also render a frame strip of FILE (images before each step)")
     parser.add_argument("--strip-steps", type=int, default=6, metavar="N",
@@ -46,6 +49,14 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     if args.file is None:
         raise RecordingError("inspect needs FILE, or --recover IN OUT")
+    if args.heads:
+        from garmentfw.learning.headcheck import head_table, run_head_checks
+
+        path, steps, checks = run_head_checks(args.file)
+        print(f"{path} ({steps} env steps): each head on every held-out transition against the "
+              "training mean (ratio below 1: better than the mean; 95 % bootstrap intervals)")
+        print(head_table(checks))
+        return 0
     if args.file.is_dir():
         from garmentfw.rollout.runstate import describe_run
 

@@ -40,7 +40,7 @@ from garmentfw.learning.transitions import TERM_PREFIX
 from garmentfw.types import ByValue
 
 __all__ = ["HOLDOUT_PREFIX", "MIN_CALIBRATION", "UNLEARNED_RATIO", "VALUE", "Calibration", "HeadCheck",
-           "check_heads", "factors_by_rule", "head_scales", "is_held_out", "log_row", "rule_factors",
+           "check_heads", "factors_by_rule", "head_scales", "head_values", "is_held_out", "log_row", "rule_factors",
            "saved_factors", "unlearned_heads", "warning_text"]
 
 
@@ -124,6 +124,25 @@ def check_heads(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuf
     """
     if not len(holdout) or not len(train):
         return ()
+    means, predicted, targets = head_values(learner, holdout, train, size)
+    count = len(next(iter(targets.values()))) if targets else 0
+    checks = []
+    for head, guess in predicted.items():
+        truth = targets[head]
+        slope, error = _slope(guess, truth)
+        checks.append(HeadCheck(head=head, mse=float(np.mean((guess - truth) ** 2)),
+                                mean_mse=float(np.mean((means[head] - truth) ** 2)), count=count,
+                                slope=slope, slope_se=error))
+    return tuple(checks)
+
+
+def head_values(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuffer, size: int
+                ) -> tuple[dict[str, float], dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """(training mean, predictions, targets) of each head on the newest ``size`` held-out transitions.
+
+    The mean is that of the head's targets over ``train``; predictions and targets are (n,)
+    arrays in the held-out buffer's order (the reward terms' units).
+    """
     terms = [name for name in (train.schema.columns() if train.schema else {})
              if name.startswith(TERM_PREFIX)]
     means = {head: float(np.mean(values))
@@ -138,14 +157,8 @@ def check_heads(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuf
             predicted.setdefault(head, []).append(np.asarray(values, np.float64))
         for head, values in learner.head_targets(part).items():
             targets.setdefault(head, []).append(np.asarray(values, np.float64))
-    checks = []
-    for head, parts in predicted.items():
-        guess, truth = np.concatenate(parts), np.concatenate(targets[head])
-        slope, error = _slope(guess, truth)
-        checks.append(HeadCheck(head=head, mse=float(np.mean((guess - truth) ** 2)),
-                                mean_mse=float(np.mean((means[head] - truth) ** 2)), count=count,
-                                slope=slope, slope_se=error))
-    return tuple(checks)
+    return (means, {h: np.concatenate(v) for h, v in predicted.items()},
+            {h: np.concatenate(v) for h, v in targets.items()})
 
 
 def _slope(guess: np.ndarray, truth: np.ndarray) -> tuple[float, float]:

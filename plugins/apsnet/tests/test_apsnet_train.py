@@ -53,6 +53,22 @@ def test_a_short_run_learns_and_writes_its_checkpoints(tmp_path):
     assert latest.holdout is not None and len(latest.holdout) == held
     assert json.loads((tmp_path / "run" / "run.json").read_text())["status"] == "finished"
     assert list((tmp_path / "run" / "tensorboard").glob("events.out.tfevents.*"))
+    _check_heads_of_the_saved_run(tmp_path / "run", held)
+
+
+def _check_heads_of_the_saved_run(run, held):
+    """``garmentfw inspect RUN --heads``: every held-out transition of the latest checkpoint."""
+    from garmentfw.cli.main import main
+    from garmentfw.learning.headcheck import run_head_checks
+
+    path, steps, checks = run_head_checks(run, resamples=200)
+    assert path == run / "checkpoints" / "latest" and steps >= 96
+    assert [c.check.head for c in checks] == ["coverage", "iou", "keypoint", "value"]
+    for c in checks:
+        assert c.check.count == held and c.check.ratio == pytest.approx(c.check.mse / c.check.mean_mse)
+        assert 0.0 <= c.ratio_low <= c.ratio_high and c.level == 0.95
+    assert main(["inspect", str(run), "--heads"]) == 0
+    assert main(["inspect", str(run / "checkpoints" / "final"), "--heads"]) == 2  # no buffers there
 
 
 def test_a_resumed_run_continues_exactly(tmp_path):
