@@ -13,14 +13,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from garmentfw.config import build
 from garmentfw.config.checks import latest_checkpoint
 from garmentfw.errors import ConfigError
 from garmentfw.learning.heldout import HeadCheck, check_heads, head_values
 from garmentfw.learning.learner import CheckedLearner, LearnerState
 from garmentfw.learning.train import PUSHED
+from garmentfw.metrics.stats import Interval, ratio_interval
 from garmentfw.registry import ComponentKind
 
 __all__ = ["RunHeadCheck", "head_table", "run_head_checks"]
@@ -32,12 +31,9 @@ class RunHeadCheck:
 
     check: HeadCheck
     """MSE, the mean's MSE, count and slope (:class:`~garmentfw.learning.heldout.HeadCheck`)."""
-    ratio_low: float
-    """Lower end of the ratio's bootstrap interval (dimensionless)."""
-    ratio_high: float
-    """Upper end of the ratio's bootstrap interval."""
-    level: float
-    """The interval's confidence level."""
+    ratio: Interval | None
+    """The MSE ratio to the mean's with its bootstrap interval (dimensionless); None for a
+    constant target."""
 
 
 def run_head_checks(source: str | Path, *, resamples: int = 1000, level: float = 0.95,
@@ -75,18 +71,12 @@ def run_head_checks(source: str | Path, *, resamples: int = 1000, level: float =
     size = len(saved.holdout)
     checks = check_heads(learner, saved.holdout, saved.buffer, size)
     means, predicted, targets = head_values(learner, saved.holdout, saved.buffer, size)
-    rng = np.random.default_rng(seed)
-    draws = rng.integers(0, size, (resamples, size))
-    tail = (1.0 - level) / 2.0
     results = []
     for check in checks:
-        error = (predicted[check.head] - targets[check.head]) ** 2
-        baseline = (means[check.head] - targets[check.head]) ** 2
-        denominator = baseline[draws].mean(1)
-        ratios = error[draws].mean(1) / np.where(denominator > 0, denominator, np.nan)
-        low, high = (np.nanquantile(ratios, [tail, 1.0 - tail]) if np.isfinite(ratios).any()
-                     else (float("nan"), float("nan")))
-        results.append(RunHeadCheck(check, float(low), float(high), level))
+        truth = targets[check.head]
+        results.append(RunHeadCheck(check, None if check.constant else ratio_interval(
+            (predicted[check.head] - truth) ** 2, (means[check.head] - truth) ** 2,
+            seed=seed, level=level, resamples=resamples)))
     progress = dict(saved.config.get("progress") or {})
     return path, int(progress.get("env_steps", saved.step)), tuple(results)
 
@@ -96,8 +86,8 @@ def head_table(checks: tuple[RunHeadCheck, ...]) -> str:
     lines = ["| head | held out | MSE | the mean's MSE | ratio [interval] | slope |",
              "|---|---|---|---|---|---|"]
     for c in checks:
-        ratio = (f"{c.check.ratio:.2f} [{c.ratio_low:.2f}, {c.ratio_high:.2f}]"
-                 if not c.check.constant else "- (constant target)")
+        ratio = (f"{c.ratio.mean:.2f} [{c.ratio.low:.2f}, {c.ratio.high:.2f}]"
+                 if c.ratio is not None else "- (constant target)")
         lines.append(f"| {c.check.head} | {c.check.count} | {c.check.mse:.5f} | {c.check.mean_mse:.5f} "
                      f"| {ratio} | {c.check.slope:.2f} |")
     return "\n".join(lines)

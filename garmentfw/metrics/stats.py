@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["Interval", "mean_interval", "proportion_interval"]
+__all__ = ["Interval", "mean_interval", "proportion_interval", "ratio_interval"]
 
 
 @dataclass(frozen=True)
@@ -48,6 +48,33 @@ def mean_interval(values: Sequence[float], *, seed: int = 0, level: float = 0.95
     tail = 0.5 * (1.0 - level)
     low, high = np.quantile(means, [tail, 1.0 - tail])
     return Interval(mean, std, float(low), float(high), int(v.size), level)
+
+
+def ratio_interval(numerator: Sequence[float], denominator: Sequence[float], *, seed: int = 0,
+                   level: float = 0.95, resamples: int = 10_000) -> Interval:
+    """``mean(numerator) / mean(denominator)`` of paired values, with its percentile-bootstrap interval.
+
+    The pairs are resampled together (e.g. a predictor's squared errors over a baseline's on
+    the same samples); ``std`` is the deviation of the resampled ratios. Resamples whose
+    denominator is 0 are left out; NaN bounds when every one is.
+
+    Raises:
+        ValueError: The sequences are empty or differ in length, or the denominator's mean is 0.
+
+    """
+    a, b = np.asarray(numerator, np.float64), np.asarray(denominator, np.float64)
+    if a.size == 0 or a.shape != b.shape:
+        raise ValueError(f"ratio_interval needs paired values, not {a.size} and {b.size}")
+    if b.mean() == 0.0:
+        raise ValueError("ratio_interval: the denominator's mean is 0")
+    draws = np.random.default_rng(seed).integers(0, a.size, size=(resamples, a.size))
+    below = b[draws].mean(axis=1)
+    ratios = (a[draws].mean(axis=1) / np.where(below != 0.0, below, np.nan))
+    ratios = ratios[np.isfinite(ratios)]
+    tail = 0.5 * (1.0 - level)
+    low, high = np.quantile(ratios, [tail, 1.0 - tail]) if ratios.size else (np.nan, np.nan)
+    std = float(ratios.std()) if ratios.size else float("nan")
+    return Interval(float(a.mean() / b.mean()), std, float(low), float(high), int(a.size), level)
 
 
 def proportion_interval(successes: int, n: int, *, level: float = 0.95) -> Interval:

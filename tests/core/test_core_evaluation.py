@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from garmentfw.cli.main import main
-from garmentfw.metrics.stats import mean_interval
+from garmentfw.metrics.stats import mean_interval, ratio_interval
 from garmentfw.rollout.episode import EpisodeResult, Success
 from garmentfw.rollout.summary import summarize
 from garmentfw.types import Direction, EpisodeMeta, GarmentCategory, GarmentSpec, TaskSpec
@@ -69,6 +69,19 @@ def test_bootstrap_interval_is_seeded_and_about_the_normal_width():
     half = 0.5 * (a.high - a.low)
     assert 0.8 < half / (1.96 * values.std() / np.sqrt(50)) < 1.2
     assert mean_interval([0.7]).low == 0.7 == mean_interval([0.7]).high
+
+
+def test_a_ratio_of_paired_means_has_a_seeded_interval_about_it_and_bad_pairs_are_refused():
+    rng = np.random.default_rng(4)
+    baseline = rng.exponential(1.0, 400)
+    errors = 0.5 * baseline * rng.uniform(0.5, 1.5, 400)  # about half the baseline, paired
+    a, b = ratio_interval(errors, baseline, seed=2), ratio_interval(errors, baseline, seed=2)
+    assert a == b and a.mean == pytest.approx(errors.mean() / baseline.mean())
+    assert a.low < a.mean < a.high and 0.4 < a.low and a.high < 0.6 and a.n == 400
+    with pytest.raises(ValueError, match="paired"):
+        ratio_interval([1.0, 2.0], [1.0])
+    with pytest.raises(ValueError, match="denominator"):
+        ratio_interval([1.0], [0.0])
 
 
 def test_curves_carry_an_early_finish_forward_and_record_the_09_step():

@@ -66,7 +66,8 @@ def _check_heads_of_the_saved_run(run, held):
     assert [c.check.head for c in checks] == ["coverage", "iou", "keypoint", "value"]
     for c in checks:
         assert c.check.count == held and c.check.ratio == pytest.approx(c.check.mse / c.check.mean_mse)
-        assert 0.0 <= c.ratio_low <= c.ratio_high and c.level == 0.95
+        assert c.ratio.mean == pytest.approx(c.check.ratio) and c.ratio.n == held
+        assert 0.0 <= c.ratio.low <= c.ratio.high and c.ratio.level == 0.95
     assert main(["inspect", str(run), "--heads"]) == 0
     assert main(["inspect", str(run / "checkpoints" / "final"), "--heads"]) == 2  # no buffers there
 
