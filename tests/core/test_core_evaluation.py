@@ -77,7 +77,7 @@ def test_a_ratio_of_paired_means_has_a_seeded_interval_about_it_and_bad_pairs_ar
     errors = 0.5 * baseline * rng.uniform(0.5, 1.5, 400)  # about half the baseline, paired
     a, b = ratio_interval(errors, baseline, seed=2), ratio_interval(errors, baseline, seed=2)
     assert a == b and a.mean == pytest.approx(errors.mean() / baseline.mean())
-    assert a.low < a.mean < a.high and 0.4 < a.low and a.high < 0.6 and a.n == 400
+    assert a.low < a.mean < a.high and a.low > 0.4 and a.high < 0.6 and a.n == 400
     with pytest.raises(ValueError, match="paired"):
         ratio_interval([1.0, 2.0], [1.0])
     with pytest.raises(ValueError, match="denominator"):
