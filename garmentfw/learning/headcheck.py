@@ -16,7 +16,7 @@ from pathlib import Path
 from garmentfw.config import build
 from garmentfw.config.checks import latest_checkpoint
 from garmentfw.errors import ConfigError
-from garmentfw.learning.heldout import HeadCheck, check_heads, head_values
+from garmentfw.learning.heldout import HeadCheck, checks_of_values, head_values
 from garmentfw.learning.learner import CheckedLearner, LearnerState
 from garmentfw.learning.train import PUSHED
 from garmentfw.metrics.stats import Interval, ratio_interval
@@ -68,9 +68,8 @@ def run_head_checks(source: str | Path, *, resamples: int = 1000, level: float =
     learner.load_state(LearnerState(
         weights={k: v for k, v in saved.learner.weights.items() if not k.startswith(PUSHED)},
         optimizer=saved.learner.optimizer))
-    size = len(saved.holdout)
-    checks = check_heads(learner, saved.holdout, saved.buffer, size)
-    means, predicted, targets = head_values(learner, saved.holdout, saved.buffer, size)
+    means, predicted, targets = head_values(learner, saved.holdout, saved.buffer, len(saved.holdout))
+    checks = checks_of_values(means, predicted, targets)
     results = []
     for check in checks:
         truth = targets[check.head]

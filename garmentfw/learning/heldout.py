@@ -40,7 +40,7 @@ from garmentfw.learning.transitions import TERM_PREFIX
 from garmentfw.types import ByValue
 
 __all__ = ["HOLDOUT_PREFIX", "MIN_CALIBRATION", "UNLEARNED_RATIO", "VALUE", "Calibration", "HeadCheck",
-           "check_heads", "factors_by_rule", "head_scales", "head_values", "is_held_out", "log_row", "rule_factors",
+           "check_heads", "checks_of_values", "factors_by_rule", "head_scales", "head_values", "is_held_out", "log_row", "rule_factors",
            "saved_factors", "unlearned_heads", "warning_text"]
 
 
@@ -124,7 +124,12 @@ def check_heads(learner: CheckedLearner, holdout: ReplayBuffer, train: ReplayBuf
     """
     if not len(holdout) or not len(train):
         return ()
-    means, predicted, targets = head_values(learner, holdout, train, size)
+    return checks_of_values(*head_values(learner, holdout, train, size))
+
+
+def checks_of_values(means: Mapping[str, float], predicted: Mapping[str, np.ndarray],
+                     targets: Mapping[str, np.ndarray]) -> tuple[HeadCheck, ...]:
+    """Each head's :class:`HeadCheck` from :func:`head_values`' (means, predictions, targets)."""
     count = len(next(iter(targets.values()))) if targets else 0
     checks = []
     for head, guess in predicted.items():
