@@ -245,9 +245,8 @@ class _Run:
         self.resolved, self.run_dir, self.settings, self.seed = resolved, run_dir, settings, seed
         self.workers, self.address, self.stop = workers, address, stop
         self.policy_node = dict(resolved["policy"])
-        threads = learner_threads(settings.learner_threads, workers, address)
-        if threads:
-            torch.set_num_threads(threads)
+        # the offline updates run before any worker starts: every core is the learner's then
+        torch.set_num_threads(settings.learner_threads or os.cpu_count() or 1)
         self.learner = _learner(settings, self.policy_node)
         self.sampler: TaskSampler = build(ComponentKind.TASK_SAMPLER, resolved["task"])
         self.buffer_dir = run_dir / "buffer" if settings.buffer_on_disk else None
@@ -362,10 +361,15 @@ class _Run:
 
     def run(self) -> dict[str, Any]:
         """Offline updates, then the rollouts; checkpoints; returns the final counters."""
+        import torch
+
         offline = self.offline()
         rollouts: LocalRollouts | RayRollouts | None = None
         log = _Log(self.run_dir, self.settings.tensorboard)
         try:
+            threads = learner_threads(self.settings.learner_threads, self.workers, self.address)
+            if threads:
+                torch.set_num_threads(threads)
             if self.stop.signal is None and self.progress.env_steps < self.settings.env_steps:
                 config = {**self.resolved, "policy": {**self.policy_node, "explore": True}}
                 rollouts = (RayRollouts(config, self.run_dir, self.settings.record_share,
