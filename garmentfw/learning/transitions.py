@@ -1,7 +1,8 @@
 """Training transitions: what a learner keeps of one episode step, and their columnar form.
 
 A :class:`Transition` holds the ``before`` observation's images once (never the transformed
-images a spatial-action-map policy computes from them: a learner recomputes those), the action
+images a spatial-action-map policy computes from them: a learner recomputes those), the goal
+pose's mask as the same camera sees it where the simulator knows it, the action
 as the policy chose it on its transform set (primitive, transform index, transformed pixel),
 every numeric raw reward term, the weighted reward and the episode flags.
 
@@ -110,6 +111,10 @@ class Transition:
     the depth into heights above the table (:class:`garmentfw.types.CameraModel`)."""
     world_from_camera: np.ndarray = field(default_factory=lambda: np.eye(4))
     """(4, 4) pose of the ``before`` camera in the world, metres."""
+    target_mask: np.ndarray | None = None
+    """(H, W) bool mask of the garment's goal pose in the ``before`` image
+    (:attr:`garmentfw.types.GarmentTarget.mask`); None where unknown (a LeRobot dataset, a
+    real robot without a goal)."""
 
     def __post_init__(self) -> None:
         rgb = np.ascontiguousarray(self.rgb, dtype=np.uint8)
@@ -125,6 +130,11 @@ class Transition:
         for name, value in (("rgb", rgb), ("depth", depth), ("mask", mask),
                             ("intrinsics", intrinsics), ("world_from_camera", pose)):
             object.__setattr__(self, name, value)
+        if self.target_mask is not None:
+            target = np.ascontiguousarray(self.target_mask, dtype=bool)
+            if target.shape != mask.shape:
+                raise ValueError(f"target_mask {target.shape} must match the mask {mask.shape}")
+            object.__setattr__(self, "target_mask", target)
         object.__setattr__(self, "kind", PrimitiveKind(self.kind))
         object.__setattr__(self, "step_index", int(self.step_index))
         object.__setattr__(self, "transform_index", int(self.transform_index))
@@ -153,6 +163,7 @@ class Transition:
             terminated=bool(step.terminated), truncated=bool(step.truncated),
             reachable=bool(step.reachable), intrinsics=before.camera.intrinsics,
             world_from_camera=before.camera.world_from_camera,
+            target_mask=None if before.target is None else before.target.mask,
         )
 
     @property
@@ -169,11 +180,14 @@ class TransitionSchema:
     """(H, W) of the images, pixels."""
     term_names: tuple[str, ...]
     """Names of the reward terms, sorted."""
+    target: bool = False
+    """Hold each transition's goal mask (column ``target_mask``); then every row needs one."""
 
     @classmethod
     def of(cls, transition: Transition) -> TransitionSchema:
-        """The schema a transition fits."""
-        return cls(transition.image_shape, tuple(transition.reward_terms))
+        """The schema a transition fits (with a goal-mask column when it has a goal mask)."""
+        return cls(transition.image_shape, tuple(transition.reward_terms),
+                   target=transition.target_mask is not None)
 
     def columns(self) -> dict[str, tuple[tuple[int, ...], np.dtype]]:
         """Column name -> (shape of one row, dtype)."""
@@ -194,6 +208,8 @@ class TransitionSchema:
             "intrinsics": ((3, 3), np.dtype(np.float64)),
             "world_from_camera": ((4, 4), np.dtype(np.float64)),
         }
+        if self.target:
+            columns["target_mask"] = ((h, w), np.dtype(np.bool_))
         columns.update({TERM_PREFIX + name: ((), np.dtype(np.float32)) for name in self.term_names})
         return columns
 
@@ -201,7 +217,8 @@ class TransitionSchema:
         """A transition's value for each column.
 
         Raises:
-            ValueError: The transition has another image size or other reward terms.
+            ValueError: The transition has another image size or other reward terms, or no
+                goal mask where the schema holds them.
 
         """
         if transition.image_shape != self.image_shape:
@@ -219,6 +236,12 @@ class TransitionSchema:
             "step_index": transition.step_index, "intrinsics": transition.intrinsics,
             "world_from_camera": transition.world_from_camera,
         }
+        if self.target:
+            if transition.target_mask is None:
+                raise ValueError(f"transition {transition.episode_id!r} step {transition.step_index} "
+                                 "has no goal mask, the buffer holds one per transition (do not mix "
+                                 "LeRobot data with simulator episodes in one buffer)")
+            row["target_mask"] = transition.target_mask
         row.update({TERM_PREFIX + k: v for k, v in transition.reward_terms.items()})
         return row
 
@@ -229,13 +252,15 @@ class TransitionSchema:
 
     def to_json(self) -> dict[str, Any]:
         """JSON form."""
-        return {"image_shape": list(self.image_shape), "term_names": list(self.term_names)}
+        return {"image_shape": list(self.image_shape), "term_names": list(self.term_names),
+                "target": self.target}
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> TransitionSchema:
         """Inverse of :meth:`to_json`."""
         h, w = (int(v) for v in data["image_shape"])
-        return cls((h, w), tuple(str(n) for n in data["term_names"]))
+        return cls((h, w), tuple(str(n) for n in data["term_names"]),
+                   target=bool(data.get("target", False)))
 
 
 def stack_transitions(transitions: Iterable[Transition], *,

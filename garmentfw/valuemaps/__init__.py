@@ -30,6 +30,7 @@ if TYPE_CHECKING:  # the exports, for type checkers (at run time they load on fi
     from garmentfw.valuemaps.config import ValueMapConfig as ValueMapConfig
     from garmentfw.valuemaps.fitter import ValueMapFitter as ValueMapFitter
     from garmentfw.valuemaps.inputs import HEIGHT_SCALE_M as HEIGHT_SCALE_M
+    from garmentfw.valuemaps.inputs import MissingTargetError as MissingTargetError
     from garmentfw.valuemaps.inputs import ValueMapInputs as ValueMapInputs
     from garmentfw.valuemaps.inputs import height_above_table as height_above_table
     from garmentfw.valuemaps.network import FactorizedUNet as FactorizedUNet
@@ -50,6 +51,7 @@ _EXPORTS = {
     "on_device": "garmentfw.valuemaps.network",
     "seeded": "garmentfw.valuemaps.network",
     "HEIGHT_SCALE_M": "garmentfw.valuemaps.inputs",
+    "MissingTargetError": "garmentfw.valuemaps.inputs",
     "ValueMapInputs": "garmentfw.valuemaps.inputs",
     "height_above_table": "garmentfw.valuemaps.inputs",
     "ValueMapPolicy": "garmentfw.valuemaps.policy",

@@ -2,7 +2,11 @@
 
 The input of one observation is its RGB (0-1) and, optionally, its height above the table (in
 units of :data:`HEIGHT_SCALE_M`), both multiplied by the garment mask (the garment segmented,
-the background zero), optionally with two coordinate channels appended after the transform.
+the background zero), optionally the goal pose's mask (1 inside), all warped together, and
+optionally two coordinate channels appended after the transform. Without the goal channel the
+input under a transform of rotation -a of a garment turned by a equals the unturned garment's
+under the identity, so nothing that depends on the garment's pose in the world (its IoU with
+the goal, its keypoints' distance to the goal's) can be read from it.
 The height comes from the depth image through the camera model, so a tilted camera gives the
 same input as a top-down one. A decision warps the image by all K transforms in one
 ``grid_sample`` call; training warps each sampled image by its own transform only.
@@ -16,14 +20,19 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
+from garmentfw.errors import GarmentfwError
 from garmentfw.learning import Batch
 from garmentfw.spatial import TransformSet, transform_images_torch
 from garmentfw.types import Observation
 
-__all__ = ["HEIGHT_SCALE_M", "ValueMapInputs", "height_above_table"]
+__all__ = ["HEIGHT_SCALE_M", "MissingTargetError", "ValueMapInputs", "height_above_table"]
 
 HEIGHT_SCALE_M = 0.1
 """Height above the table that maps to 1.0 in the height channel, metres."""
+
+
+class MissingTargetError(GarmentfwError, ValueError):
+    """A goal-channel input was asked for an observation or transitions without a goal mask."""
 
 
 def height_above_table(intrinsics: np.ndarray, world_from_camera: np.ndarray,
@@ -67,14 +76,17 @@ class ValueMapInputs:
         transforms: The policy's transform set.
         height: Include the masked height above the table (RGB-D); False: RGB only.
         coordinate_channels: Append normalised (row, col) in [-1, 1] (CoordConv).
+        target_channel: Add the goal pose's mask (:attr:`garmentfw.types.Observation.target`,
+            :attr:`garmentfw.learning.Transition.target_mask`) as a channel warped with the image.
 
     """
 
     def __init__(self, transforms: TransformSet, *, height: bool = True,
-                 coordinate_channels: bool = False) -> None:
+                 coordinate_channels: bool = False, target_channel: bool = False) -> None:
         self.transforms = transforms
         self.height = height
         self.coordinate_channels = coordinate_channels
+        self.target_channel = target_channel
         rows_px, cols_px = transforms.image_size
         rows = np.linspace(-1.0, 1.0, rows_px, dtype=np.float32)[:, None].repeat(cols_px, 1)
         cols = np.linspace(-1.0, 1.0, cols_px, dtype=np.float32)[None, :].repeat(rows_px, 0)
@@ -83,8 +95,8 @@ class ValueMapInputs:
 
     @property
     def image_channels(self) -> int:
-        """Channels before the transform: 3 (RGB) + 1 with the height."""
-        return 4 if self.height else 3
+        """Channels before the transform: 3 (RGB), + 1 with the height, + 1 with the goal."""
+        return 3 + int(self.height) + int(self.target_channel)
 
     @property
     def channels(self) -> int:
@@ -98,30 +110,59 @@ class ValueMapInputs:
         return np.stack([2 * grid[..., 1] / (width - 1) - 1, 2 * grid[..., 0] / (height - 1) - 1],
                         -1).astype(np.float32)
 
-    def images(self, rgb: np.ndarray, height_m: np.ndarray | None, mask: np.ndarray) -> np.ndarray:
-        """(C, H, W) float32: masked RGB in [0, 1] (and masked height / :data:`HEIGHT_SCALE_M`)."""
+    def images(self, rgb: np.ndarray, height_m: np.ndarray | None, mask: np.ndarray,
+               target_mask: np.ndarray | None = None) -> np.ndarray:
+        """(C, H, W) float32: masked RGB in [0, 1], masked height / :data:`HEIGHT_SCALE_M`, goal.
+
+        The height channel is there when ``height`` is set and ``height_m`` given; the goal
+        channel (1 inside the goal mask) when ``target_channel`` is set.
+
+        Raises:
+            MissingTargetError: ``target_channel`` is set and ``target_mask`` is None.
+
+        """
         keep = np.asarray(mask, bool)
-        colour = np.asarray(rgb, np.float32).transpose(2, 0, 1) / 255.0 * keep
-        if not self.height or height_m is None:
-            return colour.astype(np.float32)
-        height = np.clip(np.asarray(height_m, np.float32), 0.0, None) / HEIGHT_SCALE_M
-        return np.concatenate([colour, (height * keep)[None]]).astype(np.float32)
+        channels = [np.asarray(rgb, np.float32).transpose(2, 0, 1) / 255.0 * keep]
+        if self.height and height_m is not None:
+            height = np.clip(np.asarray(height_m, np.float32), 0.0, None) / HEIGHT_SCALE_M
+            channels.append((height * keep)[None])
+        if self.target_channel:
+            if target_mask is None:
+                raise MissingTargetError(
+                    "this policy's input has a goal channel (target_channel) but the observation "
+                    "has no goal mask: use a simulator that sets Observation.target, or a policy "
+                    "trained without target_channel")
+            channels.append(np.asarray(target_mask, np.float32)[None])
+        return np.concatenate(channels).astype(np.float32)
 
     def observation_images(self, observation: Observation) -> np.ndarray:
         """(C, H, W) input of one observation (before the transforms)."""
         camera = observation.camera
         height = (height_above_table(camera.intrinsics, camera.world_from_camera, observation.depth)
                   if self.height else None)
-        return self.images(observation.rgb, height, observation.mask)
+        target = None if observation.target is None else observation.target.mask
+        return self.images(observation.rgb, height, observation.mask, target)
 
     def batch_images(self, batch: Batch) -> np.ndarray:
-        """(B, C, H, W) input (before the transform) of a batch of stored transitions."""
+        """(B, C, H, W) input (before the transform) of a batch of stored transitions.
+
+        Raises:
+            MissingTargetError: ``target_channel`` is set and the batch has no ``target_mask``
+                column (transitions without a goal, e.g. from a LeRobot dataset).
+
+        """
+        if self.target_channel and "target_mask" not in batch:
+            raise MissingTargetError(
+                "this learner's input has a goal channel (target_channel) but its transitions "
+                "have no goal mask (a LeRobot dataset holds none): train it on simulator "
+                "episodes or MCAP recordings, or without target_channel")
+        targets = batch.get("target_mask")
         out = []
-        for rgb, depth, mask, intrinsics, pose in zip(
+        for i, (rgb, depth, mask, intrinsics, pose) in enumerate(zip(
                 batch["rgb"], batch["depth"], batch["mask"], batch["intrinsics"],
-                batch["world_from_camera"], strict=True):
+                batch["world_from_camera"], strict=True)):
             height = height_above_table(intrinsics, pose, depth) if self.height else None
-            out.append(self.images(rgb, height, mask))
+            out.append(self.images(rgb, height, mask, None if targets is None else targets[i]))
         return np.stack(out)
 
     def _with_coordinates(self, batch: torch.Tensor) -> torch.Tensor:

@@ -96,3 +96,34 @@ def test_a_transition_of_another_reward_does_not_fit_the_schema(make_transition)
     other = dataclasses.replace(make_transition(1), reward_terms={"coverage": 0.3})
     with pytest.raises(ValueError, match="one reward per buffer"):
         schema.row(other)
+
+
+def test_a_steps_goal_mask_is_kept_and_its_buffer_round_trips_it(steps, tmp_path):
+    from garmentfw.learning import ReplayBuffer
+
+    kept = [Transition.from_step(s) for s in steps]
+    for step, t in zip(steps, kept, strict=True):
+        assert step.before.target is not None and t.target_mask is not None
+        assert np.array_equal(t.target_mask, step.before.target.mask) and t.target_mask.any()
+    batch = stack_transitions(kept)
+    assert batch["target_mask"].shape == (3, IMAGE, IMAGE) and batch["target_mask"].dtype == bool
+    buffer = ReplayBuffer(4)
+    buffer.extend(kept)
+    buffer.save(tmp_path / "saved")
+    loaded = ReplayBuffer.load(tmp_path / "saved")
+    assert loaded.schema is not None and loaded.schema.target
+    assert np.array_equal(loaded.contents()["target_mask"], batch["target_mask"])
+
+
+def test_a_schema_without_goal_masks_reads_old_buffers_and_refuses_to_mix(steps):
+    with_goal = Transition.from_step(steps[0])
+    without = dataclasses.replace(with_goal, target_mask=None)
+    old = TransitionSchema.from_json({"image_shape": [IMAGE, IMAGE],
+                                      "term_names": list(with_goal.reward_terms)})
+    assert not old.target and "target_mask" not in old.columns()
+    assert "target_mask" not in old.row(with_goal)  # a goal is dropped where none is kept
+    with pytest.raises(ValueError, match="has no goal mask") as caught:
+        TransitionSchema.of(with_goal).row(without)
+    assert "\n" not in str(caught.value)
+    with pytest.raises(ValueError, match="target_mask"):
+        dataclasses.replace(with_goal, target_mask=np.zeros((IMAGE, IMAGE + 1), bool))

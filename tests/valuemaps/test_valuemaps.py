@@ -10,11 +10,12 @@ from garmentfw.config.recipes import compose_recipe
 from garmentfw.errors import ConfigError
 from garmentfw.learning import KINDS, load_offline
 from garmentfw.rewards import CoverageReward
-from garmentfw.spatial import transform_set
+from garmentfw.spatial import TransformSet, transform_set
 from garmentfw.spatial.demo import garment_observation
 from garmentfw.types import PrimitiveKind
 from garmentfw.valuemaps import (
     FactorizedUNet,
+    MissingTargetError,
     UNetPreset,
     ValueMapConfig,
     ValueMapFitter,
@@ -155,3 +156,32 @@ def test_held_out_slopes_weight_the_maps_at_decision_time(shirt):
     paper = _policy(runtime="torch", calibrate_heads="off")
     paper.set_head_scales({"slope": {"e0": 1.0, "e1": 0.0}})
     assert paper.head_scales == {} and torch.allclose(paper.combine(raw)[kind], policy.combine(raw)[kind])
+
+
+def test_without_the_goal_a_turned_garment_looks_unturned_under_the_opposite_transform():
+    """Why a rotation-equivariant input cannot show IoU or keypoint distance to the goal."""
+    turn = 0.6
+    inputs = ValueMapInputs(TransformSet(rotations_rad=(0.0, turn, -turn), scales=(1.0,)),
+                            target_channel=True)
+    cpu = torch.device("cpu")
+    flat = inputs.decision_batch(garment_observation("long_sleeve"), cpu).numpy()
+    turned = inputs.decision_batch(garment_observation("long_sleeve", rotation_rad=turn), cpu).numpy()
+    garment = [float(np.abs(turned[k, :4] - flat[0, :4]).mean()) for k in range(3)]
+    goal = [float(np.abs(turned[k, 4] - flat[0, 4]).mean()) for k in range(3)]
+    same = int(np.argmin(garment))
+    assert same != 0 and garment[same] < 0.1 * min(garment[0], garment[3 - same])
+    assert goal[same] > 20 * garment[same]  # the goal channel tells the two apart
+    assert np.array_equal(flat[0, 4] > 0.5, garment_observation("long_sleeve").target.mask)
+
+
+def test_the_goal_channel_needs_a_goal_mask():
+    import dataclasses
+
+    inputs = ValueMapInputs(transform_set("standard"), target_channel=True)
+    assert inputs.channels == 5 and ValueMapInputs(transform_set("standard")).channels == 4
+    blind = dataclasses.replace(garment_observation("long_sleeve"), target=None)
+    with pytest.raises(MissingTargetError, match="no goal mask") as caught:
+        inputs.decision_batch(blind, torch.device("cpu"))
+    assert "\n" not in str(caught.value)
+    with pytest.raises(MissingTargetError, match="LeRobot"):
+        inputs.batch_images({"rgb": np.zeros((1, 4, 4, 3), np.uint8)})

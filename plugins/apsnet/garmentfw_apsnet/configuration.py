@@ -49,8 +49,8 @@ class APSNetConfig(ValueMapConfig):
     """
 
     SHIPPED: ClassVar[Path | None] = Path(__file__).resolve().parent / "checkpoints"
-    ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset", "coordinate_channels", "iou_reward",
-                                               "keypoint_reward")
+    ARCHITECTURE: ClassVar[tuple[str, ...]] = ("preset", "coordinate_channels", "target_channel",
+                                               "iou_reward", "keypoint_reward")
 
     transforms: str = TRANSFORMS.name
     """Transform set (:data:`TRANSFORMS`)."""
@@ -58,6 +58,10 @@ class APSNetConfig(ValueMapConfig):
     """Network preset: ``cpu`` or ``paper`` (:data:`PRESETS`)."""
     coordinate_channels: bool = False
     """Append two channels of normalised (row, col) to the masked RGB-D input (CoordConv)."""
+    target_channel: bool = False
+    """Add the goal pose's mask (the canonical flat garment as the camera sees it) as an input
+    channel, warped with the image by each transform: without it the rotated input shows no
+    world orientation, which the IoU and keypoint terms measure against the goal."""
     alpha: float = field(default=CIKRewardConfig.alpha, metadata=between(0, 1))
     """Weight of the coverage encoder's map in a primitive's value (the paper: 0.2)."""
     beta: float = field(default=CIKRewardConfig.beta, metadata=between(0, 1))
@@ -104,8 +108,8 @@ class APSNetConfig(ValueMapConfig):
 
     @property
     def in_channels(self) -> int:
-        """Input channels: masked RGB, masked height above the table (+ 2 coordinates)."""
-        return 4 + (2 if self.coordinate_channels else 0)
+        """Input channels: masked RGB, masked height above the table (+ the goal, + 2 coordinates)."""
+        return 4 + int(self.target_channel) + (2 if self.coordinate_channels else 0)
 
     def encoder_weights(self) -> tuple[float, float, float]:
         """Weights of the (coverage, IoU, keypoint) maps in a primitive's value.

@@ -1,4 +1,4 @@
-"""``python -m garmentfw_apsnet.heldout DATA... [--compare inputs|keypoint|target|size]``: held-out value error of variants.
+"""``python -m garmentfw_apsnet.heldout DATA... [--compare inputs|keypoint|target|goal|size]``: held-out value error of variants.
 
 Whether an option helps the heads learn, measured on recorded data instead of on whole
 training runs: the transitions of the recorded runs ``DATA`` (``train.data``'s loader,
@@ -14,6 +14,8 @@ channels, the recorded rewards; ``--compare keypoint`` (:data:`KEYPOINT_VARIANTS
 re-scored with the keypoint term matched by name and by the garment's symmetry
 (``CIKRewardConfig.keypoint_symmetry``); ``--compare target`` (:data:`TARGET_VARIANTS`): the
 heads regress each term's change or its value after the action (``APSNetConfig.regress``);
+``--compare goal`` (:data:`GOAL_VARIANTS`): the input without and with the goal pose's mask
+(``APSNetConfig.target_channel``), the heads regressing what ``--regress`` says;
 ``--compare size --shares 0.125,0.25,0.5,1`` (:func:`size_errors`): one learner per share of the
 training episodes, on the same held-out episodes (how a head's error falls with more data).
 """
@@ -36,7 +38,7 @@ from garmentfw.spatial import transform_set
 from garmentfw_apsnet.configuration import APSNetConfig
 from garmentfw_apsnet.learner import APSNetLearner
 
-__all__ = ["KEYPOINT_VARIANTS", "TARGET_VARIANTS", "VARIANTS", "Variant", "heldout_errors", "input_variants", "main",
+__all__ = ["GOAL_VARIANTS", "KEYPOINT_VARIANTS", "TARGET_VARIANTS", "VARIANTS", "Variant", "heldout_errors", "input_variants", "main",
            "size_errors", "split_by_episode"]
 
 Variant = tuple[Sequence[Sequence[Transition]], APSNetConfig]
@@ -48,6 +50,8 @@ KEYPOINT_VARIANTS = {"keypoints by name": False, "keypoints by symmetry": True}
 """Keypoint variant name -> the reward's ``keypoint_symmetry``."""
 TARGET_VARIANTS = {"regress delta": "delta", "regress after": "after"}
 """Target variant name -> ``APSNetConfig.regress``."""
+GOAL_VARIANTS = {"rgbd": False, "rgbd+goal": True}
+"""Goal variant name -> ``APSNetConfig.target_channel``."""
 
 
 def split_by_episode(runs: Sequence[Sequence[Transition]], holdout: int
@@ -158,13 +162,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--every", type=int, default=200)
     parser.add_argument("--holdout", type=int, default=5, help="hold out every N-th episode")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--compare", choices=("inputs", "keypoint", "target", "size"), default="inputs",
+    parser.add_argument("--compare", choices=("inputs", "keypoint", "target", "goal", "size"),
+                        default="inputs",
                         help="the variants: input channels, the keypoint term's matching, the regressed "
-                             "target, or the share of the training episodes (--shares)")
+                             "target, the goal channel, or the share of the training episodes (--shares)")
     parser.add_argument("--shares", default="0.125,0.25,0.5,1",
                         help="--compare size: shares of the training episodes, comma separated")
     parser.add_argument("--regress", choices=("delta", "after"), default="delta",
-                        help="--compare size: what the heads regress (APSNetConfig.regress)")
+                        help="--compare size and goal: what the heads regress (APSNetConfig.regress)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     transforms = transform_set("apsnet")
@@ -181,6 +186,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.compare == "inputs":
         variants = input_variants([load_offline([source], transforms).transitions
                                    for source in args.data])
+    elif args.compare == "goal":
+        runs = [load_offline([source], transforms, reward=CIKReward()).transitions
+                for source in args.data]
+        variants = {name: (runs, APSNetConfig(preset="cpu", regress=args.regress, target_channel=goal))
+                    for name, goal in GOAL_VARIANTS.items()}
     elif args.compare == "target":
         runs = [load_offline([source], transforms, reward=CIKReward()).transitions
                 for source in args.data]

@@ -29,6 +29,7 @@ def build_network(config: APSNetConfig) -> FactorizedUNet:
 
 
 def build_inputs(config: APSNetConfig) -> ValueMapInputs:
-    """Masked RGB-D (height above the table) under the configured transform set."""
+    """Masked RGB-D (height above the table), optionally the goal, under the transform set."""
     return ValueMapInputs(transform_set(config.transforms), height=True,
-                          coordinate_channels=config.coordinate_channels)
+                          coordinate_channels=config.coordinate_channels,
+                          target_channel=config.target_channel)

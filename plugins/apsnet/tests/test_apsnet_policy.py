@@ -150,3 +150,23 @@ def test_apsnet_flings_over_the_standard_transform_set():
     assert aps.name == "apsnet" and (aps.rotations_rad, aps.scales) == (STANDARD.rotations_rad, STANDARD.scales)
     assert (aps.fling_half_width_px, aps.place_distance_px) == (STANDARD.fling_half_width_px,
                                                                 STANDARD.place_distance_px)
+
+
+def test_a_goal_channel_policy_decides_on_the_goal_and_learns_from_stored_goals(shirt_obs, fake_obs):
+    from garmentfw_apsnet.learner import APSNetLearner
+
+    from garmentfw.learning import Transition, stack_transitions
+    from garmentfw.types import StepRecord
+
+    config = APSNetConfig(target_channel=True, regress="after")
+    assert config.in_channels == 5 and APSNetConfig().in_channels == 4
+    policy = APSNetPolicy(config)
+    assert policy.value_maps(shirt_obs).shape == (80, 3, 2, 128, 128)
+    action = policy.act(shirt_obs)
+    step = StepRecord(episode_id="goal-0", index=0, before=shirt_obs, action=action,
+                      after=shirt_obs, metrics={}, reward=0.0,
+                      reward_terms={"r_c": 0.5, "r_i": 0.4, "r_k": -0.3})
+    batch = stack_transitions([Transition.from_step(step)] * 2)
+    learner = APSNetLearner(config)
+    assert learner.predictions(batch).shape == (2, 3)
+    assert np.isfinite(learner.update(batch)["loss"])
