@@ -180,14 +180,14 @@ class TransitionSchema:
     """(H, W) of the images, pixels."""
     term_names: tuple[str, ...]
     """Names of the reward terms, sorted."""
-    target: bool = False
-    """Hold each transition's goal mask (column ``target_mask``); then every row needs one."""
+    target: bool = True
+    """Hold each transition's goal mask (columns ``target_mask``, all false where the
+    transition has none, and ``target_known``); False for buffers saved before they existed."""
 
     @classmethod
     def of(cls, transition: Transition) -> TransitionSchema:
-        """The schema a transition fits (with a goal-mask column when it has a goal mask)."""
-        return cls(transition.image_shape, tuple(transition.reward_terms),
-                   target=transition.target_mask is not None)
+        """The schema a transition fits."""
+        return cls(transition.image_shape, tuple(transition.reward_terms))
 
     def columns(self) -> dict[str, tuple[tuple[int, ...], np.dtype]]:
         """Column name -> (shape of one row, dtype)."""
@@ -210,6 +210,7 @@ class TransitionSchema:
         }
         if self.target:
             columns["target_mask"] = ((h, w), np.dtype(np.bool_))
+            columns["target_known"] = ((), np.dtype(np.bool_))
         columns.update({TERM_PREFIX + name: ((), np.dtype(np.float32)) for name in self.term_names})
         return columns
 
@@ -217,8 +218,7 @@ class TransitionSchema:
         """A transition's value for each column.
 
         Raises:
-            ValueError: The transition has another image size or other reward terms, or no
-                goal mask where the schema holds them.
+            ValueError: The transition has another image size or other reward terms.
 
         """
         if transition.image_shape != self.image_shape:
@@ -237,11 +237,10 @@ class TransitionSchema:
             "world_from_camera": transition.world_from_camera,
         }
         if self.target:
-            if transition.target_mask is None:
-                raise ValueError(f"transition {transition.episode_id!r} step {transition.step_index} "
-                                 "has no goal mask, the buffer holds one per transition (do not mix "
-                                 "LeRobot data with simulator episodes in one buffer)")
-            row["target_mask"] = transition.target_mask
+            known = transition.target_mask is not None
+            row["target_mask"] = (transition.target_mask if transition.target_mask is not None
+                                  else np.zeros(self.image_shape, bool))
+            row["target_known"] = known
         row.update({TERM_PREFIX + k: v for k, v in transition.reward_terms.items()})
         return row
 

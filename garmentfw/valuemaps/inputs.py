@@ -147,15 +147,15 @@ class ValueMapInputs:
         """(B, C, H, W) input (before the transform) of a batch of stored transitions.
 
         Raises:
-            MissingTargetError: ``target_channel`` is set and the batch has no ``target_mask``
-                column (transitions without a goal, e.g. from a LeRobot dataset).
+            MissingTargetError: ``target_channel`` is set and a transition of the batch has no
+                goal mask (from a LeRobot dataset, or a buffer saved before goal masks were kept).
 
         """
-        if self.target_channel and "target_mask" not in batch:
+        if self.target_channel and not bool(np.all(batch.get("target_known", False))):
             raise MissingTargetError(
-                "this learner's input has a goal channel (target_channel) but its transitions "
-                "have no goal mask (a LeRobot dataset holds none): train it on simulator "
-                "episodes or MCAP recordings, or without target_channel")
+                "this learner's input has a goal channel (target_channel) but some of its "
+                "transitions have no goal mask (a LeRobot dataset holds none): train it on "
+                "simulator episodes or MCAP recordings, or without target_channel")
         targets = batch.get("target_mask")
         out = []
         for i, (rgb, depth, mask, intrinsics, pose) in enumerate(zip(

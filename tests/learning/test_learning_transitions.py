@@ -115,15 +115,15 @@ def test_a_steps_goal_mask_is_kept_and_its_buffer_round_trips_it(steps, tmp_path
     assert np.array_equal(loaded.contents()["target_mask"], batch["target_mask"])
 
 
-def test_a_schema_without_goal_masks_reads_old_buffers_and_refuses_to_mix(steps):
+def test_a_transition_without_a_goal_mask_is_stored_as_unknown_and_old_schemas_have_none(steps):
     with_goal = Transition.from_step(steps[0])
-    without = dataclasses.replace(with_goal, target_mask=None)
+    without = dataclasses.replace(with_goal, target_mask=None)  # e.g. from a LeRobot dataset
+    batch = stack_transitions([with_goal, without])
+    assert batch["target_known"].tolist() == [True, False] and not batch["target_mask"][1].any()
     old = TransitionSchema.from_json({"image_shape": [IMAGE, IMAGE],
                                       "term_names": list(with_goal.reward_terms)})
-    assert not old.target and "target_mask" not in old.columns()
+    assert not old.target and not {"target_mask", "target_known"} & set(old.columns())
     assert "target_mask" not in old.row(with_goal)  # a goal is dropped where none is kept
-    with pytest.raises(ValueError, match="has no goal mask") as caught:
-        TransitionSchema.of(with_goal).row(without)
-    assert "\n" not in str(caught.value)
+    assert TransitionSchema.from_json(TransitionSchema.of(with_goal).to_json()).target
     with pytest.raises(ValueError, match="target_mask"):
         dataclasses.replace(with_goal, target_mask=np.zeros((IMAGE, IMAGE + 1), bool))

@@ -183,5 +183,7 @@ def test_the_goal_channel_needs_a_goal_mask():
     with pytest.raises(MissingTargetError, match="no goal mask") as caught:
         inputs.decision_batch(blind, torch.device("cpu"))
     assert "\n" not in str(caught.value)
-    with pytest.raises(MissingTargetError, match="LeRobot"):
-        inputs.batch_images({"rgb": np.zeros((1, 4, 4, 3), np.uint8)})
+    for batch in ({"rgb": np.zeros((1, 4, 4, 3), np.uint8)},  # a buffer saved without goals
+                  {"target_known": np.array([True, False])}):  # a LeRobot transition among them
+        with pytest.raises(MissingTargetError, match="LeRobot"):
+            inputs.batch_images(batch)
