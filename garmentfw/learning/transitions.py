@@ -238,8 +238,7 @@ class TransitionSchema:
         }
         if self.target:
             known = transition.target_mask is not None
-            row["target_mask"] = (transition.target_mask if transition.target_mask is not None
-                                  else np.zeros(self.image_shape, bool))
+            row["target_mask"] = transition.target_mask if known else np.zeros(self.image_shape, bool)
             row["target_known"] = known
         row.update({TERM_PREFIX + k: v for k, v in transition.reward_terms.items()})
         return row

@@ -4,8 +4,8 @@ The input of one observation is its RGB (0-1) and, optionally, its height above 
 units of :data:`HEIGHT_SCALE_M`), both multiplied by the garment mask (the garment segmented,
 the background zero), optionally the goal pose's mask (1 inside), all warped together, and
 optionally two coordinate channels appended after the transform. Without the goal channel the
-input under a transform of rotation -a of a garment turned by a equals the unturned garment's
-under the identity, so nothing that depends on the garment's pose in the world (its IoU with
+input of a garment turned by a, under the transform that undoes the turn, equals the unturned
+garment's under the identity, so nothing that depends on the garment's pose in the world (its IoU with
 the goal, its keypoints' distance to the goal's) can be read from it.
 The height comes from the depth image through the camera model, so a tilted camera gives the
 same input as a top-down one. A decision warps the image by all K transforms in one
