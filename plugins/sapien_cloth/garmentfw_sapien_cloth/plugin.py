@@ -24,7 +24,7 @@ def garmentfw_register_simulators() -> dict[str, ComponentFactory]:
 
 @hookimpl
 def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
-    """``garmentfw bench sim``, ``unfold``, ``cloth``, ``soak`` and ``fold`` (the ``bench`` package)."""
+    """``garmentfw bench sim``, ``unfold``, ``cloth``, ``soak``, ``repeat`` and ``fold`` (the ``bench`` package)."""
     return {
         "sim": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.sim:main",
@@ -41,6 +41,10 @@ def garmentfw_register_benchmarks() -> dict[str, ComponentFactory]:
         "soak": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.soak:main",
             summary="N random valid primitives over every garment category: divergences named",
+        ),
+        "repeat": ComponentFactory(
+            target="garmentfw_sapien_cloth.bench.repeat:main",
+            summary="the same fling repeated with mm-jittered grasps: the reward's share no state predicts",
         ),
         "fold": ComponentFactory(
             target="garmentfw_sapien_cloth.bench.fold:main",

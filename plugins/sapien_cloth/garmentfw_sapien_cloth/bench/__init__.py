@@ -12,6 +12,8 @@ with the simulator):
   (:mod:`.fidelity`);
 - ``garmentfw bench soak`` (:mod:`.soak`): random primitives over every category, divergences
   named;
+- ``garmentfw bench repeat`` (:mod:`.repeat`): one fling repeated with grasps moved by a few
+  millimetres, the share of each reward term's variance that no state or action predicts;
 - ``garmentfw bench fold`` (:mod:`.fold`): flat garments folded with ground-truth keypoints,
   scored against their ideal fold, the configured fold motion against a straight carry.
 
