@@ -40,7 +40,7 @@ def test_the_simulator_and_its_benchmarks_register_through_one_entry_point():
     assert [(e.name, e.value) for e in entry_points] == [("sapien_cloth", "garmentfw_sapien_cloth.plugin")]
     ours = {name: r.factory for name, r in components(ComponentKind.BENCHMARK).items()
             if r.distribution == "garmentfw-sapien-cloth"}
-    assert sorted(ours) == ["cloth", "fold", "sim", "soak", "unfold"]
+    assert sorted(ours) == ["cloth", "fold", "repeat", "sim", "soak", "unfold"]
     for name, factory in ours.items():
         assert factory.target == f"{BENCH}.{name}:main"
         assert callable(factory.load())
