@@ -16,8 +16,9 @@ re-scored with the keypoint term matched by name and by the garment's symmetry
 heads regress each term's change or its value after the action (``APSNetConfig.regress``);
 ``--compare goal`` (:data:`GOAL_VARIANTS`): the input without and with the goal pose's mask
 (``APSNetConfig.target_channel``), the heads regressing what ``--regress`` says;
-``--compare size --shares 0.125,0.25,0.5,1`` (:func:`size_errors`): one learner per share of the
-training episodes, on the same held-out episodes (how a head's error falls with more data).
+``--compare size --shares 0.125,0.25,0.5,1 [--goal]`` (:func:`size_errors`): one learner per share
+of the training episodes, on the same held-out episodes (how a head's error falls with more
+data), with the goal channel under ``--goal``.
 """
 
 from __future__ import annotations
@@ -170,6 +171,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="--compare size: shares of the training episodes, comma separated")
     parser.add_argument("--regress", choices=("delta", "after"), default="delta",
                         help="--compare size and goal: what the heads regress (APSNetConfig.regress)")
+    parser.add_argument("--goal", action="store_true",
+                        help="--compare size: the input with the goal channel (APSNetConfig.target_channel)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     transforms = transform_set("apsnet")
@@ -179,7 +182,8 @@ def main(argv: list[str] | None = None) -> int:
             shares = [float(v) for v in args.shares.split(",")]
         except ValueError:
             parser.error(f"--shares takes numbers separated by commas, not {args.shares!r}")
-        result = size_errors(runs, shares, APSNetConfig(preset="cpu", regress=args.regress),
+        config = APSNetConfig(preset="cpu", regress=args.regress, target_channel=args.goal)
+        result = size_errors(runs, shares, config,
                              updates=args.updates, batch_size=args.batch, every=args.every,
                              holdout=max(2, args.holdout), seed=args.seed)
         return _print(result, args.json)
