@@ -97,22 +97,19 @@ def measure(category: str = "long_sleeve", *, tasks: int = 10, flings: int = 3,
                     action = nominal if r == 0 else _jittered(nominal, rng, jitter_m)
                     if r > 0 or f > 0:
                         before = sim.reset(task)
+                    bar.update()
                     try:
                         result = fling.execute(sim, action)
                     except SimulationError:
+                        result = None
+                    if result is None or not result.reachable:
                         skipped += 1
-                        bar.update()
-                        continue
-                    if not result.reachable:
-                        skipped += 1
-                        bar.update()
                         continue
                     after = result.observation
                     terms = dict(cik(task, before, after)[1])
                     terms.update(cov(task, before, after)[1])
                     outcomes.append({"task": t, "fling": f, "repeat": r,
                                      **{k: round(float(terms[k]), 5) for k in TERMS}})
-                    bar.update()
     finally:
         bar.close()
         sim.close()
