@@ -232,4 +232,13 @@ def _print(result: dict[str, Any], as_json: bool) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    import sys
+
+    from garmentfw.errors import GarmentfwError
+
+    try:
+        raise SystemExit(main())
+    except (GarmentfwError, ValueError) as error:  # bad data or shares: one line, exit 2
+        first = (str(error).splitlines() or [type(error).__name__])[0]
+        print(f"python -m garmentfw_apsnet.heldout: error: {first}", file=sys.stderr)
+        raise SystemExit(2) from None

@@ -48,3 +48,14 @@ def test_learners_on_growing_shares_of_the_training_episodes_share_the_held_out_
     assert result["held_out"] == len(held)
     assert set(result["variants"]) == set(result["predict_mean"]) == set(result["train"])
     assert all(np.isfinite(c[-1]["mse"]).all() for c in result["variants"].values())
+
+
+def test_a_missing_data_folder_is_one_line_and_exit_2(tmp_path):
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-m", "garmentfw_apsnet.heldout", str(tmp_path / "none"),
+                           "--compare", "size", "--goal"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [done.stderr.strip()]
+    assert "no such file or directory" in done.stderr and "Traceback" not in done.stderr
