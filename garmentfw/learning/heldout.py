@@ -259,6 +259,6 @@ def warning_text(check: HeadCheck, updates: int) -> str:
     """The one-line warning of a head that learned nothing the held-out transitions show."""
     return (f"warning: head '{check.head}' predicts held-out transitions no better than their mean "
             f"after {updates} updates (MSE {check.mse:.3g} vs {check.mean_mse:.3g} for the mean, "
-            f"{check.count} transitions): its map is noise at decision time; check that its reward "
-            "term depends only on what the observation shows")
+            f"{check.count} transitions): its map is noise at decision time; check how much of its "
+            "reward term the observation shows (python -m garmentfw.learning.visibility RUN_DIR)")
 

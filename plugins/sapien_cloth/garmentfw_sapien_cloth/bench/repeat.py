@@ -12,7 +12,8 @@ Per term the report gives the total variance over all outcomes and the pooled va
 the repeats of one fling. Their ratio ``within / total`` is the lowest held-out MSE, as a share
 of the mean predictor's, that any predictor of the term can reach when it knows the state and
 the action only to within the jitter: a head's ``holdout_ratio`` cannot go below it on such
-data. A repeat whose jittered action is out of reach or whose simulation diverges is skipped
+data. ``task_share`` (:func:`between_share` over the tasks) is the share that lies between the
+tasks' means: the most that knowing the state without the action explains. A repeat whose jittered action is out of reach or whose simulation diverges is skipped
 and counted.
 """
 
@@ -29,7 +30,7 @@ import numpy as np
 
 from garmentfw.types import GarmentCategory
 
-__all__ = ["main", "measure", "variance_shares"]
+__all__ = ["between_share", "main", "measure", "variance_shares"]
 
 TERMS = ("delta_r_c", "delta_r_i", "delta_r_k", "delta_coverage")
 """The reward terms scored for every outcome."""
@@ -50,6 +51,21 @@ def variance_shares(groups: list[np.ndarray]) -> dict[str, float]:
     within = sum(s for s, _ in pairs) / dof if dof else float("nan")
     return {"total_var": total, "within_var": within,
             "share": within / total if total > 0 else float("nan")}
+
+
+def between_share(groups: list[np.ndarray]) -> float:
+    """Share of the total sum of squares that lies between the groups' means (0 to 1).
+
+    With one group per task it is the most of a term's variance that a predictor knowing the
+    state alone, not the action, can explain; the rest is the action's and the noise's.
+    """
+    values = np.concatenate(groups) if groups else np.zeros(0)
+    if values.size < 2:
+        return float("nan")
+    grand = values.mean()
+    total = float(((values - grand) ** 2).sum())
+    between = sum(g.size * (g.mean() - grand) ** 2 for g in groups if g.size)
+    return float(between / total) if total > 0 else float("nan")
 
 
 def _jittered(action: Any, rng: np.random.Generator, jitter_m: float) -> Any:
@@ -120,7 +136,11 @@ def measure(category: str = "long_sleeve", *, tasks: int = 10, flings: int = 3,
         groups: dict[tuple[int, int], list[float]] = {}
         for row in outcomes:
             groups.setdefault((row["task"], row["fling"]), []).append(row[term])
-        report[term] = variance_shares([np.array(g) for g in groups.values()])
+        by_task: dict[int, list[float]] = {}
+        for row in outcomes:
+            by_task.setdefault(row["task"], []).append(row[term])
+        report[term] = {**variance_shares([np.array(g) for g in groups.values()]),
+                        "task_share": between_share([np.array(g) for g in by_task.values()])}
     report["wall_s"] = time.perf_counter() - start
     report["outcomes"] = outcomes
     return report
@@ -154,8 +174,9 @@ def main(argv: list[str]) -> int:
           f"jitter {report['jitter_m']} m (pixel {report['pixel_m']:.4f} m), "
           f"{report['outcomes_kept']} outcomes, {report['skipped']} skipped, "
           f"{report['wall_s']:.0f} s")
-    print(f"{'term':16s} {'total var':>10s} {'within var':>10s} {'within/total':>12s}")
+    print(f"{'term':16s} {'total var':>10s} {'within var':>10s} {'within/total':>12s} {'between tasks':>13s}")
     for term in TERMS:
         row = report[term]
-        print(f"{term:16s} {row['total_var']:10.5f} {row['within_var']:10.5f} {row['share']:12.3f}")
+        print(f"{term:16s} {row['total_var']:10.5f} {row['within_var']:10.5f} {row['share']:12.3f} "
+              f"{row['task_share']:13.3f}")
     return 0
