@@ -30,7 +30,7 @@ def _without_manifest(tmp_path):
 
 CASES = [
     (lambda tmp: ["policy=apsnet", "policy.checkpoint=nope"],
-     "policy.checkpoint = 'nope' is neither a folder nor a shipped checkpoint (shipped: cpu, pp_cpu, sfling_cpu)"),
+     "policy.checkpoint = 'nope' is neither a folder nor a shipped checkpoint (shipped: cpu, goal_cpu, pp_cpu, sfling_cpu)"),
     (lambda tmp: ["policy=apsnet", f"policy.checkpoint={_corrupt(tmp)}"], "checkpoint.json cannot be read"),
     (lambda tmp: ["policy=apsnet", f"policy.checkpoint={_without_manifest(tmp)}"], "checkpoint.json is missing"),
     (lambda tmp: ["policy=apsnet", "policy.checkpoint=cpu", "policy.preset=paper"],
