@@ -46,8 +46,7 @@ from tqdm import tqdm
 
 from garmentfw.errors import ConfigError, GarmentfwError
 from garmentfw.learning.transitions import Transition
-from garmentfw.spatial.actions import action_offsets_px
-from garmentfw.spatial.transforms import TransformSet
+from garmentfw.spatial import TransformSet, action_offsets_px
 from garmentfw.types import PrimitiveKind
 
 __all__ = ["DEFAULT_GIVEN", "DEFAULT_TERMS", "ImageRegressor", "VisibilityData", "action_channels",
