@@ -192,9 +192,13 @@ def visibility(transitions: Sequence[Transition], *, terms: Sequence[str] = DEFA
     With ``transforms`` (the set the actions were chosen on) the regressor also sees the action.
 
     Raises:
-        ConfigError: Too few episodes to hold any out, or a term the steps do not record.
+        ConfigError: No updates, too few episodes to hold any out, or a term the steps do not
+            record.
 
     """
+    if min(updates, every, batch_size) < 1:
+        raise ConfigError(f"--updates, --every and --batch must be at least 1, got {updates}, "
+                          f"{every} and {batch_size}")
     train_t, held_t = _split(transitions, max(2, holdout))
     if not train_t or not held_t:
         raise ConfigError(f"{len(transitions)} transitions give no held-out episode at --holdout "

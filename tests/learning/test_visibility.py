@@ -67,6 +67,11 @@ def test_an_unknown_term_names_the_known_ones():
         visibility(_transitions(episodes=5, steps=1), terms=("r_x",), updates=1)
 
 
+def test_no_updates_is_refused_in_one_line():
+    with pytest.raises(ConfigError, match="at least 1, got 0"):
+        visibility(_transitions(episodes=5, steps=1), terms=("area",), updates=0)
+
+
 def test_the_command_refuses_a_missing_folder_in_one_line(tmp_path, capsys):
     assert main([str(tmp_path / "nothing")]) == 2
     err = capsys.readouterr().err.strip()
